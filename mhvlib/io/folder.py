@@ -1,0 +1,156 @@
+"""Save and load a :class:`~mhvlib.video.Video3D` as a folder (format in docs/format.md).
+
+::
+
+    VIDEO/
+      video.json     metadata: format, version, units, up axis, fps, name, skeleton names/parents
+      arrays.npz     skeleton offsets and limits, root translations, rotations
+      weights.npz    skinning weights, one (n_i, J) array per frame: w000000, w000001, ...
+      frames/000000.ply, 000001.ply, ...   one binary PLY mesh per frame
+
+Every array is stored as float64/int64 bit for bit, so a round trip is exact.
+The folder is written atomically (see :mod:`mhvlib.io.atomic`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from mhvlib.errors import FormatError, MHVError
+from mhvlib.io.atomic import atomic_folder
+from mhvlib.io.ply import read_ply, write_ply
+from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.video import Frame, Video3D
+
+__all__ = ["FORMAT_NAME", "FORMAT_VERSION", "load_video", "save_video"]
+
+FORMAT_NAME = "mhvlib-video"
+FORMAT_VERSION = 1
+
+
+def _frame_name(i: int) -> str:
+    return f"{i:06d}"
+
+
+def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = False) -> Path:
+    """Write a video to ``folder`` atomically.
+
+    Parameters
+    ----------
+    video : Video3D
+    folder : path
+        Destination; must not exist unless ``overwrite``.
+    overwrite : bool, default: False
+        Replace an existing destination (only once the new folder is complete).
+
+    Returns
+    -------
+    Path
+        The folder written.
+    """
+    if not isinstance(video, Video3D):
+        raise FormatError(f"save_video needs a Video3D, got {type(video).__name__}")
+    sk = video.skeleton
+    meta = {
+        "format": FORMAT_NAME,
+        "format_version": FORMAT_VERSION,
+        "units": "m",
+        "up": "z",
+        "fps": video.fps,
+        "name": video.name,
+        "n_frames": len(video),
+        "skeleton": {"names": list(sk.names), "parents": sk.parents.tolist()},
+        "frames": [f"frames/{_frame_name(i)}.ply" for i in range(len(video))],
+    }
+    with atomic_folder(folder, overwrite=overwrite) as tmp:
+        (tmp / "frames").mkdir()
+        for i, f in enumerate(video.frames):
+            write_ply(tmp / "frames" / f"{_frame_name(i)}.ply", f.vertices, f.faces)
+        np.savez(tmp / "arrays.npz", offsets=sk.offsets, lower=sk.lower, upper=sk.upper,
+                 root_translations=video.root_translations, rotations=video.rotations)
+        np.savez_compressed(tmp / "weights.npz",
+                            **{f"w{_frame_name(i)}": f.weights for i, f in enumerate(video.frames)})
+        (tmp / "video.json").write_text(json.dumps(meta, indent=1), encoding="utf-8")
+    return Path(folder)
+
+
+def _load_npz(path: Path) -> dict[str, np.ndarray]:
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise FormatError(f"{path} is missing; the saved video is incomplete") from None
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise FormatError(f"{path} is damaged ({type(exc).__name__}: {exc})") from None
+
+
+def load_video(folder: str | os.PathLike) -> Video3D:
+    """Load a video saved by :func:`save_video`.
+
+    Raises
+    ------
+    FormatError
+        The folder is not a saved video, has an unknown format version, or a
+        file is missing or damaged; the message names the file.
+    """
+    folder = Path(folder)
+    meta_path = folder / "video.json"
+    if not folder.is_dir():
+        raise FormatError(f"{folder} is not a folder")
+    if not meta_path.is_file():
+        raise FormatError(f"{folder} is not a saved video: it has no video.json")
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise FormatError(f"{meta_path} is not valid JSON: {exc}") from None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT_NAME:
+        raise FormatError(f"{meta_path} is not an mhvlib video (format {FORMAT_NAME!r} expected)")
+    version = meta.get("format_version")
+    if version != FORMAT_VERSION:
+        raise FormatError(f"{meta_path} has format version {version!r}; this mhvlib reads "
+                          f"version {FORMAT_VERSION} (upgrade mhvlib to read newer folders)")
+    try:
+        if meta.get("units") != "m" or meta.get("up") != "z":
+            raise FormatError(f"{meta_path}: units must be 'm' and up 'z'")
+        names = meta["skeleton"]["names"]
+        parents = meta["skeleton"]["parents"]
+        frame_files = meta["frames"]
+        n_frames = int(meta["n_frames"])
+        fps = meta["fps"]
+        name = meta.get("name", folder.name)
+        if not isinstance(frame_files, list) or len(frame_files) != n_frames:
+            raise FormatError(f"{meta_path}: 'frames' must list n_frames={n_frames} files")
+    except (KeyError, TypeError, ValueError) as exc:
+        raise FormatError(f"{meta_path} lacks or garbles a field: {exc}") from None
+    arrays = _load_npz(folder / "arrays.npz")
+    weights = _load_npz(folder / "weights.npz")
+    try:
+        skeleton = Skeleton(names, parents, arrays["offsets"], arrays["lower"], arrays["upper"])
+        t, r = arrays["root_translations"], arrays["rotations"]
+        if len(t) != n_frames or len(r) != n_frames:
+            raise FormatError(f"{folder / 'arrays.npz'} holds {len(t)} poses for "
+                              f"{n_frames} frames")
+        frames = []
+        for i, rel in enumerate(frame_files):
+            key = f"w{_frame_name(i)}"
+            if key not in weights:
+                raise FormatError(f"{folder / 'weights.npz'} lacks the weights of frame {i}")
+            if not isinstance(rel, str) or Path(rel).is_absolute() or ".." in Path(rel).parts:
+                raise FormatError(f"{meta_path}: frame {i} path {rel!r} is not inside the folder")
+            V, F = read_ply(folder / rel)
+            try:
+                frames.append(Frame(V, F, weights[key], Pose(t[i], r[i])))
+            except MHVError as exc:
+                raise FormatError(f"frame {i} ({folder / rel}): {exc}") from None
+        return Video3D(tuple(frames), skeleton, fps, name)
+    except KeyError as exc:
+        raise FormatError(f"{folder / 'arrays.npz'} lacks array {exc}") from None
+    except FormatError:
+        raise
+    except MHVError as exc:
+        raise FormatError(f"{folder}: {exc}") from None

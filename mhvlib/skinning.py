@@ -1,0 +1,141 @@
+"""Linear blend skinning between two poses, and edge-length distortion (METHOD.md §5.4).
+
+Surface generation deforms a *captured* frame's mesh from its own pose to a
+new pose: every vertex moves with the blend of its bones' relative motions
+
+``v' = sum_j w_ij  G_j(new) G_j(own)^-1  v``
+
+where ``G_j`` is joint ``j``'s world transform.  The blend is one product of
+the ``(n, J)`` weights with the ``(J, 12)`` stacked affine rows, then one
+batched matrix-vector product, with no Python loop over vertices.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from mhvlib._checks import float_array, int_array
+from mhvlib.errors import GeometryError
+from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.transforms import T_inv
+
+__all__ = [
+    "edge_distortion",
+    "edge_length_change",
+    "edges",
+    "relative_edge_distortion",
+    "relative_transforms",
+    "skin",
+    "skin_between",
+]
+
+
+def relative_transforms(skeleton: Skeleton, source: Pose, target: Pose) -> np.ndarray:
+    """Per-joint transforms that carry the source pose onto the target pose.
+
+    Returns
+    -------
+    M : (J, 4, 4) float64
+        ``G_j(target) @ inverse(G_j(source))``.
+    """
+    return skeleton.fk_pose(target) @ T_inv(skeleton.fk_pose(source))
+
+
+def skin(
+    vertices: np.ndarray, weights: np.ndarray | sp.spmatrix, transforms: np.ndarray
+) -> np.ndarray:
+    """Linear blend skinning of vertices by per-joint transforms.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    weights : (n, J) float or scipy sparse matrix
+        Rows sum to 1.
+    transforms : (J, 4, 4) float
+        Relative transforms (e.g. from :func:`relative_transforms`).
+
+    Returns
+    -------
+    deformed : (n, 3) float64
+    """
+    V = float_array(vertices, (None, 3), "vertices", GeometryError)
+    M = float_array(transforms, (None, 4, 4), "transforms")
+    J = M.shape[0]
+    if weights.shape != (V.shape[0], J):
+        raise GeometryError(
+            f"weights must have shape ({V.shape[0]}, {J}) for {V.shape[0]} vertices and "
+            f"{J} transforms, got {weights.shape}")
+    rows = M[:, :3, :].reshape(J, 12)
+    A = np.asarray(weights @ rows).reshape(-1, 3, 4)
+    return np.einsum("nij,nj->ni", A[:, :, :3], V) + A[:, :, 3]
+
+
+def skin_between(
+    skeleton: Skeleton, vertices: np.ndarray, weights: np.ndarray, source: Pose, target: Pose
+) -> np.ndarray:
+    """Deform a mesh skinned in pose ``source`` to pose ``target``.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    vertices : (n, 3) float
+        Positions in the source pose.
+    weights : (n, J) float
+    source, target : Pose
+
+    Returns
+    -------
+    deformed : (n, 3) float64
+        Equal to ``vertices`` (to rounding) when ``target == source``.
+    """
+    return skin(vertices, weights, relative_transforms(skeleton, source, target))
+
+
+def edges(faces: np.ndarray) -> np.ndarray:
+    """Unique undirected edges of a triangle mesh, ``(E, 2) int64``, ``e[:, 0] < e[:, 1]``."""
+    F = int_array(faces, (None, 3), "faces", GeometryError)
+    e = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    return np.unique(e, axis=0)
+
+
+def edge_length_change(before: np.ndarray, after: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Absolute change of every edge length between two meshes of one topology.
+
+    Parameters
+    ----------
+    before, after : (n, 3) float
+    faces : (m, 3) int
+
+    Returns
+    -------
+    change : (E,) float64, metres, in the order of :func:`edges`
+    """
+    V0 = float_array(before, (None, 3), "before", GeometryError)
+    V1 = float_array(after, (V0.shape[0], 3), "after", GeometryError)
+    e = edges(faces)
+    if len(e) and (e.min() < 0 or e.max() >= len(V0)):
+        raise GeometryError(f"faces index vertices outside [0, {len(V0)})")
+    l0 = np.linalg.norm(V0[e[:, 0]] - V0[e[:, 1]], axis=1)
+    l1 = np.linalg.norm(V1[e[:, 0]] - V1[e[:, 1]], axis=1)
+    return np.abs(l1 - l0)
+
+
+def edge_distortion(before: np.ndarray, after: np.ndarray, faces: np.ndarray) -> float:
+    """The paper's distortion: the sum over edges of the change of edge length, metres."""
+    return float(edge_length_change(before, after, faces).sum())
+
+
+def relative_edge_distortion(before: np.ndarray, after: np.ndarray, faces: np.ndarray) -> float:
+    """Distortion divided by the total edge length of ``before``: a resolution-free ratio.
+
+    The paper's sum grows with the vertex count, so a threshold on it depends
+    on the mesh resolution; this ratio does not (0.01 = edges changed by 1 %
+    of their length on average).
+    """
+    V0 = float_array(before, (None, 3), "before", GeometryError)
+    e = edges(faces)
+    total = np.linalg.norm(V0[e[:, 0]] - V0[e[:, 1]], axis=1).sum()
+    if total <= 0:
+        raise GeometryError("the mesh has no edge of positive length")
+    return edge_distortion(before, after, faces) / float(total)

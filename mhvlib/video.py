@@ -1,0 +1,249 @@
+"""3D video: a sequence of captured meshes with a fitted skeleton (METHOD.md §2).
+
+In real 3D video every frame is reconstructed on its own, so every
+:class:`Frame` carries its own vertices, faces and skinning weights; nothing
+here assumes one topology across frames.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib._checks import float_array, frozen, int_array, positive
+from mhvlib.errors import GeometryError, VideoError
+from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.transforms import R_to_r, r_to_R
+
+__all__ = ["Frame", "Video3D", "concatenate", "transform_pose"]
+
+WEIGHT_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """One captured frame ``M_n = {V_n, E_n}`` with its skinning and pose.
+
+    Attributes
+    ----------
+    vertices : (n, 3) float64
+        Positions in metres, z up.
+    faces : (m, 3) int64
+        Triangles, indices into ``vertices``.
+    weights : (n, J) float64
+        Skinning weights, non-negative, rows summing to 1.
+    pose : Pose
+        The skeleton pose fitted to this frame.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    weights: np.ndarray
+    pose: Pose
+
+    def __post_init__(self) -> None:
+        V = float_array(self.vertices, (None, 3), "vertices", GeometryError, finite=False,
+                        copy=True)
+        bad = np.flatnonzero(~np.all(np.isfinite(V), axis=1))
+        if len(bad):
+            raise GeometryError(
+                f"vertex {bad[0]} has non-finite coordinates {V[bad[0]].tolist()} "
+                f"({len(bad)} such vertices); repair or drop them before building a Frame")
+        F = int_array(self.faces, (None, 3), "faces", GeometryError, copy=True)
+        n = V.shape[0]
+        if n == 0:
+            raise GeometryError("a frame needs at least one vertex")
+        if F.size and (F.min() < 0 or F.max() >= n):
+            f = int(np.flatnonzero((F < 0).any(1) | (F >= n).any(1))[0])
+            raise GeometryError(
+                f"face {f} = {F[f].tolist()} indexes a vertex outside [0, {n})")
+        degenerate = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 0] == F[:, 2])
+        if degenerate.any():
+            f = int(np.flatnonzero(degenerate)[0])
+            raise GeometryError(
+                f"face {f} = {F[f].tolist()} repeats a vertex ({int(degenerate.sum())} "
+                "degenerate faces); remove them first")
+        if not isinstance(self.pose, Pose):
+            raise VideoError(f"pose must be a Pose, got {type(self.pose).__name__}")
+        W = float_array(self.weights, (n, self.pose.n_joints), "weights", GeometryError,
+                        copy=True)
+        if W.min(initial=0.0) < 0:
+            v = int(np.argwhere(W < 0)[0, 0])
+            raise GeometryError(f"weights of vertex {v} are negative; weights must be >= 0")
+        sums = W.sum(axis=1)
+        off = np.flatnonzero(np.abs(sums - 1.0) > WEIGHT_TOLERANCE)
+        if len(off):
+            raise GeometryError(
+                f"weights of vertex {off[0]} sum to {sums[off[0]]:.6g}, not 1 "
+                f"({len(off)} vertices); normalise the rows (W / W.sum(1, keepdims=True))")
+        object.__setattr__(self, "vertices", frozen(V))
+        object.__setattr__(self, "faces", frozen(F))
+        object.__setattr__(self, "weights", frozen(W))
+
+    @property
+    def n_vertices(self) -> int:
+        return self.vertices.shape[0]
+
+    @property
+    def n_faces(self) -> int:
+        return self.faces.shape[0]
+
+    def bone_labels(self) -> np.ndarray:
+        """The dominant bone of every vertex, ``(n,) int64`` (figure 3 of the paper)."""
+        return np.argmax(self.weights, axis=1)
+
+
+def transform_pose(skeleton: Skeleton, pose: Pose, T: np.ndarray) -> Pose:
+    """The pose whose skeleton is the given one moved rigidly by ``T``.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    pose : Pose
+    T : (4, 4) float
+        Rigid transform applied in world coordinates.
+
+    Returns
+    -------
+    Pose
+        Root rotation ``R_T R_root``; root translation such that the root
+        joint lands at ``T`` applied to its old position.
+    """
+    T = float_array(T, (4, 4), "T")
+    R, t = T[:3, :3], T[:3, 3]
+    root_world = skeleton.offsets[0] + pose.root_translation
+    rotations = np.array(pose.rotations)
+    rotations[0] = R_to_r(R @ r_to_R(pose.rotations[0]))
+    return Pose(R @ root_world + t - skeleton.offsets[0], rotations)
+
+
+@dataclass(frozen=True, eq=False)
+class Video3D:
+    """A 3D video: frames, the skeleton fitted to them, and the frame rate.
+
+    Attributes
+    ----------
+    frames : tuple of Frame, length F >= 1
+    skeleton : Skeleton
+    fps : float
+        Frames per second.
+    name : str
+    """
+
+    frames: tuple[Frame, ...]
+    skeleton: Skeleton
+    fps: float = 30.0
+    name: str = "video"
+
+    def __post_init__(self) -> None:
+        frames = tuple(self.frames)
+        if not frames:
+            raise VideoError(f"video {self.name!r} has no frames; a 3D video needs at least one")
+        if not isinstance(self.skeleton, Skeleton):
+            raise VideoError(f"skeleton must be a Skeleton, got {type(self.skeleton).__name__}")
+        J = self.skeleton.n_joints
+        for i, f in enumerate(frames):
+            if not isinstance(f, Frame):
+                raise VideoError(f"frame {i} is a {type(f).__name__}, not a Frame")
+            if f.pose.n_joints != J:
+                raise VideoError(
+                    f"frame {i} has a pose of {f.pose.n_joints} joints, the skeleton {J}")
+        object.__setattr__(self, "frames", frames)
+        object.__setattr__(self, "fps", positive(self.fps, "fps"))
+        object.__setattr__(self, "name", str(self.name))
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    def __iter__(self) -> Iterator[Frame]:
+        return iter(self.frames)
+
+    def __getitem__(self, key: int | slice) -> Frame | Video3D:
+        """An int gives a :class:`Frame`; a slice gives a :class:`Video3D`."""
+        if isinstance(key, slice):
+            frames = self.frames[key]
+            if not frames:
+                raise VideoError(f"slice {key} of a {len(self)}-frame video is empty")
+            return self.with_frames(frames)
+        try:
+            return self.frames[key]
+        except IndexError:
+            raise VideoError(f"frame {key} out of range for {len(self)} frames") from None
+
+    def with_frames(self, frames: Sequence[Frame], name: str | None = None) -> Video3D:
+        """The same skeleton and fps with other frames."""
+        return Video3D(tuple(frames), self.skeleton, self.fps, self.name if name is None else name)
+
+    # ------------------------------------------------------------------ poses
+    @property
+    def poses(self) -> tuple[Pose, ...]:
+        return tuple(f.pose for f in self.frames)
+
+    @property
+    def root_translations(self) -> np.ndarray:
+        """``(F, 3)`` root translation per frame."""
+        return np.stack([f.pose.root_translation for f in self.frames])
+
+    @property
+    def rotations(self) -> np.ndarray:
+        """``(F, J, 3)`` joint rotation vectors per frame."""
+        return np.stack([f.pose.rotations for f in self.frames])
+
+    def transforms(self) -> np.ndarray:
+        """``(F, J, 4, 4)`` world transforms of every joint in every frame."""
+        return self.skeleton.fk(self.root_translations, self.rotations)
+
+    def joint_positions(self) -> np.ndarray:
+        """``(F, J, 3)`` world joint positions."""
+        return self.transforms()[..., :3, 3]
+
+    @property
+    def duration(self) -> float:
+        """Seconds from the first to the last frame."""
+        return (len(self) - 1) / self.fps
+
+    def vertex_counts(self) -> np.ndarray:
+        """``(F,) int64`` vertex count per frame (differs frame to frame in captured video)."""
+        return np.array([f.n_vertices for f in self.frames], dtype=np.int64)
+
+    def transformed(self, T: np.ndarray) -> Video3D:
+        """The whole video moved by one rigid transform ``T (4, 4)``: meshes and poses."""
+        T = float_array(T, (4, 4), "T")
+        R, t = T[:3, :3], T[:3, 3]
+        if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
+            raise VideoError("T must be a rigid transform (orthonormal rotation, det +1)")
+        frames = [
+            Frame(f.vertices @ R.T + t, f.faces, f.weights,
+                  transform_pose(self.skeleton, f.pose, T))
+            for f in self.frames
+        ]
+        return self.with_frames(frames)
+
+
+def concatenate(videos: Iterable[Video3D], shared_boundary: bool = False,
+                name: str | None = None) -> Video3D:
+    """Join videos of one skeleton and frame rate end to end.
+
+    Parameters
+    ----------
+    videos : iterable of Video3D
+    shared_boundary : bool, default: False
+        Consecutive pieces share their boundary frame (motion segments do,
+        METHOD.md §3): drop the first frame of every piece after the first.
+    name : str, optional
+        default: the first video's name.
+    """
+    videos = list(videos)
+    if not videos:
+        raise VideoError("nothing to concatenate")
+    first = videos[0]
+    frames: list[Frame] = list(first.frames)
+    for k, v in enumerate(videos[1:], start=1):
+        if v.skeleton != first.skeleton:
+            raise VideoError(f"video {k} ({v.name!r}) has another skeleton than video 0")
+        if v.fps != first.fps:
+            raise VideoError(f"video {k} runs at {v.fps} fps, video 0 at {first.fps} fps")
+        frames.extend(v.frames[1:] if shared_boundary else v.frames)
+    return first.with_frames(frames, name)

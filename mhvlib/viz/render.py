@@ -1,0 +1,205 @@
+"""Off-screen pyvista rendering of 3D videos: frames, frame strips, bone colouring.
+
+Rendering is headless (``Plotter(off_screen=True)`` through EGL); the
+environment variable ``VTK_DEFAULT_OPENGL_WINDOW`` is set to the EGL window
+unless the user set it, which keeps X warnings out of notebooks.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Sequence
+
+import numpy as np
+
+from mhvlib.errors import ParameterError
+from mhvlib.io.atomic import write_bytes_atomic
+from mhvlib.video import Frame, Video3D
+
+__all__ = ["bone_colours", "frame_strip", "render_frames", "save_image", "skeleton_lines"]
+
+PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
+HIGHLIGHT = "#e03c31"
+
+
+def _pv():
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    import pyvista as pv
+
+    return pv
+
+
+def _polydata(V: np.ndarray, F: np.ndarray):
+    pv = _pv()
+    faces = np.hstack([np.full((len(F), 1), 3, dtype=np.int64), F]).ravel()
+    return pv.PolyData(np.asarray(V, dtype=np.float64), faces)
+
+
+def bone_colours(frame: Frame, cmap: str = "tab20") -> np.ndarray:
+    """RGB colour per vertex from its dominant bone (the paper's figure 3).
+
+    Returns
+    -------
+    colours : (n, 3) uint8
+    """
+    import matplotlib
+
+    lut = matplotlib.colormaps[cmap]
+    labels = frame.bone_labels()
+    rgb = np.asarray([lut(i % lut.N)[:3] for i in range(frame.weights.shape[1])])
+    return (rgb[labels] * 255).astype(np.uint8)
+
+
+def skeleton_lines(video: Video3D, index: int):
+    """The skeleton of one frame as pyvista line segments (parent to child)."""
+    pv = _pv()
+    P = video.joint_positions()[index]
+    parents = video.skeleton.parents
+    lines = [[2, int(parents[j]), j] for j in range(1, len(parents))]
+    return pv.PolyData(P, lines=np.array(lines).ravel())
+
+
+def _bounds(videos: Sequence[Video3D], indices: Sequence[Sequence[int]]) -> np.ndarray:
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for v, idx in zip(videos, indices):
+        for i in idx:
+            V = v.frames[i].vertices
+            lo = np.minimum(lo, V.min(0))
+            hi = np.maximum(hi, V.max(0))
+    return np.stack([lo, hi])
+
+
+def render_frames(
+    videos: Sequence[Video3D],
+    indices: Sequence[int],
+    highlight: Sequence[np.ndarray | None] | None = None,
+    colour_by_bone: bool = False,
+    show_skeleton: bool = False,
+    bounds: np.ndarray | None = None,
+    view: tuple[float, float, float] = (0.35, -1.0, 0.3),
+    size: tuple[int, int] = (360, 480),
+    title: str | None = None,
+) -> np.ndarray:
+    """Render one frame of each video together in one picture.
+
+    Parameters
+    ----------
+    videos : sequence of Video3D
+    indices : sequence of int
+        The frame to show of each video (clamped to its last frame).
+    highlight : sequence of (n_i,) bool or None, optional
+        Vertices to paint in the highlight colour (e.g. the interest volume).
+    colour_by_bone : bool, default: False
+        Colour vertices by dominant bone instead of one colour per performer.
+    show_skeleton : bool, default: False
+    bounds : (2, 3) float, optional
+        Scene bounds that fix the camera (use one for every picture of a strip).
+    view : (3,) float, default: (0.35, -1, 0.3)
+        Direction from the scene centre to the camera.
+    size : (int, int), default: (360, 480)
+        Width and height in pixels.
+    title : str, optional
+
+    Returns
+    -------
+    image : (height, width, 3) uint8
+    """
+    pv = _pv()
+    if len(videos) != len(indices):
+        raise ParameterError(f"{len(videos)} videos but {len(indices)} frame indices")
+    pl = pv.Plotter(off_screen=True, window_size=list(size))
+    pl.set_background("white")
+    idx = [min(int(i), len(v) - 1) for v, i in zip(videos, indices)]
+    for k, (v, i) in enumerate(zip(videos, idx)):
+        f = v.frames[i]
+        mesh = _polydata(f.vertices, f.faces)
+        if colour_by_bone:
+            mesh.point_data["rgb"] = bone_colours(f)
+            pl.add_mesh(mesh, scalars="rgb", rgb=True, smooth_shading=True,
+                        opacity=0.45 if show_skeleton else 1.0)
+        else:
+            colour = np.tile(np.array(pv.Color(PERFORMER_COLOURS[k % 4]).int_rgb, np.uint8),
+                             (f.n_vertices, 1))
+            if highlight is not None and highlight[k] is not None:
+                colour[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
+            mesh.point_data["rgb"] = colour
+            pl.add_mesh(mesh, scalars="rgb", rgb=True, smooth_shading=True,
+                        opacity=0.45 if show_skeleton else 1.0)
+        if show_skeleton:
+            pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3)
+            pl.add_points(v.joint_positions()[i], color="black", point_size=8,
+                          render_points_as_spheres=True)
+    b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
+    centre = b.mean(0)
+    radius = np.linalg.norm(b[1] - b[0]) / 2
+    d = np.asarray(view, dtype=np.float64)
+    d /= np.linalg.norm(d)
+    pl.camera.focal_point = centre
+    pl.camera.position = centre + d * radius * 3.2
+    pl.camera.up = (0.0, 0.0, 1.0)
+    pl.camera.view_angle = 30.0
+    # a floor for scale
+    floor = pv.Plane(center=(centre[0], centre[1], 0.0), direction=(0, 0, 1),
+                     i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
+    pl.add_mesh(floor, color="#e8e8e8")
+    if title:
+        pl.add_text(title, font_size=9, color="black")
+    img = pl.screenshot(return_img=True)
+    pl.close()
+    return np.asarray(img)[..., :3]
+
+
+def frame_strip(
+    videos: Sequence[Video3D],
+    frames: Sequence[Sequence[int]] | None = None,
+    n: int = 6,
+    highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
+    labels: Sequence[str] | None = None,
+    **kwargs,
+) -> np.ndarray:
+    """A strip of frames side by side, as the paper's figures 13-17.
+
+    Parameters
+    ----------
+    videos : sequence of Video3D
+        Shown together in every picture (e.g. A and B played simultaneously).
+    frames : sequence of sequences of int, optional
+        Per picture, the frame of each video; default: ``n`` pictures evenly
+        over the longest video, every video at the same frame index.
+    n : int, default: 6
+    highlight : per video, a sequence of per-frame vertex masks, optional
+    labels : sequence of str, optional
+        A caption per picture; default: the frame numbers.
+    **kwargs
+        Passed to :func:`render_frames`.
+
+    Returns
+    -------
+    image : (height, width * pictures, 3) uint8
+    """
+    if frames is None:
+        longest = max(len(v) for v in videos)
+        picks = np.unique(np.linspace(0, longest - 1, max(1, int(n))).round().astype(int))
+        frames = [[int(p)] * len(videos) for p in picks]
+    idx_per_video = [[min(f[k], len(v) - 1) for f in frames] for k, v in enumerate(videos)]
+    bounds = _bounds(videos, idx_per_video)
+    pictures = []
+    for j, f in enumerate(frames):
+        hl = None
+        if highlight is not None:
+            hl = [None if h is None else h[min(f[k], len(h) - 1)] for k, h in enumerate(highlight)]
+        title = labels[j] if labels is not None else "frame " + " / ".join(str(i) for i in f)
+        pictures.append(render_frames(videos, f, highlight=hl, bounds=bounds, title=title,
+                                      **kwargs))
+    return np.concatenate(pictures, axis=1)
+
+
+def save_image(image: np.ndarray, path: str | os.PathLike) -> None:
+    """Write an RGB image as PNG, atomically."""
+    import matplotlib.image
+
+    buf = io.BytesIO()
+    matplotlib.image.imsave(buf, np.asarray(image), format="png")
+    write_bytes_atomic(path, buf.getvalue())

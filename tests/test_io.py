@@ -1,0 +1,118 @@
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from mhvlib.errors import FormatError
+from mhvlib.io import load_video, read_ply, save_video
+from mhvlib.io.atomic import atomic_folder
+from mhvlib.io.ply import ply_bytes
+
+
+def _assert_same_video(a, b):
+    assert len(a) == len(b) and a.fps == b.fps and a.name == b.name
+    assert a.skeleton == b.skeleton
+    for fa, fb in zip(a.frames, b.frames):
+        np.testing.assert_array_equal(fa.vertices, fb.vertices)
+        np.testing.assert_array_equal(fa.faces, fb.faces)
+        np.testing.assert_array_equal(fa.weights, fb.weights)
+        assert fa.pose == fb.pose
+
+
+def test_round_trip_is_exact(high_five_low, tmp_path):
+    v = high_five_low.a
+    save_video(v, tmp_path / "v")
+    assert sorted(p.name for p in (tmp_path / "v").iterdir()) == [
+        "arrays.npz", "frames", "video.json", "weights.npz"]
+    _assert_same_video(v, load_video(tmp_path / "v"))
+
+
+def test_ply_frames_open_in_trimesh(high_five_low, tmp_path):
+    import trimesh
+
+    save_video(high_five_low.a, tmp_path / "v")
+    m = trimesh.load(tmp_path / "v" / "frames" / "000003.ply", process=False)
+    np.testing.assert_array_equal(m.vertices, high_five_low.a.frames[3].vertices)
+    np.testing.assert_array_equal(m.faces, high_five_low.a.frames[3].faces)
+
+
+def test_ascii_ply_with_quads_is_read(tmp_path):
+    p = tmp_path / "q.ply"
+    p.write_text("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                 "property float z\nproperty uchar red\nelement face 1\n"
+                 "property list uchar int vertex_indices\nend_header\n"
+                 "0 0 0 1\n1 0 0 1\n1 1 0 1\n0 1 0 1\n4 0 1 2 3\n")
+    V, F = read_ply(p)
+    assert V.shape == (4, 3) and F.tolist() == [[0, 1, 2], [0, 2, 3]]
+
+
+def test_existing_destination_is_kept_unless_overwrite(high_five_low, tmp_path):
+    v = high_five_low.a
+    save_video(v, tmp_path / "v")
+    with pytest.raises(FormatError, match="overwrite"):
+        save_video(v, tmp_path / "v")
+    save_video(v[0:2], tmp_path / "v", overwrite=True)
+    assert len(load_video(tmp_path / "v")) == 2
+
+
+def test_failed_write_leaves_nothing(tmp_path):
+    with pytest.raises(RuntimeError), atomic_folder(tmp_path / "out") as tmp:
+        (tmp / "half.txt").write_text("x")
+        raise RuntimeError("interrupted")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_not_a_saved_video(tmp_path):
+    with pytest.raises(FormatError, match="not a folder"):
+        load_video(tmp_path / "missing")
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(FormatError, match="no video.json"):
+        load_video(tmp_path / "empty")
+
+
+@pytest.fixture
+def saved(high_five_low, tmp_path):
+    save_video(high_five_low.a[0:3], tmp_path / "v")
+    return tmp_path / "v"
+
+
+def test_missing_frame_file(saved):
+    (saved / "frames" / "000001.ply").unlink()
+    with pytest.raises(FormatError, match="000001.ply"):
+        load_video(saved)
+
+
+def test_corrupt_frame_file(saved):
+    p = saved / "frames" / "000002.ply"
+    p.write_bytes(p.read_bytes()[:300])
+    with pytest.raises(FormatError, match="truncated"):
+        load_video(saved)
+
+
+def test_corrupt_npz(saved):
+    (saved / "weights.npz").write_bytes(b"not a zip")
+    with pytest.raises(FormatError, match="weights.npz"):
+        load_video(saved)
+
+
+def test_unknown_format_version(saved):
+    meta = json.loads((saved / "video.json").read_text())
+    meta["format_version"] = 99
+    (saved / "video.json").write_text(json.dumps(meta))
+    with pytest.raises(FormatError, match="version 99"):
+        load_video(saved)
+
+
+def test_frame_path_escaping_the_folder_is_rejected(saved, tmp_path):
+    meta = json.loads((saved / "video.json").read_text())
+    shutil.copy(saved / "frames" / "000000.ply", tmp_path / "outside.ply")
+    meta["frames"][0] = "../outside.ply"
+    (saved / "video.json").write_text(json.dumps(meta))
+    with pytest.raises(FormatError, match="not inside"):
+        load_video(saved)
+
+
+def test_ply_bytes_are_little_endian_doubles():
+    data = ply_bytes(np.eye(3), np.array([[0, 1, 2]]))
+    assert b"binary_little_endian" in data and b"property double x" in data

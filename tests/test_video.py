@@ -1,0 +1,91 @@
+import numpy as np
+import pytest
+
+from mhvlib.errors import GeometryError, VideoError
+from mhvlib.skeleton import Pose
+from mhvlib.transforms import Rt_to_T, rotation_z
+from mhvlib.video import Frame, Video3D, concatenate
+
+V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+
+
+def _frame(chain, shift=0.0, **kw):
+    W = np.zeros((4, 4))
+    W[:, 1] = 1.0
+    args = {"vertices": V + shift, "faces": F, "weights": W,
+            "pose": Pose(np.array([shift, 0, 0]), np.zeros((4, 3)))}
+    args.update(kw)
+    return Frame(**args)
+
+
+def test_frame_rejects_non_finite_vertices(chain):
+    bad = V.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(GeometryError, match="vertex 2"):
+        _frame(chain, vertices=bad)
+
+
+def test_frame_rejects_faces_out_of_range_and_degenerate(chain):
+    with pytest.raises(GeometryError, match="outside"):
+        _frame(chain, faces=np.array([[0, 1, 7]]))
+    with pytest.raises(GeometryError, match="repeats a vertex"):
+        _frame(chain, faces=np.array([[0, 1, 1]]))
+
+
+def test_frame_rejects_bad_weights(chain):
+    W = np.full((4, 4), 0.2)
+    with pytest.raises(GeometryError, match="sum to 0.8"):
+        _frame(chain, weights=W)
+    W = np.zeros((4, 4))
+    W[:, 0] = 1.5
+    W[:, 1] = -0.5
+    with pytest.raises(GeometryError, match="negative"):
+        _frame(chain, weights=W)
+    with pytest.raises(GeometryError, match="shape"):
+        _frame(chain, weights=np.ones((3, 4)) / 4)
+
+
+def test_video_needs_frames_of_its_skeleton(chain):
+    with pytest.raises(VideoError, match="no frames"):
+        Video3D((), chain)
+    bad = Frame(V, F, np.ones((4, 2)) / 2, Pose(np.zeros(3), np.zeros((2, 3))))
+    with pytest.raises(VideoError, match="2 joints"):
+        Video3D((bad,), chain)
+
+
+def test_slicing_and_concatenation(chain):
+    v = Video3D(tuple(_frame(chain, s) for s in range(5)), chain, fps=10.0, name="v")
+    assert len(v) == 5
+    assert isinstance(v[2], Frame) and v[2].vertices[0, 0] == 2.0
+    part = v[1:4]
+    assert isinstance(part, Video3D) and len(part) == 3 and part.fps == 10.0
+    joined = concatenate([v[0:3], v[2:5]], shared_boundary=True)
+    assert len(joined) == 5
+    np.testing.assert_array_equal(joined.root_translations, v.root_translations)
+    assert len(concatenate([v, v])) == 10
+    with pytest.raises(VideoError, match="empty"):
+        v[3:3]
+    with pytest.raises(VideoError, match="out of range"):
+        v[9]
+
+
+def test_transformed_moves_meshes_and_skeleton_together(chain):
+    rng = np.random.default_rng(0)
+    frames = tuple(_frame(chain, 0.0, pose=Pose(rng.normal(size=3), rng.normal(size=(4, 3))))
+                   for _ in range(3))
+    v = Video3D(frames, chain)
+    T = Rt_to_T(rotation_z(0.7), np.array([1.0, -2.0, 0.3]))
+    w = v.transformed(T)
+    np.testing.assert_allclose(w.frames[1].vertices, V @ T[:3, :3].T + T[:3, 3], atol=1e-12)
+    P0 = v.joint_positions()
+    P1 = w.joint_positions()
+    np.testing.assert_allclose(P1, P0 @ T[:3, :3].T + T[:3, 3], atol=1e-12)
+
+
+def test_inputs_are_not_modified_and_arrays_are_read_only(chain):
+    verts = V.copy()
+    f = _frame(chain, vertices=verts)
+    verts[0, 0] = 99.0
+    assert f.vertices[0, 0] == 0.0
+    assert not f.vertices.flags.writeable
