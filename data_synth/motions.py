@@ -100,6 +100,7 @@ def keyframe_motion(
     biases: Sequence[float] | None = None,
     base: Mapping[str, Sequence[float]] | None = None,
     name: str = "motion",
+    straight: tuple[str, Sequence[str]] | None = None,
 ) -> Motion:
     """Interpolate key poses over motion segments.
 
@@ -113,6 +114,11 @@ def keyframe_motion(
         Timing of each segment (see :func:`ease`); default: 1.
     base : mapping, optional
         Rotations of joints that no key names; default: zero.
+    straight : (joint, joints), optional
+        Make ``joint`` (e.g. the hand's end) travel on the straight line between
+        its key positions, with the same eased timing: each frame's
+        interpolated angles are corrected by IK over ``joints``.  Without it a
+        joint-space blend sweeps the hand along an arc.
 
     Returns
     -------
@@ -137,14 +143,37 @@ def keyframe_motion(
         for n, v in key.items():
             r[skeleton.index(n)] = v
         key_r.append(r)
+    key_r = [skeleton.clip(r) for r in key_r]
     pieces = []
     for k, n in enumerate(segment_frames):
         s = ease(np.linspace(0.0, 1.0, int(n)), biases[k])[:, None, None]
         seg = (1.0 - s) * key_r[k] + s * key_r[k + 1]
+        if straight is not None:
+            seg = _straighten(skeleton, seg, s[:, 0, 0], *straight)
         pieces.append(seg if k == 0 else seg[1:])
     rot = skeleton.clip(np.concatenate(pieces))
     return Motion(frozen(rot), frozen(np.zeros((len(rot), 3))),
                   tuple(int(n) for n in segment_frames), name)
+
+
+def _straighten(skeleton: Skeleton, seg: np.ndarray, s: np.ndarray, joint: str,
+                joints: Sequence[str]) -> np.ndarray:
+    from mhvlib.ik import solve_ik
+    from mhvlib.skeleton import Pose
+
+    j = skeleton.index(joint)
+    zero = np.zeros(3)
+    p0 = skeleton.joint_positions(zero, seg[0])[j]
+    p1 = skeleton.joint_positions(zero, seg[-1])[j]
+    out = np.array(seg)
+    for i in range(1, len(seg) - 1):
+        target = (1.0 - s[i]) * p0 + s[i] * p1
+        out[i] = solve_ik(skeleton, Pose(zero, seg[i]), j, target, joints, tol=1e-9).pose.rotations
+    return out
+
+
+RIGHT_ARM = ("r_hand_end", ("r_shoulder", "r_elbow"))
+"""Straight-line option of :func:`keyframe_motion` for the right hand."""
 
 
 def _relaxed(side: str = "l") -> dict[str, tuple[float, float, float]]:
@@ -152,19 +181,33 @@ def _relaxed(side: str = "l") -> dict[str, tuple[float, float, float]]:
 
 
 def handshake(skeleton: Skeleton, segment_frames: Sequence[int] = (12, 11),
-              start: float = 38.0, top: float = 62.0, end: float = 34.0, elbow: float = 22.0,
+              start: tuple[float, float] = (45.0, 30.0), rise: float = 0.16, fall: float = 0.18,
               biases: Sequence[float] = (1.0, 1.0)) -> Motion:
     """Shaking hands: the right arm extended forward, the hand up then down (two segments).
 
-    ``start``, ``top`` and ``end`` are shoulder flexion angles; the palm faces
-    the body's midline (where the partner's palm will be).
+    ``start`` is (shoulder flexion, elbow flexion) in degrees; the hand then
+    rises ``rise`` metres straight up and falls ``fall`` metres straight down
+    (the key poses are found by IK).  The palm faces the body's midline,
+    where the partner's palm will be.
     """
-    keys = [{**_relaxed(), **arm("r", a, elbow, adduction=8.0)} for a in (start, top, end)]
-    return keyframe_motion(skeleton, keys, segment_frames, biases, name="handshake")
+    from mhvlib.ik import solve_ik
+    from mhvlib.skeleton import Pose
+
+    hand, joints = RIGHT_ARM
+    first = {**_relaxed(), **arm("r", *start, adduction=8.0)}
+    r0 = keyframe_motion(skeleton, [first, first], [2]).rotations[0]
+    zero = np.zeros(3)
+    p0 = skeleton.joint_positions(zero, r0)[skeleton.index(hand)]
+    top = solve_ik(skeleton, Pose(zero, r0), hand, p0 + [0, 0, rise], joints).pose.rotations
+    low = solve_ik(skeleton, Pose(zero, top), hand, p0 + [0, 0, rise - fall], joints).pose.rotations
+    names = skeleton.names
+    keys = [{n: r[i] for i, n in enumerate(names)} for r in (r0, top, low)]
+    return keyframe_motion(skeleton, keys, segment_frames, biases, name="handshake",
+                           straight=RIGHT_ARM)
 
 
 def high_five(skeleton: Skeleton, segment_frames: Sequence[int] = (8,),
-              start: tuple[float, float] = (55.0, 100.0), end: tuple[float, float] = (160.0, 8.0),
+              start: tuple[float, float] = (30.0, 120.0), end: tuple[float, float] = (125.0, 5.0),
               bias: float = 1.0) -> Motion:
     """The right hand raised to meet a partner above head height (one segment).
 
@@ -172,7 +215,8 @@ def high_five(skeleton: Skeleton, segment_frames: Sequence[int] = (8,),
     turned so that the palm faces forward at the top.
     """
     keys = [{**_relaxed(), **arm("r", f, e, adduction=5.0, twist=90.0)} for f, e in (start, end)]
-    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="high_five")
+    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="high_five",
+                           straight=RIGHT_ARM)
 
 
 def punch(skeleton: Skeleton, segment_frames: Sequence[int] = (7,),
@@ -180,15 +224,17 @@ def punch(skeleton: Skeleton, segment_frames: Sequence[int] = (7,),
           bias: float = 1.4) -> Motion:
     """A straight right punch from the guard to full extension (one segment)."""
     keys = [{**_relaxed(), **arm("r", f, e, adduction=12.0)} for f, e in (guard, strike)]
-    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="punch")
+    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="punch",
+                           straight=RIGHT_ARM)
 
 
 def dap(skeleton: Skeleton, segment_frames: Sequence[int] = (7, 7),
         ready: tuple[float, float] = (30.0, 95.0), bump: tuple[float, float] = (70.0, 20.0),
-        drop: tuple[float, float] = (20.0, 40.0), biases: Sequence[float] = (1.0, 1.0)) -> Motion:
+        drop: tuple[float, float] = (25.0, 100.0), biases: Sequence[float] = (1.0, 1.0)) -> Motion:
     """A fist bump ("dap"): the fist forward to meet (segment 1), then dropped away (segment 2)."""
     keys = [{**_relaxed(), **arm("r", f, e, adduction=10.0)} for f, e in (ready, bump, drop)]
-    return keyframe_motion(skeleton, keys, segment_frames, biases, name="dap")
+    return keyframe_motion(skeleton, keys, segment_frames, biases, name="dap",
+                           straight=RIGHT_ARM)
 
 
 def push(skeleton: Skeleton, segment_frames: Sequence[int] = (9,),
@@ -196,7 +242,8 @@ def push(skeleton: Skeleton, segment_frames: Sequence[int] = (9,),
          bias: float = 1.0) -> Motion:
     """The right hand pushed forward from the chest (one segment, leading face ``+``)."""
     keys = [{**_relaxed(), **arm("r", f, e, adduction=10.0)} for f, e in (start, end)]
-    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="push")
+    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="push",
+                           straight=RIGHT_ARM)
 
 
 def yield_back(skeleton: Skeleton, segment_frames: Sequence[int] = (9,),
@@ -204,4 +251,5 @@ def yield_back(skeleton: Skeleton, segment_frames: Sequence[int] = (9,),
                bias: float = 1.0) -> Motion:
     """The right hand drawn back towards the chest, yielding to a push (one segment)."""
     keys = [{**_relaxed(), **arm("r", f, e, adduction=10.0)} for f, e in (start, end)]
-    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="yield")
+    return keyframe_motion(skeleton, keys, segment_frames, [bias], name="yield",
+                           straight=RIGHT_ARM)

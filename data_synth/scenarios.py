@@ -71,8 +71,9 @@ def handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 15
     """
     pa = make_performer(1.80, name="A (180 cm)")
     pb = make_performer(1.55, scale=0.7, name="B (155 cm x 0.7)")
-    ma = motions.handshake(pa.skeleton, (12, 11), start=38, top=62, end=34, biases=(1.0, 0.8))
-    mb = motions.handshake(pb.skeleton, (16, 12), start=30, top=70, end=36, elbow=28,
+    ma = motions.handshake(pa.skeleton, (12, 11), start=(42, 30), rise=0.15, fall=0.18,
+                           biases=(1.0, 0.8))
+    mb = motions.handshake(pb.skeleton, (16, 12), start=(40, 40), rise=0.21, fall=0.17,
                            biases=(1.35, 1.0))
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(1.05, -0.25, 195.0), seed + 1, resolution, name="B")
@@ -91,8 +92,8 @@ def high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 15
     """
     pa = make_performer(1.68, name="A (168 cm)")
     pb = make_performer(1.70, name="B (170 cm)")
-    ma = motions.high_five(pa.skeleton, (8,), start=(55, 100), end=(160, 8), bias=0.9)
-    mb = motions.high_five(pb.skeleton, (13,), start=(50, 110), end=(150, 15), bias=1.3)
+    ma = motions.high_five(pa.skeleton, (8,), start=(30, 120), end=(125, 5), bias=0.9)
+    mb = motions.high_five(pb.skeleton, (13,), start=(25, 125), end=(118, 12), bias=1.3)
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(1.1, 0.2, 170.0), seed + 1, resolution, name="B")
     return Scenario("high_five", a, b, ("C+,+",), (8,), pa.hand("r"), pb.hand("r"),
@@ -127,12 +128,13 @@ def punch(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
     ma = motions.keyframe_motion(
         pa.skeleton,
         [motions.arm("r", 35, 115, adduction=12), motions.arm("r", 85, 5, adduction=12),
-         motions.arm("r", 70, 40, adduction=12)], (7, 6), biases=(1.4, 1.0),
-        name="punch")
+         motions.arm("r", 55, 5, adduction=12)], (7, 6), biases=(1.4, 1.0),
+        name="punch", straight=motions.RIGHT_ARM)
     mb = motions.keyframe_motion(
         pb.skeleton,
-        [motions.arm("r", 40, 90, adduction=-20), motions.arm("r", 55, 95, adduction=30),
-         motions.arm("r", 95, 90, adduction=30)], (8, 6), name="block")
+        [motions.arm("r", 50, 95, adduction=-25), motions.arm("r", 55, 95, adduction=35),
+         motions.arm("r", 30, 135, adduction=35)], (8, 6), name="block",
+        straight=motions.RIGHT_ARM)
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(0.95, 0.1, 190.0), seed + 1, resolution, name="B")
     return Scenario("punch", a, b, ("C+,0", "C0,-"), (7, 6), pa.hand("r"), pb.hand("r"),

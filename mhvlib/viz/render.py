@@ -137,7 +137,7 @@ def render_frames(
     d = np.asarray(view, dtype=np.float64)
     d /= np.linalg.norm(d)
     pl.camera.focal_point = centre
-    pl.camera.position = centre + d * radius * 3.2
+    pl.camera.position = centre + d * radius * 4.0
     pl.camera.up = (0.0, 0.0, 1.0)
     pl.camera.view_angle = 30.0
     # a floor for scale

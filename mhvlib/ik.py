@@ -1,0 +1,115 @@
+"""Inverse kinematics with joint limits (METHOD.md §2, §5.3 c).
+
+Damped least squares on the analytic positional Jacobian of
+:meth:`mhvlib.skeleton.Skeleton.jacobian`, projected onto the joint limits
+after every step (joints at a limit stop contributing in that direction).
+IK depends on its start (METHOD.md §5.3 c), so the caller passes the start
+pose; an unreachable target ends at the closest pose found, with the
+residual reported rather than an exception.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib._checks import float_array
+from mhvlib.errors import ParameterError
+from mhvlib.skeleton import Pose, Skeleton
+
+__all__ = ["IKResult", "solve_ik"]
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Outcome of :func:`solve_ik`.
+
+    Attributes
+    ----------
+    pose : Pose
+    residual : float
+        Distance from the joint to the target, metres.
+    iterations : int
+    converged : bool
+        ``residual <= tol``.
+    """
+
+    pose: Pose
+    residual: float
+    iterations: int
+    converged: bool
+
+
+def solve_ik(
+    skeleton: Skeleton,
+    start: Pose,
+    joint: str | int,
+    target: np.ndarray,
+    joints: Sequence[str | int],
+    tol: float = 1e-7,
+    max_iter: int = 200,
+    damping: float = 1e-2,
+    step: float = 1.0,
+) -> IKResult:
+    """Move ``joint`` to ``target`` by turning ``joints``, within the joint limits.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    start : Pose
+        Initial pose; joints not in ``joints`` keep their rotations.
+    joint : str or int
+        The joint to place (e.g. the interest point).
+    target : (3,) float
+        World position, metres.
+    joints : sequence of str or int
+        The joints IK may turn (``l_main``).
+    tol : float, default: 1e-7
+        Metres.
+    max_iter : int, default: 200
+    damping : float, default: 1e-2
+        Levenberg damping ``lambda`` of ``(J^T J + lambda^2 I) dq = J^T e``.
+    step : float, default: 1.0
+        Largest joint change per iteration, radians.
+    """
+    target = float_array(target, (3,), "target")
+    idx = skeleton.indices(joints)
+    if len(idx) == 0:
+        raise ParameterError("IK needs at least one joint to turn")
+    j = skeleton.index(joint)
+    rot = skeleton.clip(np.array(start.rotations))
+    lo, hi = skeleton.lower[idx].ravel(), skeleton.upper[idx].ravel()
+    pose = start.replace(rotations=rot)
+    best = (np.inf, pose)
+    it = 0
+    for it in range(1, max_iter + 1):  # noqa: B007
+        p = skeleton.fk_pose(pose)[j, :3, 3]
+        e = target - p
+        r = float(np.linalg.norm(e))
+        if r < best[0]:
+            best = (r, pose)
+        if r <= tol:
+            break
+        Jm = skeleton.jacobian(pose, j, idx)
+        q = rot[idx].ravel()
+        free = ~(((q <= lo + 1e-12) & (Jm.T @ e < 0)) | ((q >= hi - 1e-12) & (Jm.T @ e > 0)))
+        Jf = Jm[:, free]
+        dq = np.zeros_like(q)
+        if Jf.shape[1]:
+            A = Jf.T @ Jf + damping**2 * np.eye(Jf.shape[1])
+            dq[free] = np.linalg.solve(A, Jf.T @ e)
+        n = np.abs(dq).max()
+        if n > step:
+            dq *= step / n
+        if n < 1e-14:
+            break
+        rot = np.array(rot)
+        rot[idx] = np.clip(q + dq, lo, hi).reshape(-1, 3)
+        pose = pose.replace(rotations=rot)
+    p = skeleton.fk_pose(pose)[j, :3, 3]
+    r = float(np.linalg.norm(target - p))
+    if r < best[0]:
+        best = (r, pose)
+    return IKResult(best[1], best[0], it, best[0] <= tol)

@@ -1,0 +1,467 @@
+"""The Motion History Volume of one motion segment (METHOD.md §3, figures 5-7).
+
+An :class:`MHV` holds, for the frames of one segment,
+
+* the **axis**: the least-squares line through the interest point
+  trajectory, oriented from the first frame to the last (METHOD.md §3
+  Decision); ``origin`` is the projection of the first interest point on it,
+  ``length`` the axis extent from the first to the last disc;
+* the **discs**: per frame, the axis parameter ``t`` of ``p_int`` (and
+  ``t / length`` in ``[0, 1]``), and the interest volume projected onto the
+  plane perpendicular to the axis, in a fixed in-plane basis ``(u, v)``;
+  disc spacing is the recorded kinematics (dense = slow);
+* the interest-volume vertices of every frame, from which the **envelope**
+  (:func:`envelope`), its **faces** ``+``, ``−``, ``0`` (:func:`face_labels`)
+  and the per-disc **contact points** (:func:`contact_points`) are computed.
+
+The three operations of METHOD.md §3 are :meth:`MHV.transformed` (rigid),
+:meth:`MHV.scaled` (along the axis, keeping the ratios of disc spacing) and
+:meth:`MHV.split` (at a disc).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mhvlib._checks import float_array, frozen
+from mhvlib.contact import Face
+from mhvlib.errors import GeometryError, ParameterError, VideoError
+from mhvlib.interest import Interest
+from mhvlib.segmentation import Segment, line_fit
+from mhvlib.video import Video3D
+
+__all__ = [
+    "MHV",
+    "ContactPoints",
+    "Envelope",
+    "build_mhv",
+    "build_mhvs",
+    "contact_points",
+    "disc_outline",
+    "envelope",
+    "face_labels",
+]
+
+MIN_AXIS_LENGTH = 1e-3
+"""Metres; a segment whose interest point moves less has no defined axis."""
+
+
+def _in_plane_basis(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    ref = np.array([0.0, 0.0, 1.0]) if abs(d[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    u = np.cross(ref, d)
+    u /= np.linalg.norm(u)
+    return u, np.cross(d, u)
+
+
+@dataclass(frozen=True, eq=False)
+class MHV:
+    """Motion History Volume of one segment.
+
+    Attributes
+    ----------
+    origin : (3,) float64
+        Axis point of the first disc.
+    direction : (3,) float64
+        Unit axis direction, first frame to last.
+    u, v : (3,) float64
+        Orthonormal basis of the disc plane (``u x v = direction``).
+    params : (N,) float64
+        Axis parameter of each disc (``p_int`` projected), metres from ``origin``.
+    interest_points : (N, 3) float64
+        ``p_int`` of each frame.
+    volumes : tuple of (n_k, 3) float64
+        Interest-volume vertices of each frame, world coordinates.
+    volume_faces : tuple of (m_k, 3) int64
+        Triangles of each frame's interest volume (faces whose three vertices
+        are in the volume), indexing ``volumes[k]``.
+    frames : (N,) int64
+        The video frame of each disc.
+    palm : (N, 3) float64 or None
+        World palm normal per disc, when the interest has one.
+    body_centre : (3,) float64 or None
+        Mean world position of the skeleton's root over the segment (where
+        the performer stands; used to tell which way the partner is).
+    """
+
+    origin: np.ndarray
+    direction: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    params: np.ndarray
+    interest_points: np.ndarray
+    volumes: tuple[np.ndarray, ...]
+    volume_faces: tuple[np.ndarray, ...]
+    frames: np.ndarray
+    palm: np.ndarray | None = None
+    body_centre: np.ndarray | None = None
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def n_discs(self) -> int:
+        return len(self.params)
+
+    @property
+    def length(self) -> float:
+        """Axis length between the first and the last disc, metres."""
+        return float(self.params[-1] - self.params[0])
+
+    @property
+    def normalized_params(self) -> np.ndarray:
+        """Disc positions along the axis normalised to ``[0, 1]``, ``(N,)``."""
+        return (self.params - self.params[0]) / self.length
+
+    @property
+    def spacing(self) -> np.ndarray:
+        """Distance between consecutive discs along the axis, ``(N - 1,)``."""
+        return np.diff(self.params)
+
+    def axis_point(self, t: np.ndarray | float) -> np.ndarray:
+        """World point(s) at axis parameter(s) ``t``: ``(..., 3)``."""
+        t = np.asarray(t, dtype=np.float64)
+        return self.origin + t[..., None] * self.direction
+
+    @property
+    def end(self) -> np.ndarray:
+        """Axis point of the last disc, ``(3,)``."""
+        return self.axis_point(self.params[-1])
+
+    def discs(self) -> tuple[np.ndarray, ...]:
+        """Each frame's interest volume projected on the disc plane, ``(n_k, 2)`` in ``(u, v)``."""
+        return tuple(np.stack([(V - self.origin) @ self.u, (V - self.origin) @ self.v], 1)
+                     for V in self.volumes)
+
+    # ----------------------------------------------------------------- operations
+    def transformed(self, T: np.ndarray) -> MHV:
+        """The MHV moved by a rigid transform ``T (4, 4)`` (operation 1)."""
+        T = float_array(T, (4, 4), "T")
+        R, t = T[:3, :3], T[:3, 3]
+        return MHV(
+            R @ self.origin + t, R @ self.direction, R @ self.u, R @ self.v, self.params,
+            self.interest_points @ R.T + t, tuple(V @ R.T + t for V in self.volumes),
+            self.volume_faces, self.frames, None if self.palm is None else self.palm @ R.T,
+            None if self.body_centre is None else R @ self.body_centre + t)
+
+    def scaled(self, factor: float) -> MHV:
+        """Scale along the axis about the first disc (operation 2).
+
+        Every disc keeps its shape and moves along the axis so that its
+        parameter becomes ``t_0 + factor * (t - t_0)``: the ratios of the disc
+        spacing, the recorded kinematics, are kept exactly.
+        """
+        if not np.isfinite(factor) or factor <= 0:
+            raise ParameterError(f"scale factor must be positive, got {factor!r}")
+        t0 = self.params[0]
+        new = t0 + factor * (self.params - t0)
+        shift = (new - self.params)[:, None] * self.direction
+        return MHV(self.origin, self.direction, self.u, self.v, new,
+                   self.interest_points + shift,
+                   tuple(V + s for V, s in zip(self.volumes, shift)), self.volume_faces,
+                   self.frames, self.palm, self.body_centre)
+
+    def split(self, disc: int) -> tuple[MHV, MHV]:
+        """Split at disc ``disc`` into two MHVs on one axis sharing that disc (operation 3)."""
+        k = int(disc)
+        if not 0 < k < self.n_discs - 1:
+            raise ParameterError(f"split disc must be in [1, {self.n_discs - 2}], got {disc}")
+        return self.subset(range(0, k + 1)), self.subset(range(k, self.n_discs))
+
+    def subset(self, discs: Sequence[int]) -> MHV:
+        """The MHV of some discs, on the same axis (the origin moves to the first kept disc)."""
+        idx = np.asarray(list(discs), dtype=np.int64)
+        if len(idx) < 2:
+            raise ParameterError("an MHV needs at least two discs")
+        t0 = self.params[idx[0]]
+        return MHV(self.axis_point(t0), self.direction, self.u, self.v, self.params[idx] - t0,
+                   self.interest_points[idx], tuple(self.volumes[i] for i in idx),
+                   tuple(self.volume_faces[i] for i in idx), self.frames[idx],
+                   None if self.palm is None else self.palm[idx], self.body_centre)
+
+
+def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None) -> MHV:
+    """The MHV of one segment of a video.
+
+    Parameters
+    ----------
+    video : Video3D
+    interest : Interest
+    segment : Segment, optional
+        default: the whole video.
+
+    Raises
+    ------
+    VideoError
+        The interest point does not move (no axis) or the segment is outside the video.
+    GeometryError
+        The interest volume is empty in a frame.
+    """
+    seg = Segment(0, len(video) - 1) if segment is None else segment
+    if seg.stop >= len(video):
+        raise VideoError(f"segment {seg.start}..{seg.stop} exceeds the {len(video)} frames "
+                         f"of {video.name!r}")
+    sk = video.skeleton
+    T = video.transforms()[seg.start:seg.stop + 1]
+    P = T[:, interest.point_index(sk), :3, 3]
+    c, d, _ = line_fit(P)
+    t = (P - c) @ d
+    if t[-1] - t[0] < MIN_AXIS_LENGTH:
+        raise VideoError(
+            f"the interest point of {video.name!r} moves {t[-1] - t[0]:.2g} m over frames "
+            f"{seg.start}..{seg.stop}: no motion, so no MHV axis; merge this segment with a "
+            "neighbour or choose other boundaries")
+    u, v = _in_plane_basis(d)
+    volumes, faces = [], []
+    for i in seg.frames:
+        f = video.frames[i]
+        mask = interest.vertex_mask(f, sk, i)
+        remap = -np.ones(f.n_vertices, dtype=np.int64)
+        remap[mask] = np.arange(int(mask.sum()))
+        keep = mask[f.faces].all(axis=1)
+        volumes.append(frozen(np.array(f.vertices[mask])))
+        faces.append(frozen(remap[f.faces[keep]]))
+    palm = None
+    if interest.palm_bone is not None and interest.palm_normal is not None:
+        palm = frozen(interest.palm_direction(sk, T))
+    origin = c + t[0] * d
+    centre = frozen(T[:, 0, :3, 3].mean(axis=0))
+    return MHV(frozen(origin), frozen(d), frozen(u), frozen(v), frozen(t - t[0]), frozen(P),
+               tuple(volumes), tuple(faces), frozen(np.arange(seg.start, seg.stop + 1)), palm,
+               centre)
+
+
+def build_mhvs(video: Video3D, interest: Interest, segments: Sequence[Segment]
+               ) -> tuple[MHV, ...]:
+    """One MHV per segment."""
+    return tuple(build_mhv(video, interest, s) for s in segments)
+
+
+# --------------------------------------------------------------------------- outline
+def disc_outline(points2d: np.ndarray) -> np.ndarray:
+    """Convex outline of one disc's projected points, ``(k, 2)`` counter-clockwise.
+
+    The projection of a volume can be non-convex; its convex hull is the
+    outline used for display and for support points (which only see the hull).
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    P = float_array(points2d, (None, 2), "points2d")
+    try:
+        hull = ConvexHull(P)
+    except (QhullError, ValueError):
+        return P[:0]
+    return P[hull.vertices]
+
+
+# --------------------------------------------------------------------------- contact points
+@dataclass(frozen=True, eq=False)
+class ContactPoints:
+    """One contact point per disc on a chosen face (METHOD.md §3, figure 6).
+
+    Attributes
+    ----------
+    face : Face
+    points : (N, 3) float64
+        World contact points ``v_c``.
+    offsets : (N, 3) float64
+        ``v_c - p_int`` per disc: turns an edited contact point back into an
+        interest point target (METHOD.md §5.3 c).
+    params : (N,) float64
+        Axis parameter of each contact point, metres from the MHV origin.
+    directions : (N, 3) float64
+        The outward direction used per disc (axis for ``+``/``−``, the lateral
+        direction in the disc plane for ``0``).
+    """
+
+    face: Face
+    points: np.ndarray
+    offsets: np.ndarray
+    params: np.ndarray
+    directions: np.ndarray
+
+
+def _lateral(mhv: MHV, lateral: str | np.ndarray) -> np.ndarray:
+    if isinstance(lateral, str):
+        if lateral != "palm":
+            raise ParameterError(
+                f"lateral must be 'palm' or a (3,) / (N, 3) vector, got {lateral!r}")
+        if mhv.palm is None:
+            raise ParameterError("this MHV's interest has no palm normal; give a lateral vector")
+        L = np.array(mhv.palm)
+    else:
+        L = np.asarray(lateral, dtype=np.float64)
+        L = np.broadcast_to(L, (mhv.n_discs, 3)).copy()
+    L = L - np.outer(L @ mhv.direction, mhv.direction)
+    n = np.linalg.norm(L, axis=1)
+    if np.any(n < 1e-9):
+        k = int(np.argmin(n))
+        raise ParameterError(f"the lateral direction is parallel to the MHV axis at disc {k}; "
+                             "a 0 face needs a direction across the axis")
+    return L / n[:, None]
+
+
+def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None = None,
+                   band: float = 0.005) -> ContactPoints:
+    """Representative contact point of every disc on face ``face``.
+
+    ``+`` (``−``): the leading (trailing) extreme of the disc's interest
+    volume along the axis; ``0``: the disc's support point in the lateral
+    direction projected onto the disc plane.  The point is the centroid of
+    the vertices within ``band`` metres of the extreme (weights falling
+    linearly from 1 at the extreme to 0 at ``band``), pushed onto the extreme
+    plane: stable when every frame has another mesh, and continuous under
+    motion of the vertices.
+
+    Parameters
+    ----------
+    mhv : MHV
+    face : Face or str
+    lateral : "palm" or (3,) or (N, 3) float, optional
+        Required for the ``0`` face: ``"palm"`` (the palm normal) or vectors,
+        e.g. towards the partner.
+    band : float, default: 0.005
+    """
+    face = Face.parse(face) if isinstance(face, str) else face
+    if face is Face.ZERO:
+        if lateral is None:
+            raise ParameterError("a 0 contact face needs a lateral direction ('palm' or a vector)")
+        dirs = _lateral(mhv, lateral)
+    else:
+        sign = 1.0 if face is Face.PLUS else -1.0
+        dirs = np.tile(sign * mhv.direction, (mhv.n_discs, 1))
+    pts = np.empty((mhv.n_discs, 3))
+    for k, (V, e) in enumerate(zip(mhv.volumes, dirs)):
+        h = V @ e
+        top = h.max()
+        w = np.clip(1.0 - (top - h) / band, 0.0, None)  # continuous in the vertices
+        c = (w @ V) / w.sum()
+        pts[k] = c + (top - c @ e) * e
+    params = (pts - mhv.origin) @ mhv.direction
+    return ContactPoints(face, frozen(pts), frozen(pts - mhv.interest_points), frozen(params),
+                         frozen(dirs))
+
+
+# --------------------------------------------------------------------------- envelope
+@dataclass(frozen=True, eq=False)
+class Envelope:
+    """The closed surface that encloses all discs (METHOD.md §3).
+
+    Attributes
+    ----------
+    vertices : (n, 3) float64
+    faces : (m, 3) int64
+    labels : (n,) str array of "+", "−", "0"
+        Face label per vertex (see :func:`face_labels`).
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    labels: np.ndarray
+
+    def face_points(self, face: Face | str) -> np.ndarray:
+        """Envelope vertices of one face label, ``(k, 3)``."""
+        face = Face.parse(face) if isinstance(face, str) else face
+        return self.vertices[self.labels == face.value]
+
+
+def envelope(mhv: MHV, spacing: float = 0.006, dilation: float | None = None,
+             face_angle: float = 60.0) -> Envelope:
+    """Mesh the swept interest volume as one watertight surface.
+
+    The volume is the union over discs of each frame's interest volume: the
+    level set ``min_k d_k(x) = dilation`` of the signed distances ``d_k`` to
+    each frame's interest submesh (sign by the generalised winding number,
+    which is robust for a submesh cut open at the elbow), meshed with
+    ``igl.marching_cubes``.  This keeps the captured shape of every frame,
+    copes with a different topology per frame, and works for any motion (not
+    only rigid ones, unlike ``igl.swept_volume``).  The ``dilation`` (default
+    one cell) makes every interest vertex lie strictly inside even where the
+    volume is thinner than a cell (finger tips): the envelope is the swept
+    volume grown by that much.
+
+    Parameters
+    ----------
+    mhv : MHV
+    spacing : float, default: 0.006
+        Grid cell, metres.
+    dilation : float, optional
+        default: ``spacing``.
+    face_angle : float, default: 60
+        Degrees; see :func:`face_labels`.
+    """
+    import igl
+
+    key = ("envelope", float(spacing), dilation, float(face_angle))
+    if key in mhv._cache:
+        return mhv._cache[key]
+    if not spacing > 0:
+        raise ParameterError(f"spacing must be positive, got {spacing!r}")
+    delta = spacing if dilation is None else float(dilation)
+    allV = np.concatenate(mhv.volumes)
+    margin = delta + 3 * spacing
+    lo = allV.min(0) - margin
+    n = np.ceil((allV.max(0) + margin - lo) / spacing).astype(int) + 1
+    S = np.full(tuple(n), 4 * margin)
+    for V, F in zip(mhv.volumes, mhv.volume_faces):
+        if len(F) == 0:
+            continue
+        i0 = np.maximum(np.floor((V.min(0) - margin - lo) / spacing).astype(int), 0)
+        i1 = np.minimum(np.ceil((V.max(0) + margin - lo) / spacing).astype(int) + 1, n)
+        axes = [lo[d] + spacing * np.arange(i0[d], i1[d]) for d in range(3)]
+        X, Y, Z = np.meshgrid(*axes, indexing="ij")
+        Q = np.stack([X.ravel(), Y.ravel(), Z.ravel()], 1)
+        d, _, _, _ = igl.signed_distance(Q, V, F, igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
+        sl = tuple(slice(i0[k], i1[k]) for k in range(3))
+        S[sl] = np.minimum(S[sl], np.minimum(d.reshape(X.shape), 4 * margin))
+    gx = [lo[d] + spacing * np.arange(n[d]) for d in range(3)]
+    X, Y, Z = np.meshgrid(*gx, indexing="ij")
+    GV = np.stack([X.ravel(order="F"), Y.ravel(order="F"), Z.ravel(order="F")], 1)
+    Vm, Fm, _ = igl.marching_cubes(S.ravel(order="F") - delta, GV, int(n[0]), int(n[1]),
+                                   int(n[2]), 0.0)
+    Vm, Fm = _weld(np.asarray(Vm, np.float64), np.asarray(Fm, np.int64))
+    if len(Fm) == 0:
+        raise GeometryError("the envelope is empty; is the interest volume smaller than a cell?")
+    env = Envelope(frozen(Vm), frozen(Fm), frozen(face_labels(mhv, Vm, Fm, face_angle)))
+    mhv._cache[key] = env
+    return env
+
+
+def _weld(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    key = np.round(V / 1e-10).astype(np.int64)
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    V, F = V[first], inv.reshape(-1)[F]
+    F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])]
+    used = np.unique(F)
+    remap = -np.ones(len(V), dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    V, F = V[used], remap[F]
+    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+    return (V, F) if vol >= 0 else (V, F[:, ::-1].copy())
+
+
+def face_labels(mhv: MHV, vertices: np.ndarray, faces: np.ndarray, face_angle: float = 60.0
+                ) -> np.ndarray:
+    """Label envelope vertices ``+``, ``−`` or ``0`` (METHOD.md §3, figure 7).
+
+    A vertex whose outward normal is within ``face_angle`` degrees of the axis
+    direction and which lies in the front half of the axis is on the ``+``
+    face (where the envelope touches the last disc); within ``face_angle`` of
+    the opposite direction and in the back half, the ``−`` face (the first
+    disc); every other vertex is on a ``0`` face (parallel to the axis).
+
+    Returns
+    -------
+    labels : (n,) array of str
+    """
+    import igl
+
+    N = igl.per_vertex_normals(vertices, faces)
+    c = N @ mhv.direction
+    t = (vertices - mhv.origin) @ mhv.direction
+    mid = 0.5 * (mhv.params[0] + mhv.params[-1])
+    cos = np.cos(np.deg2rad(face_angle))
+    labels = np.full(len(vertices), Face.ZERO.value, dtype=object)
+    labels[(c >= cos) & (t >= mid)] = Face.PLUS.value
+    labels[(c <= -cos) & (t <= mid)] = Face.MINUS.value
+    return labels.astype(str)

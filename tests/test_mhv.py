@@ -1,0 +1,134 @@
+import numpy as np
+import pytest
+from mhv_fixtures import INTEREST, line, moving_hand
+
+from mhvlib.contact import Face
+from mhvlib.errors import GeometryError, MHVError, VideoError
+from mhvlib.interest import Interest
+from mhvlib.mhv import build_mhv, contact_points, disc_outline, envelope
+from mhvlib.segmentation import Segment
+from mhvlib.transforms import Rt_to_T, r_to_R
+
+PATH = line([0.0, 0, 1.0], [0.0, 0, 1.3], 9, bias=1.3)
+
+
+@pytest.fixture(scope="module")
+def mhv():
+    return build_mhv(moving_hand(PATH), INTEREST)
+
+
+def test_axis_is_the_fitted_line_oriented_first_to_last(mhv):
+    np.testing.assert_allclose(mhv.direction, [0, 0, 1], atol=1e-12)
+    assert mhv.length == pytest.approx(0.3, abs=1e-12)
+    np.testing.assert_allclose(mhv.normalized_params[[0, -1]], [0, 1])
+    # tip is the interest point: hand joint + 0.1 m along x
+    np.testing.assert_allclose(mhv.interest_points, PATH + [0.1, 0, 0], atol=1e-12)
+    assert np.all(np.diff(mhv.params) >= 0)
+    assert mhv.n_discs == 9 and len(mhv.discs()) == 9
+
+
+def test_disc_projection_and_outline(mhv):
+    d = mhv.discs()[0]
+    assert d.shape[1] == 2
+    outline = disc_outline(d)
+    # the 0.1 x 0.04 box seen along z: its hull spans the box
+    ext = np.ptp(outline @ np.stack([mhv.u[:2], mhv.v[:2]]), axis=0)
+    assert sorted(np.round(ext, 6)) == pytest.approx([0.04, 0.1])
+
+
+def test_mhv_of_moved_video_is_moved_mhv(mhv):
+    T = Rt_to_T(r_to_R(np.array([0.3, -0.5, 1.1])), np.array([0.4, -1.0, 0.2]))
+    moved = build_mhv(moving_hand(PATH).transformed(T), INTEREST)
+    expected = mhv.transformed(T)
+    np.testing.assert_allclose(moved.origin, expected.origin, atol=1e-9)
+    np.testing.assert_allclose(moved.direction, expected.direction, atol=1e-9)
+    np.testing.assert_allclose(moved.params, expected.params, atol=1e-9)
+    for face, lateral in ((Face.PLUS, None), (Face.MINUS, None), (Face.ZERO, "palm")):
+        a = contact_points(moved, face, lateral).points
+        b = contact_points(expected, face, lateral).points
+        np.testing.assert_allclose(a, b, atol=1e-9)
+    for Va, Vb in zip(moved.volumes, expected.volumes):
+        np.testing.assert_allclose(Va, Vb, atol=1e-9)
+
+
+def test_scaling_keeps_spacing_ratios_exactly(mhv):
+    s = mhv.scaled(1.7)
+    np.testing.assert_allclose(s.spacing / s.spacing.sum(), mhv.spacing / mhv.spacing.sum(),
+                               rtol=0, atol=1e-15)
+    assert s.length == pytest.approx(1.7 * mhv.length)
+    # discs keep their shape
+    np.testing.assert_allclose(s.discs()[4], mhv.discs()[4], atol=1e-12)
+    with pytest.raises(MHVError):
+        mhv.scaled(0.0)
+
+
+def test_split_returns_the_right_discs(mhv):
+    first, second = mhv.split(3)
+    assert first.frames.tolist() == [0, 1, 2, 3] and second.frames.tolist() == [3, 4, 5, 6, 7, 8]
+    np.testing.assert_allclose(second.interest_points[0], first.interest_points[-1])
+    np.testing.assert_allclose(first.direction, mhv.direction)
+    np.testing.assert_allclose(second.axis_point(second.params), mhv.axis_point(mhv.params[3:]),
+                               atol=1e-12)
+    with pytest.raises(MHVError):
+        mhv.split(0)
+
+
+def test_contact_points_on_each_face(mhv):
+    plus = contact_points(mhv, "+")
+    minus = contact_points(mhv, "-")
+    side = contact_points(mhv, "0", lateral="palm")
+    # box 0.02 thick in z, 0.04 in y: + is the top (z + 0.01), 0/palm the +y side
+    np.testing.assert_allclose(plus.points[:, 2], PATH[:, 2] + 0.01, atol=1e-9)
+    np.testing.assert_allclose(minus.points[:, 2], PATH[:, 2] - 0.01, atol=1e-9)
+    np.testing.assert_allclose(side.points[:, 1], 0.02, atol=1e-9)
+    np.testing.assert_allclose(side.points[:, 0], PATH[:, 0] + 0.05, atol=1e-9)  # palm centre
+    np.testing.assert_allclose(plus.offsets, plus.points - mhv.interest_points)
+    with pytest.raises(MHVError, match="lateral"):
+        contact_points(mhv, "0")
+    with pytest.raises(MHVError, match="parallel"):
+        contact_points(mhv, "0", lateral=[0, 0, 1.0])
+
+
+def test_envelope_is_watertight_and_contains_every_interest_vertex(mhv):
+    import igl
+    import trimesh
+
+    env = envelope(mhv, spacing=0.006)
+    m = trimesh.Trimesh(env.vertices, env.faces, process=False)
+    assert m.is_watertight and m.volume > 0
+    allV = np.concatenate(mhv.volumes)
+    w = igl.fast_winding_number(env.vertices, env.faces, allV)
+    assert w.min() > 0.5
+    # the sweep: 0.1 x 0.04 box moved 0.3 up, so about 0.1 x 0.04 x 0.32
+    assert m.volume == pytest.approx(0.1 * 0.04 * 0.32, rel=0.2)
+    labels = set(env.labels.tolist())
+    assert labels == {"+", "\u2212", "0"}
+    assert env.face_points("+")[:, 2].min() > 1.15  # the + face is at the top end
+    assert env.face_points("-")[:, 2].max() < 1.15
+
+
+def test_envelope_of_a_scenario_segment(handshake_low):
+    import igl
+    import trimesh
+
+    from mhvlib.mhv import build_mhvs
+    from mhvlib.segmentation import segment_video
+
+    sc = handshake_low
+    mhv = build_mhvs(sc.a, sc.interest_a, segment_video(sc.a, sc.interest_a))[0]
+    env = envelope(mhv)
+    assert trimesh.Trimesh(env.vertices, env.faces, process=False).is_watertight
+    w = igl.fast_winding_number(env.vertices, env.faces, np.concatenate(mhv.volumes))
+    assert w.min() > 0.5
+
+
+def test_degenerate_input():
+    still = moving_hand(np.tile([0.0, 0, 1], (5, 1)))
+    with pytest.raises(VideoError, match="no motion"):
+        build_mhv(still, INTEREST)
+    with pytest.raises(MHVError, match="no joint named"):
+        build_mhv(moving_hand(PATH), Interest(("wrist",)))
+    with pytest.raises(GeometryError, match="empty in frame 0"):
+        build_mhv(moving_hand(PATH), Interest(("tip",)))
+    with pytest.raises(VideoError, match="exceeds"):
+        build_mhv(moving_hand(PATH), INTEREST, Segment(0, 20))
