@@ -4,6 +4,7 @@
 them only when a function that needs them runs.
 """
 
+from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, render_mhv
 from mhvlib.viz.render import (
     bone_colours,
     frame_strip,
@@ -12,4 +13,13 @@ from mhvlib.viz.render import (
     skeleton_lines,
 )
 
-__all__ = ["bone_colours", "frame_strip", "render_frames", "save_image", "skeleton_lines"]
+__all__ = [
+    "FACE_COLOURS",
+    "bone_colours",
+    "frame_strip",
+    "plot_disc_spacing",
+    "render_frames",
+    "render_mhv",
+    "save_image",
+    "skeleton_lines",
+]

@@ -1,0 +1,49 @@
+import numpy as np
+from mhv_fixtures import INTEREST, line, moving_hand
+
+from mhvlib.mhv import build_mhv, contact_points, envelope
+from mhvlib.viz import frame_strip, plot_disc_spacing, render_frames, render_mhv
+from mhvlib.viz.widgets import command_text, contact_picker
+
+
+def _mhv():
+    return build_mhv(moving_hand(line([0, 0, 1.0], [0, 0, 1.3], 6)), INTEREST)
+
+
+def test_render_mhv_draws_something():
+    m = _mhv()
+    img = render_mhv(m, envelope(m, spacing=0.01), [contact_points(m, "+")], size=(200, 160))
+    assert img.shape == (160, 200, 3) and img.dtype == np.uint8
+    assert (img < 250).any(axis=2).mean() > 0.02  # not a blank picture
+
+
+def test_frame_strip_has_one_picture_per_pick(high_five_low):
+    img = frame_strip([high_five_low.a, high_five_low.b], n=3, size=(120, 160))
+    assert img.shape == (160, 360, 3)
+    # the performers fill part of every picture
+    for k in range(3):
+        assert (img[:, 120 * k:120 * (k + 1)] < 240).any(axis=2).mean() > 0.03
+
+
+def test_bone_colouring_renders(high_five_low):
+    img = render_frames([high_five_low.a], [0], colour_by_bone=True, show_skeleton=True,
+                        size=(100, 120))
+    assert img.shape == (120, 100, 3)
+
+
+def test_disc_spacing_plot_has_a_row_per_mhv():
+    fig = plot_disc_spacing([_mhv(), _mhv()], ["a", "b"])
+    ax = fig.axes[0]
+    assert len(ax.collections) == 2 and all(len(c.get_offsets()) == 6 for c in ax.collections)
+
+
+def test_command_text_and_picker():
+    assert command_text("+", "+").startswith("C+,+ · instantaneous")
+    assert "swapped" in command_text("-", "+")
+    box = contact_picker()
+    a, b = box.children[0].children
+    out = box.children[1]
+    for fa in ("+", "-", "0"):
+        for fb in ("+", "-", "0"):
+            a.value, b.value = fa, fb
+            assert out.value == command_text(fa, fb)
