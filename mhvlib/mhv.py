@@ -43,6 +43,7 @@ __all__ = [
     "disc_outline",
     "envelope",
     "face_labels",
+    "towards",
 ]
 
 MIN_AXIS_LENGTH = 1e-3
@@ -301,6 +302,24 @@ def _lateral(mhv: MHV, lateral: str | np.ndarray) -> np.ndarray:
     return L / n[:, None]
 
 
+def towards(mhv: MHV, other: MHV) -> np.ndarray:
+    """Per-disc direction from this MHV's interest point to the partner's, ``(N, 3)``.
+
+    The partner's interest point is taken at the same normalised time (its
+    trajectory linearly interpolated), so ``contact_points(m, "0",
+    lateral=towards(m, other))`` is the side of each disc that faces the
+    partner: the named lateral direction "towards the partner".
+    """
+    s = np.linspace(0.0, 1.0, other.n_discs)
+    t = np.linspace(0.0, 1.0, mhv.n_discs)
+    partner = np.stack([np.interp(t, s, other.interest_points[:, d]) for d in range(3)], 1)
+    d = partner - mhv.interest_points
+    n = np.linalg.norm(d, axis=1, keepdims=True)
+    if np.any(n < 1e-12):
+        raise ParameterError("the two interest points coincide; give a lateral vector instead")
+    return d / n
+
+
 def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None = None,
                    band: float = 0.005) -> ContactPoints:
     """Representative contact point of every disc on face ``face``.
@@ -319,7 +338,7 @@ def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
     face : Face or str
     lateral : "palm" or (3,) or (N, 3) float, optional
         Required for the ``0`` face: ``"palm"`` (the palm normal) or vectors,
-        e.g. towards the partner.
+        e.g. towards the partner (:func:`towards`).
     band : float, default: 0.005
     """
     face = Face.parse(face) if isinstance(face, str) else face

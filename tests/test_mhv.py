@@ -89,6 +89,19 @@ def test_contact_points_on_each_face(mhv):
         contact_points(mhv, "0", lateral=[0, 0, 1.0])
 
 
+def test_lateral_towards_the_partner(mhv):
+    from mhvlib.mhv import towards
+
+    other = build_mhv(moving_hand(PATH + [0.3, 0.5, 0.0], root=(0.3, 0.5, 0)), INTEREST)
+    d = towards(mhv, other)
+    np.testing.assert_allclose(d, np.tile([0.3, 0.5, 0] / np.hypot(0.3, 0.5), (9, 1)), atol=1e-12)
+    side = contact_points(mhv, "0", lateral=d)
+    # the support point of the 0.1 x 0.04 box towards (0.3, 0.5): its far corner edge
+    np.testing.assert_allclose(side.points[:, :2], np.tile([0.1, 0.02], (9, 1)), atol=1e-9)
+    with pytest.raises(MHVError, match="coincide"):
+        towards(mhv, mhv)
+
+
 def test_envelope_is_watertight_and_contains_every_interest_vertex(mhv):
     import igl
     import trimesh
