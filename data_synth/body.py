@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import igl
 import numpy as np
 
 from data_synth.anthropometry import ARM_ABDUCTION, WINTER, rest_joint_positions
+from mhvlib.meshing import Grid, contour
 from mhvlib.skeleton import Pose, Skeleton
 
 __all__ = ["Body", "Primitive", "make_body", "mesh_body", "primitive_distances", "skin_weights"]
@@ -214,47 +214,14 @@ def mesh_body(
     margin = body.blend + 2 * spacing
     lo = np.min([b[0] for b in boxes], axis=0) - margin
     hi = np.max([b[1] for b in boxes], axis=0) + margin
-    shift = np.zeros(3) if offset is None else np.asarray(offset, dtype=np.float64)
-    origin = (np.floor(lo / spacing) + shift - 1.0) * spacing
-    n = np.ceil((hi - origin) / spacing).astype(int) + 2
     far = 4.0 * margin
-    S = np.full(tuple(n), far)
+    grid = Grid(lo, hi, spacing, far, offset)
     for prim, (blo, bhi) in zip(body.primitives, boxes):
-        i0 = np.maximum(np.floor((blo - margin - origin) / spacing).astype(int), 0)
-        i1 = np.minimum(np.ceil((bhi + margin - origin) / spacing).astype(int) + 1, n)
-        axes = [origin[d] + spacing * np.arange(i0[d], i1[d]) for d in range(3)]
-        X, Y, Z = np.meshgrid(*axes, indexing="ij")
-        pts = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+        sl, pts = grid.block(blo - margin, bhi + margin)
         G = T[prim.joint]
-        d = _sdf_local(prim, (pts - G[:3, 3]) @ G[:3, :3]).reshape(X.shape)
-        d = np.minimum(d, far)
-        sl = tuple(slice(i0[k], i1[k]) for k in range(3))
-        S[sl] = _smin(S[sl], d, body.blend)
-    gx = [origin[d] + spacing * np.arange(n[d]) for d in range(3)]
-    X, Y, Z = np.meshgrid(*gx, indexing="ij")
-    GV = np.stack([X.ravel(order="F"), Y.ravel(order="F"), Z.ravel(order="F")], axis=1)
-    V, F, _ = igl.marching_cubes(S.ravel(order="F"), GV, int(n[0]), int(n[1]), int(n[2]), 0.0)
-    V, F = _clean(np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64))
-    return V, F
-
-
-def _clean(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Merge coincident vertices, drop degenerate faces and unused vertices, orient outward."""
-    key = np.round(V / 1e-9).astype(np.int64)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    V = V[first]
-    F = inverse.reshape(-1)[F]
-    keep = (F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])
-    F = F[keep]
-    used = np.unique(F)
-    remap = -np.ones(len(V), dtype=np.int64)
-    remap[used] = np.arange(len(used))
-    V, F = V[used], remap[F]
-    # signed volume: flip if the surface is inward-oriented
-    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6.0
-    if vol < 0:
-        F = F[:, ::-1].copy()
-    return V, F
+        d = np.minimum(_sdf_local(prim, (pts - G[:3, 3]) @ G[:3, :3]), far)
+        grid.combine(sl, d, lambda a, b: _smin(a, b, body.blend))
+    return contour(grid)
 
 
 def skin_weights(body: Body, skeleton: Skeleton, pose: Pose, vertices: np.ndarray,

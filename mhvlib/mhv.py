@@ -30,6 +30,7 @@ from mhvlib._checks import float_array, frozen
 from mhvlib.contact import Face
 from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.interest import Interest
+from mhvlib.meshing import Grid, contour
 from mhvlib.segmentation import Segment, line_fit
 from mhvlib.video import Video3D
 
@@ -419,44 +420,20 @@ def envelope(mhv: MHV, spacing: float = 0.006, dilation: float | None = None,
     delta = spacing if dilation is None else float(dilation)
     allV = np.concatenate(mhv.volumes)
     margin = delta + 3 * spacing
-    lo = allV.min(0) - margin
-    n = np.ceil((allV.max(0) + margin - lo) / spacing).astype(int) + 1
-    S = np.full(tuple(n), 4 * margin)
+    far = 4 * margin
+    grid = Grid(allV.min(0) - margin, allV.max(0) + margin, spacing, far)
     for V, F in zip(mhv.volumes, mhv.volume_faces):
         if len(F) == 0:
             continue
-        i0 = np.maximum(np.floor((V.min(0) - margin - lo) / spacing).astype(int), 0)
-        i1 = np.minimum(np.ceil((V.max(0) + margin - lo) / spacing).astype(int) + 1, n)
-        axes = [lo[d] + spacing * np.arange(i0[d], i1[d]) for d in range(3)]
-        X, Y, Z = np.meshgrid(*axes, indexing="ij")
-        Q = np.stack([X.ravel(), Y.ravel(), Z.ravel()], 1)
+        sl, Q = grid.block(V.min(0) - margin, V.max(0) + margin)
         d, _, _, _ = igl.signed_distance(Q, V, F, igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-        sl = tuple(slice(i0[k], i1[k]) for k in range(3))
-        S[sl] = np.minimum(S[sl], np.minimum(d.reshape(X.shape), 4 * margin))
-    gx = [lo[d] + spacing * np.arange(n[d]) for d in range(3)]
-    X, Y, Z = np.meshgrid(*gx, indexing="ij")
-    GV = np.stack([X.ravel(order="F"), Y.ravel(order="F"), Z.ravel(order="F")], 1)
-    Vm, Fm, _ = igl.marching_cubes(S.ravel(order="F") - delta, GV, int(n[0]), int(n[1]),
-                                   int(n[2]), 0.0)
-    Vm, Fm = _weld(np.asarray(Vm, np.float64), np.asarray(Fm, np.int64))
+        grid.combine(sl, np.minimum(d, far), np.minimum)
+    Vm, Fm = contour(grid, level=delta)
     if len(Fm) == 0:
         raise GeometryError("the envelope is empty; is the interest volume smaller than a cell?")
     env = Envelope(frozen(Vm), frozen(Fm), frozen(face_labels(mhv, Vm, Fm, face_angle)))
     mhv._cache[key] = env
     return env
-
-
-def _weld(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    key = np.round(V / 1e-10).astype(np.int64)
-    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    V, F = V[first], inv.reshape(-1)[F]
-    F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])]
-    used = np.unique(F)
-    remap = -np.ones(len(V), dtype=np.int64)
-    remap[used] = np.arange(len(used))
-    V, F = V[used], remap[F]
-    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
-    return (V, F) if vol >= 0 else (V, F[:, ::-1].copy())
 
 
 def face_labels(mhv: MHV, vertices: np.ndarray, faces: np.ndarray, face_angle: float = 60.0

@@ -1,0 +1,82 @@
+"""Meshing a sampled implicit function on a regular grid (MHV envelope, synthetic bodies)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["Grid", "contour", "weld"]
+
+
+class Grid:
+    """A regular grid of ``shape`` points from ``origin`` with cell ``spacing``, values ``S``.
+
+    ``S`` starts at ``fill`` everywhere; :meth:`block` gives the sub-box of
+    points near an axis-aligned box, so callers evaluate a field only where
+    it matters (a narrow band) and write it back with :meth:`combine`.
+    """
+
+    def __init__(self, lo: np.ndarray, hi: np.ndarray, spacing: float, fill: float,
+                 shift: np.ndarray | None = None) -> None:
+        s = np.zeros(3) if shift is None else np.asarray(shift, dtype=np.float64)
+        self.spacing = float(spacing)
+        self.origin = (np.floor(np.asarray(lo) / spacing) + s - 1.0) * spacing
+        self.shape = np.ceil((np.asarray(hi) - self.origin) / spacing).astype(int) + 2
+        self.S = np.full(tuple(self.shape), float(fill))
+
+    def block(self, lo: np.ndarray, hi: np.ndarray) -> tuple[tuple[slice, ...], np.ndarray]:
+        """Slices of the grid points within ``[lo, hi]`` and their positions ``(k, 3)``."""
+        i0 = np.maximum(np.floor((lo - self.origin) / self.spacing).astype(int), 0)
+        i1 = np.minimum(np.ceil((hi - self.origin) / self.spacing).astype(int) + 1, self.shape)
+        axes = [self.origin[d] + self.spacing * np.arange(i0[d], i1[d]) for d in range(3)]
+        X, Y, Z = np.meshgrid(*axes, indexing="ij")
+        return (tuple(slice(i0[d], i1[d]) for d in range(3)),
+                np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1))
+
+    def combine(self, sl: tuple[slice, ...], values: np.ndarray, op) -> None:
+        """``S[sl] = op(S[sl], values)`` with ``values`` from :meth:`block`'s points."""
+        shape = tuple(s.stop - s.start for s in sl)
+        self.S[sl] = op(self.S[sl], np.asarray(values).reshape(shape))
+
+
+def contour(grid: Grid, level: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The ``S = level`` surface by ``igl.marching_cubes``, welded and outward-oriented.
+
+    Returns
+    -------
+    vertices : (n, 3) float64
+    faces : (m, 3) int64
+    """
+    import igl
+
+    n = grid.shape
+    gx = [grid.origin[d] + grid.spacing * np.arange(n[d]) for d in range(3)]
+    X, Y, Z = np.meshgrid(*gx, indexing="ij")
+    GV = np.stack([X.ravel(order="F"), Y.ravel(order="F"), Z.ravel(order="F")], axis=1)
+    V, F, _ = igl.marching_cubes(grid.S.ravel(order="F") - level, GV, int(n[0]), int(n[1]),
+                                 int(n[2]), 0.0)
+    return weld(np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64))
+
+
+def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+    """Merge coincident vertices, drop degenerate faces and unused vertices, orient outward.
+
+    Parameters
+    ----------
+    V : (n, 3) float
+    F : (m, 3) int
+    tol : float, default: 1e-10
+        Vertices closer than this (per coordinate, metres) are merged.
+    """
+    if len(F) == 0:
+        return V[:0], F[:0]
+    key = np.round(V / tol).astype(np.int64)
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    V = V[first]
+    F = inverse.reshape(-1)[F]
+    F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])]
+    used = np.unique(F)
+    remap = -np.ones(len(V), dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    V, F = V[used], remap[F]
+    volume = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+    return (V, F) if volume >= 0 else (V, F[:, ::-1].copy())
