@@ -204,7 +204,8 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
         raise VideoError(f"segment {seg.start}..{seg.stop} exceeds the {len(video)} frames "
                          f"of {video.name!r}")
     sk = video.skeleton
-    T = video.transforms()[seg.start:seg.stop + 1]
+    frames = slice(seg.start, seg.stop + 1)
+    T = sk.fk(video.root_translations[frames], video.rotations[frames])  # this segment only
     P = T[:, interest.point_index(sk), :3, 3]
     c, d, _ = line_fit(P)
     t = (P - c) @ d
