@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from mhvlib.mhv import MHV, ContactPoints, Envelope, disc_outline
-from mhvlib.viz.render import _polydata, _pv
+from mhvlib.viz.render import _polydata, _pv, place_camera
 
 __all__ = ["FACE_COLOURS", "plot_disc_spacing", "render_mhv"]
 
@@ -79,14 +79,7 @@ def render_mhv(
         pl.add_points(c.points, color=colour, point_size=12, render_points_as_spheres=True)
         pl.add_mesh(pv.lines_from_points(c.points), color=colour, line_width=2)
     allV = np.concatenate(mhv.volumes)
-    centre = 0.5 * (allV.min(0) + allV.max(0))
-    radius = np.linalg.norm(allV.max(0) - allV.min(0)) / 2 + 0.02
-    d = np.asarray(view, float)
-    d /= np.linalg.norm(d)
-    pl.camera.focal_point = centre
-    pl.camera.position = centre + d * radius * 4.0
-    pl.camera.up = (0.0, 0.0, 1.0)
-    pl.camera.view_angle = 30.0
+    place_camera(pl, allV.min(0) - 0.02, allV.max(0) + 0.02, view)
     if title:
         pl.add_text(title, font_size=10, color="black")
     img = pl.screenshot(return_img=True)

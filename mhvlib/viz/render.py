@@ -36,6 +36,18 @@ def _polydata(V: np.ndarray, F: np.ndarray):
     return pv.PolyData(np.asarray(V, dtype=np.float64), faces)
 
 
+def place_camera(pl, lo: np.ndarray, hi: np.ndarray, view: Sequence[float]) -> None:
+    """Aim a plotter's camera at the box ``[lo, hi]`` from direction ``view``, z up."""
+    centre = 0.5 * (np.asarray(lo) + np.asarray(hi))
+    radius = np.linalg.norm(np.asarray(hi) - np.asarray(lo)) / 2
+    d = np.asarray(view, dtype=np.float64)
+    d /= np.linalg.norm(d)
+    pl.camera.focal_point = centre
+    pl.camera.position = centre + d * radius * 4.0
+    pl.camera.up = (0.0, 0.0, 1.0)
+    pl.camera.view_angle = 30.0
+
+
 def bone_colours(frame: Frame, cmap: str = "tab20") -> np.ndarray:
     """RGB colour per vertex from its dominant bone (the paper's figure 3).
 
@@ -132,14 +144,8 @@ def render_frames(
             pl.add_points(v.joint_positions()[i], color="black", point_size=8,
                           render_points_as_spheres=True)
     b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
+    place_camera(pl, b[0], b[1], view)
     centre = b.mean(0)
-    radius = np.linalg.norm(b[1] - b[0]) / 2
-    d = np.asarray(view, dtype=np.float64)
-    d /= np.linalg.norm(d)
-    pl.camera.focal_point = centre
-    pl.camera.position = centre + d * radius * 4.0
-    pl.camera.up = (0.0, 0.0, 1.0)
-    pl.camera.view_angle = 30.0
     # a floor for scale
     floor = pv.Plane(center=(centre[0], centre[1], 0.0), direction=(0, 0, 1),
                      i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
