@@ -52,6 +52,7 @@ def solve_ik(
     max_iter: int = 200,
     damping: float = 1e-2,
     step: float = 1.0,
+    local_point: np.ndarray | None = None,
 ) -> IKResult:
     """Move ``joint`` to ``target`` by turning ``joints``, within the joint limits.
 
@@ -73,26 +74,36 @@ def solve_ik(
         Levenberg damping ``lambda`` of ``(J^T J + lambda^2 I) dq = J^T e``.
     step : float, default: 1.0
         Largest joint change per iteration, radians.
+    local_point : (3,) float, optional
+        Place this point fixed in ``joint``'s frame (e.g. a contact point on
+        the palm) instead of the joint itself.
     """
     target = float_array(target, (3,), "target")
     idx = skeleton.indices(joints)
     if len(idx) == 0:
         raise ParameterError("IK needs at least one joint to turn")
     j = skeleton.index(joint)
+    q_local = np.zeros(3) if local_point is None else float_array(local_point, (3,),
+                                                                    "local_point")
+
+    def place(p: Pose) -> np.ndarray:
+        G = skeleton.fk_pose(p)[j]
+        return G[:3, :3] @ q_local + G[:3, 3]
+
     rot = skeleton.clip(np.array(start.rotations))
     lo, hi = skeleton.lower[idx].ravel(), skeleton.upper[idx].ravel()
     pose = start.replace(rotations=rot)
     best = (np.inf, pose)
     it = 0
     for it in range(1, max_iter + 1):  # noqa: B007
-        p = skeleton.fk_pose(pose)[j, :3, 3]
+        p = place(pose)
         e = target - p
         r = float(np.linalg.norm(e))
         if r < best[0]:
             best = (r, pose)
         if r <= tol:
             break
-        Jm = skeleton.jacobian(pose, j, idx)
+        Jm = skeleton.jacobian(pose, j, idx, point=p)
         q = rot[idx].ravel()
         free = ~(((q <= lo + 1e-12) & (Jm.T @ e < 0)) | ((q >= hi - 1e-12) & (Jm.T @ e > 0)))
         Jf = Jm[:, free]
@@ -108,8 +119,7 @@ def solve_ik(
         rot = np.array(rot)
         rot[idx] = np.clip(q + dq, lo, hi).reshape(-1, 3)
         pose = pose.replace(rotations=rot)
-    p = skeleton.fk_pose(pose)[j, :3, 3]
-    r = float(np.linalg.norm(target - p))
+    r = float(np.linalg.norm(target - place(pose)))
     if r < best[0]:
         best = (r, pose)
     return IKResult(best[1], best[0], it, best[0] <= tol)

@@ -22,7 +22,7 @@ The three operations of METHOD.md §3 are :meth:`MHV.transformed` (rigid),
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -86,6 +86,11 @@ class MHV:
     body_centre : (3,) float64 or None
         Mean world position of the skeleton's root over the segment (where
         the performer stands; used to tell which way the partner is).
+    volume_bones : tuple of (n_k,) int64
+        Dominant bone of every interest-volume vertex (empty when unknown).
+    palm_bone : int or None
+        Index of the bone that carries the palm: the ``"palm"`` lateral
+        direction looks for contact points on that bone's vertices.
     """
 
     origin: np.ndarray
@@ -99,6 +104,8 @@ class MHV:
     frames: np.ndarray
     palm: np.ndarray | None = None
     body_centre: np.ndarray | None = None
+    volume_bones: tuple[np.ndarray, ...] = ()
+    palm_bone: int | None = None
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -140,11 +147,13 @@ class MHV:
         """The MHV moved by a rigid transform ``T (4, 4)`` (operation 1)."""
         T = float_array(T, (4, 4), "T")
         R, t = T[:3, :3], T[:3, 3]
-        return MHV(
-            R @ self.origin + t, R @ self.direction, R @ self.u, R @ self.v, self.params,
-            self.interest_points @ R.T + t, tuple(V @ R.T + t for V in self.volumes),
-            self.volume_faces, self.frames, None if self.palm is None else self.palm @ R.T,
-            None if self.body_centre is None else R @ self.body_centre + t)
+        return replace(
+            self, origin=R @ self.origin + t, direction=R @ self.direction, u=R @ self.u,
+            v=R @ self.v, interest_points=self.interest_points @ R.T + t,
+            volumes=tuple(V @ R.T + t for V in self.volumes),
+            palm=None if self.palm is None else self.palm @ R.T,
+            body_centre=None if self.body_centre is None else R @ self.body_centre + t,
+            _cache={})
 
     def scaled(self, factor: float) -> MHV:
         """Scale along the axis about the first disc (operation 2).
@@ -158,10 +167,8 @@ class MHV:
         t0 = self.params[0]
         new = t0 + factor * (self.params - t0)
         shift = (new - self.params)[:, None] * self.direction
-        return MHV(self.origin, self.direction, self.u, self.v, new,
-                   self.interest_points + shift,
-                   tuple(V + s for V, s in zip(self.volumes, shift)), self.volume_faces,
-                   self.frames, self.palm, self.body_centre)
+        return replace(self, params=new, interest_points=self.interest_points + shift,
+                       volumes=tuple(V + s for V, s in zip(self.volumes, shift)), _cache={})
 
     def split(self, disc: int) -> tuple[MHV, MHV]:
         """Split at disc ``disc`` into two MHVs on one axis sharing that disc (operation 3)."""
@@ -176,10 +183,14 @@ class MHV:
         if len(idx) < 2:
             raise ParameterError("an MHV needs at least two discs")
         t0 = self.params[idx[0]]
-        return MHV(self.axis_point(t0), self.direction, self.u, self.v, self.params[idx] - t0,
-                   self.interest_points[idx], tuple(self.volumes[i] for i in idx),
-                   tuple(self.volume_faces[i] for i in idx), self.frames[idx],
-                   None if self.palm is None else self.palm[idx], self.body_centre)
+        return replace(
+            self, origin=self.axis_point(t0), params=self.params[idx] - t0,
+            interest_points=self.interest_points[idx],
+            volumes=tuple(self.volumes[i] for i in idx),
+            volume_faces=tuple(self.volume_faces[i] for i in idx), frames=self.frames[idx],
+            palm=None if self.palm is None else self.palm[idx],
+            volume_bones=tuple(self.volume_bones[i] for i in idx) if self.volume_bones else (),
+            _cache={})
 
 
 def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None) -> MHV:
@@ -215,7 +226,7 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
             f"{seg.start}..{seg.stop}: no motion, so no MHV axis; merge this segment with a "
             "neighbour or choose other boundaries")
     u, v = _in_plane_basis(d)
-    volumes, faces = [], []
+    volumes, faces, bones = [], [], []
     for i in seg.frames:
         f = video.frames[i]
         mask = interest.vertex_mask(f, sk, i)
@@ -224,14 +235,16 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
         keep = mask[f.faces].all(axis=1)
         volumes.append(frozen(np.array(f.vertices[mask])))
         faces.append(frozen(remap[f.faces[keep]]))
-    palm = None
+        bones.append(frozen(np.argmax(f.weights[mask], axis=1)))
+    palm = palm_bone = None
     if interest.palm_bone is not None and interest.palm_normal is not None:
         palm = frozen(interest.palm_direction(sk, T))
+        palm_bone = sk.index(interest.palm_bone)
     origin = c + t[0] * d
     centre = frozen(T[:, 0, :3, 3].mean(axis=0))
     return MHV(frozen(origin), frozen(d), frozen(u), frozen(v), frozen(t - t[0]), frozen(P),
                tuple(volumes), tuple(faces), frozen(np.arange(seg.start, seg.stop + 1)), palm,
-               centre)
+               centre, tuple(bones), palm_bone)
 
 
 def build_mhvs(video: Video3D, interest: Interest, segments: Sequence[Segment]
@@ -339,20 +352,26 @@ def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
     mhv : MHV
     face : Face or str
     lateral : "palm" or (3,) or (N, 3) float, optional
-        Required for the ``0`` face: ``"palm"`` (the palm normal) or vectors,
-        e.g. towards the partner (:func:`towards`).
+        Required for the ``0`` face: ``"palm"`` (the palm normal; the point
+        is then sought on the palm bone's vertices, so a forearm that juts
+        out further in that direction is not mistaken for the palm) or
+        vectors, e.g. towards the partner (:func:`towards`).
     band : float, default: 0.005
     """
     face = Face.parse(face) if isinstance(face, str) else face
+    volumes = mhv.volumes
     if face is Face.ZERO:
         if lateral is None:
             raise ParameterError("a 0 contact face needs a lateral direction ('palm' or a vector)")
         dirs = _lateral(mhv, lateral)
+        if isinstance(lateral, str) and mhv.palm_bone is not None and mhv.volume_bones:
+            volumes = tuple(V[b == mhv.palm_bone] if np.any(b == mhv.palm_bone) else V
+                            for V, b in zip(mhv.volumes, mhv.volume_bones))
     else:
         sign = 1.0 if face is Face.PLUS else -1.0
         dirs = np.tile(sign * mhv.direction, (mhv.n_discs, 1))
     pts = np.empty((mhv.n_discs, 3))
-    for k, (V, e) in enumerate(zip(mhv.volumes, dirs)):
+    for k, (V, e) in enumerate(zip(volumes, dirs)):
         h = V @ e
         top = h.max()
         w = np.clip(1.0 - (top - h) / band, 0.0, None)  # continuous in the vertices

@@ -237,6 +237,7 @@ class Skeleton:
         wrt: Sequence[str | int],
         with_root_translation: bool = False,
         point: np.ndarray | None = None,
+        transforms: np.ndarray | None = None,
     ) -> np.ndarray:
         """Positional Jacobian of a joint (or a point fixed to it) in one pose.
 
@@ -259,24 +260,32 @@ class Skeleton:
         point : (3,) float, optional
             A point rigidly attached to ``joint``, in world coordinates;
             default: the joint's own position.
+        transforms : (J, 4, 4) float, optional
+            ``fk_pose(pose)`` when the caller has it already.
 
         Returns
         -------
         Jp : (3, 3k) or (3, 3k + 3) float64
         """
-        T = self.fk_pose(pose)
+        T = self.fk_pose(pose) if transforms is None else transforms
         target = self.index(joint)
         p = T[target, :3, 3] if point is None else float_array(point, (3,), "point")
-        ancestors = set(self.ancestors(target).tolist())
         wrt_idx = self.indices(wrt)
-        cols = np.zeros((3, 3 * len(wrt_idx) + (3 if with_root_translation else 0)))
-        for k, j in enumerate(wrt_idx):
-            if int(j) not in ancestors:
-                continue
-            parent = self.parents[j]
-            R_parent = T[parent, :3, :3] if parent >= 0 else np.eye(3)
-            omega = R_parent @ left_jacobian(pose.rotations[j])  # (3, 3) columns
-            cols[:, 3 * k:3 * k + 3] = np.cross(omega.T, p - T[j, :3, 3]).T
+        k = len(wrt_idx)
+        cols = np.zeros((3, 3 * k + (3 if with_root_translation else 0)))
+        anc = np.zeros(self.n_joints, dtype=bool)
+        anc[self.ancestors(target)] = True
+        live = np.flatnonzero(anc[wrt_idx])
+        if len(live):
+            js = wrt_idx[live]
+            parents = self.parents[js]
+            R_parent = np.where((parents >= 0)[:, None, None],
+                                T[np.maximum(parents, 0), :3, :3], np.eye(3))
+            omega = R_parent @ left_jacobian(pose.rotations[js])  # (m, 3, 3), columns
+            arm = p - T[js, :3, 3]  # (m, 3)
+            block = np.cross(np.swapaxes(omega, 1, 2), arm[:, None, :])  # (m, 3 cols, 3)
+            for n, kk in enumerate(live):
+                cols[:, 3 * kk:3 * kk + 3] = block[n].T
         if with_root_translation:
             cols[:, -3:] = np.eye(3)
         return cols

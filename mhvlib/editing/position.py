@@ -15,10 +15,21 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from mhvlib._checks import float_array
+from mhvlib.contact import Command, Face
 from mhvlib.errors import ParameterError
+from mhvlib.mhv import MHV, contact_points, envelope
 from mhvlib.transforms import Rt_to_T, rotation_z
 
-__all__ = ["PlanarICPResult", "planar_icp", "planar_procrustes"]
+__all__ = [
+    "PlanarICPResult",
+    "PositionResult",
+    "edit_position",
+    "face_point_set",
+    "facing_transform",
+    "planar_icp",
+    "planar_icp_translation",
+    "planar_procrustes",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,6 +121,151 @@ def planar_icp(source: np.ndarray, target: np.ndarray, max_iter: int = 100, tol:
         angle, t = planar_procrustes(P, Q[idx])
         step = Rt_to_T(rotation_z(angle), np.array([t[0], t[1], 0.0]))
         T = step @ T
+        P = P0 @ T[:3, :3].T + T[:3, 3]
+        d, idx = tree.query(P)
+        history.append(float(np.sqrt(np.mean(d**2))))
+        if history[-2] - history[-1] < tol:
+            converged = True
+            break
+    angle = float(np.arctan2(T[1, 0], T[0, 0]))
+    return PlanarICPResult(T, angle, T[:2, 3].copy(), history[-1], np.array(history), converged)
+
+
+# --------------------------------------------------------------------------- on MHVs
+@dataclass(frozen=True, eq=False)
+class PositionResult:
+    """Outcome of :func:`edit_position`.
+
+    Attributes
+    ----------
+    transform : (4, 4) float64
+        The planar rigid motion to apply to all of A.
+    initial : (4, 4) float64
+        The facing initialisation ICP started from.
+    icp : PlanarICPResult
+    points_a, points_b : (n, 3) float64
+        The contact-face point sets aligned (A's before the motion).
+    gap_before, gap_after : float
+        Distance between the two first contact points before and after, metres.
+    """
+
+    transform: np.ndarray
+    initial: np.ndarray
+    icp: PlanarICPResult
+    points_a: np.ndarray
+    points_b: np.ndarray
+    gap_before: float
+    gap_after: float
+
+
+def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None = None,
+                   spacing: float = 0.006, cone: float = 60.0) -> np.ndarray:
+    """The points of one contact face of an MHV: envelope vertices and contact points.
+
+    For ``+`` and ``−`` these are the envelope vertices with that label; for
+    ``0`` (a side face all around the axis) only the side vertices whose
+    normal is within ``cone`` degrees of the mean lateral direction, i.e. the
+    side that touches.  The contact points of every disc are appended
+    (METHOD.md §5.1: "contact points included").
+
+    Returns
+    -------
+    points : (k, 3) float64
+    """
+    import igl
+
+    face = Face.parse(face)
+    cp = contact_points(mhv, face, lateral)
+    env = envelope(mhv, spacing=spacing)
+    mask = env.labels == face.value
+    if face is Face.ZERO:
+        n = igl.per_vertex_normals(env.vertices, env.faces)
+        d = cp.directions.mean(axis=0)
+        d /= np.linalg.norm(d)
+        mask &= n @ d >= np.cos(np.deg2rad(cone))
+    return np.concatenate([env.vertices[mask], cp.points])
+
+
+def facing_transform(points_a: np.ndarray, dir_a: np.ndarray, points_b: np.ndarray,
+                     dir_b: np.ndarray, rotate: bool = True) -> np.ndarray:
+    """The planar motion of A that turns its contact face to face B's and centres it on B's.
+
+    A turns about z so that the floor-plane part of its outward face
+    direction ``dir_a`` points opposite B's ``dir_b`` (two faces that touch
+    face each other), then shifts so that the x, y centroids of the point
+    sets coincide.  ICP refines from here: started from the identity it
+    would match the nearest points of two faces a metre apart, a local
+    minimum with the faces turned anyhow.
+
+    Parameters
+    ----------
+    points_a, points_b : (n, 3), (m, 3) float
+    dir_a, dir_b : (3,) float
+    rotate : bool, default: True
+        False keeps A's facing (translation only).
+    """
+    angle = 0.0
+    a, b = np.asarray(dir_a, float)[:2], -np.asarray(dir_b, float)[:2]
+    if rotate and np.linalg.norm(a) > 1e-6 and np.linalg.norm(b) > 1e-6:
+        angle = float(np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0]))
+    R = rotation_z(angle)
+    ca = R @ np.asarray(points_a, float).mean(axis=0)
+    cb = np.asarray(points_b, float).mean(axis=0)
+    return Rt_to_T(R, np.array([cb[0] - ca[0], cb[1] - ca[1], 0.0]))
+
+
+def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
+                  lateral_a: str | np.ndarray | None = None,
+                  lateral_b: str | np.ndarray | None = None, spacing: float = 0.006,
+                  rotate: bool = True, max_iter: int = 100) -> PositionResult:
+    """Position editing (METHOD.md §5.1): the planar motion of A that brings the faces together.
+
+    Parameters
+    ----------
+    mhv_a, mhv_b : MHV
+        The first segments' MHVs.
+    face_a, face_b : Face or str
+        The contact faces of the first command.
+    lateral_a, lateral_b : "palm" or array, optional
+        Lateral directions of ``0`` faces.
+    spacing : float, default: 0.006
+        Envelope grid cell, metres.
+    rotate : bool, default: True
+        Allow the rotation about z (False: translation only).
+    max_iter : int, default: 100
+    """
+    fa, fb = Face.parse(face_a), Face.parse(face_b)
+    Pa = face_point_set(mhv_a, fa, lateral_a, spacing)
+    Pb = face_point_set(mhv_b, fb, lateral_b, spacing)
+    ca, cb = contact_points(mhv_a, fa, lateral_a), contact_points(mhv_b, fb, lateral_b)
+    T0 = facing_transform(Pa, ca.directions.mean(0), Pb, cb.directions.mean(0), rotate)
+    if rotate:
+        icp = planar_icp(Pa, Pb, max_iter=max_iter, init=T0)
+    else:
+        icp = planar_icp_translation(Pa, Pb, max_iter=max_iter, init=T0)
+    T = icp.transform
+    disc = -1 if Command(fa, fb).contact_frames(2)[0] == 1 else 0
+    before = float(np.linalg.norm(ca.points[disc] - cb.points[disc]))
+    after = float(np.linalg.norm(ca.points[disc] @ T[:3, :3].T + T[:3, 3] - cb.points[disc]))
+    return PositionResult(T, T0, icp, Pa, Pb, before, after)
+
+
+def planar_icp_translation(source: np.ndarray, target: np.ndarray, max_iter: int = 100,
+                           tol: float = 1e-9, init: np.ndarray | None = None
+                           ) -> PlanarICPResult:
+    """:func:`planar_icp` with the rotation held at ``init``'s: x, y translation only."""
+    P0 = float_array(source, (None, 3), "source")
+    Q = float_array(target, (None, 3), "target")
+    if len(P0) == 0 or len(Q) == 0:
+        raise ParameterError("planar ICP needs non-empty source and target point sets")
+    tree = cKDTree(Q)
+    T = np.eye(4) if init is None else np.array(float_array(init, (4, 4), "init"))
+    P = P0 @ T[:3, :3].T + T[:3, 3]
+    d, idx = tree.query(P)
+    history = [float(np.sqrt(np.mean(d**2)))]
+    converged = False
+    for _ in range(max_iter):
+        T[:2, 3] += (Q[idx] - P)[:, :2].mean(axis=0)
         P = P0 @ T[:3, :3].T + T[:3, 3]
         d, idx = tree.query(P)
         history.append(float(np.sqrt(np.mean(d**2))))

@@ -1,0 +1,311 @@
+"""Motion editing: new discs along the axis, then poses by IK (METHOD.md §5.3, eq. 14-19).
+
+Three steps per segment:
+
+1. **The disc count** ``N_i`` lies in ``[min(N^A_i, N^B_i), max(N^A_i, N^B_i)]``
+   (:func:`check_disc_count`); it is the new playback speed.
+2. **Disc positions** ``s(1..N)`` on the axis normalised to ``[0, 1]``, with
+   ``s(1) = 0`` and ``s(N) = 1`` fixed by posture editing
+   (:func:`optimise_discs`).  Continuous contact (eq. 14-16) minimises, over
+   the interior discs and every original ``c`` of the pair,
+
+   ``Σ_k Σ_c w_c [ (s(k) − s^c(m_c(k)))² + λ (a(k) − a^c(m_c(k)))² ]``
+
+   with ``m_c(k)`` the original disc nearest ``s(k)`` on the normalised axis
+   (**Decision** of METHOD.md §5.3: correspondence on the normalised axis,
+   recomputed until it no longer changes) and ``a = (N − 1)² Δ²s`` the
+   second difference per unit of normalised time (``a^c`` with the
+   original's ``N_c``).  Instantaneous contact (eq. 17-19) is the same with
+   one original.  **Decisions**: squared norms (differentiable for conjugate
+   gradients); the second differences are compared per unit of *time*,
+   because the new segment plays in ``N`` frames what the original played
+   in ``N_c`` (with ``N = N_c`` this is the paper's ``Δ²`` up to the
+   constant folded into ``λ``); a penalty keeps the discs in order.
+3. **From discs to poses** (:func:`disc_poses`): each disc's contact target on
+   the edited contact curve, then IK of the attached contact point from the
+   original frame nearest on the normalised axis, its ``l_main`` shifted by
+   the posture edit blended along the segment (so IK starts close to the
+   answer and consecutive frames solve alike), ``l_sub`` the frame's own plus
+   the posture change.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+from mhvlib.editing.track import ContactTrack
+from mhvlib.errors import ParameterError
+from mhvlib.ik import solve_ik
+from mhvlib.skeleton import Pose, Skeleton
+
+__all__ = [
+    "DiscResult",
+    "check_disc_count",
+    "contact_targets",
+    "disc_poses",
+    "disc_range",
+    "optimise_discs",
+    "resample",
+]
+
+
+def disc_range(n_a: int, n_b: int) -> tuple[int, int]:
+    """``(min(N^A, N^B), max(N^A, N^B))``: the allowed common disc counts."""
+    return min(int(n_a), int(n_b)), max(int(n_a), int(n_b))
+
+
+def check_disc_count(n: int, n_a: int, n_b: int, segment: int | None = None) -> int:
+    """``n`` as an int, or a :class:`ParameterError` naming the allowed range."""
+    lo, hi = disc_range(n_a, n_b)
+    try:
+        k = int(n)
+    except (TypeError, ValueError):
+        raise ParameterError(f"a disc count must be an integer, got {n!r}") from None
+    if k != n or not lo <= k <= hi:
+        where = "" if segment is None else f" of segment {segment + 1}"
+        raise ParameterError(
+            f"N = {n!r}{where} is outside [{lo}, {hi}] (the originals have {n_a} and {n_b} "
+            f"discs); choose N between them (METHOD.md §5.3)")
+    return k
+
+
+def resample(s: np.ndarray, n: int) -> np.ndarray:
+    """An original's disc positions replayed with ``n`` discs in the same time, ``(n,)``."""
+    s = np.asarray(s, dtype=np.float64)
+    return np.interp(np.linspace(0.0, 1.0, int(n)), np.linspace(0.0, 1.0, len(s)), s)
+
+
+@dataclass(frozen=True, eq=False)
+class DiscResult:
+    """Outcome of :func:`optimise_discs`.
+
+    Attributes
+    ----------
+    s : (N,) float64
+        New disc positions on the normalised axis, ``s[0] = 0``, ``s[-1] = 1``.
+    initial : (N,) float64
+        The starting guess (the originals replayed with N discs, averaged).
+    objective : float
+    rounds : int
+        Correspondence updates.
+    iterations : int
+        CG iterations over all rounds.
+    correspondence : tuple of (N,) int64
+        Per original, the nearest original disc of each new disc.
+    """
+
+    s: np.ndarray
+    initial: np.ndarray
+    objective: float
+    rounds: int
+    iterations: int
+    correspondence: tuple[np.ndarray, ...]
+
+
+def _second_difference(n: int) -> np.ndarray:
+    D = np.zeros((max(n - 2, 0), n))
+    for k in range(n - 2):
+        D[k, k:k + 3] = (1.0, -2.0, 1.0)
+    return D
+
+
+def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
+                   weights: Sequence[float] | None = None, max_rounds: int = 10,
+                   order_penalty: float = 1e4) -> DiscResult:
+    """New disc positions for ``n`` discs (eq. 14-16 with two originals, 17-19 with one).
+
+    Parameters
+    ----------
+    n : int
+        Disc count ``N_i`` (at least 2).
+    originals : sequence of (N_c,) float
+        Each original's normalised disc positions (non-decreasing, 0 to 1).
+    lam : float, default: 0.01
+        ``λ``, the weight of the second-difference (kinematics) term.
+    weights : sequence of float, optional
+        ``w_c`` per original; default: all 1.
+    max_rounds : int, default: 10
+    order_penalty : float, default: 1e4
+        Weight of the squared amount by which consecutive discs would swap.
+
+    Examples
+    --------
+    >>> s = np.array([0.0, 0.1, 0.35, 0.7, 1.0])
+    >>> bool(np.allclose(optimise_discs(5, [s]).s, s))
+    True
+    """
+    n = int(n)
+    if n < 2:
+        raise ParameterError(f"a segment needs at least 2 discs, got {n}")
+    orig = [np.asarray(o, dtype=np.float64) for o in originals]
+    if not orig or any(o.ndim != 1 or len(o) < 2 for o in orig):
+        raise ParameterError("originals must be one or more 1-D arrays of 2 or more positions")
+    w = np.ones(len(orig)) if weights is None else np.asarray(weights, dtype=np.float64)
+    if w.shape != (len(orig),) or np.any(w < 0) or not np.any(w > 0):
+        raise ParameterError(f"weights must be {len(orig)} non-negative numbers, not all 0")
+    if not np.isfinite(lam) or lam < 0:
+        raise ParameterError(f"lam must be a non-negative number, got {lam!r}")
+    init = sum(wc * resample(o, n) for wc, o in zip(w, orig)) / w.sum()
+    init[0], init[-1] = 0.0, 1.0
+    if n == 2:
+        return DiscResult(init, init.copy(), 0.0, 0, 0, tuple(np.array([0, len(o) - 1])
+                                                              for o in orig))
+    D = _second_difference(n) * (n - 1) ** 2  # accelerations per unit normalised time
+    d2 = [np.diff(o, 2) * (len(o) - 1) ** 2 for o in orig]
+    interior = slice(1, n - 1)
+
+    def full(x: np.ndarray) -> np.ndarray:
+        return np.concatenate([[0.0], x, [1.0]])
+
+    def corr(s: np.ndarray) -> list[np.ndarray]:
+        return [np.argmin(np.abs(s[:, None] - o[None, :]), axis=1) for o in orig]
+
+    def make_objective(m: list[np.ndarray]):
+        def f(x: np.ndarray) -> tuple[float, np.ndarray]:
+            s = full(x)
+            val, g = 0.0, np.zeros(n)
+            for wc, o, dd, mc in zip(w, orig, d2, m):
+                r = s[interior] - o[mc[interior]]
+                val += wc * float(r @ r)
+                g[interior] += 2 * wc * r
+                if len(dd) and lam > 0:
+                    j = np.clip(mc[interior] - 1, 0, len(dd) - 1)
+                    q = D @ s - dd[j]
+                    val += wc * lam * float(q @ q)
+                    g += 2 * wc * lam * (D.T @ q)
+            gap = np.diff(s)
+            neg = np.minimum(gap, 0.0)
+            val += order_penalty * float(neg @ neg)
+            gn = 2 * order_penalty * neg
+            g[:-1] -= gn
+            g[1:] += gn
+            return val, g[interior]
+        return f
+
+    s = init.copy()
+    m = corr(s)
+    iterations = rounds = 0
+    value = make_objective(m)(s[interior])[0]
+    for rounds in range(1, max_rounds + 1):  # noqa: B007
+        res = minimize(make_objective(m), s[interior], jac=True, method="CG",
+                       options={"gtol": 1e-9, "maxiter": 500})
+        s = full(res.x)
+        iterations += int(res.nit)
+        value = float(res.fun)
+        m_new = corr(s)
+        if all(np.array_equal(a, b) for a, b in zip(m, m_new)):
+            break
+        m = m_new
+    s = np.maximum.accumulate(np.clip(s, 0.0, 1.0))
+    return DiscResult(s, init, value, rounds, iterations, tuple(m))
+
+
+def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Sequence[np.ndarray],
+                    ends: Sequence[np.ndarray], continuous: bool) -> list[np.ndarray]:
+    """Contact point targets of every new disc, per performer, ``(N, 3)`` each.
+
+    Each performer's recorded contact curve (:meth:`ContactTrack.curve`) is
+    replayed at the new positions ``s`` and bent so that its ends land on the
+    edited start and end contact points (the shape of the recorded path,
+    arcs included, is kept; with a straight path this is the MHV axis).  For
+    continuous contact the two performers share one point: the mean of the
+    two curves (their ends already coincide after posture editing).
+
+    Parameters
+    ----------
+    tracks : sequence of ContactTrack
+    s : (N,) float
+    starts, ends : sequence of (3,) float
+        Edited contact points at the start and end disc, per performer.
+    continuous : bool
+    """
+    s = np.asarray(s, dtype=np.float64)
+    out = []
+    for tr, p0, p1 in zip(tracks, starts, ends):
+        c = tr.curve(s)
+        c0, c1 = tr.curve(np.array([0.0, 1.0]))
+        out.append(c + (1 - s)[:, None] * (np.asarray(p0) - c0) + s[:, None] * (np.asarray(p1)
+                                                                                  - c1))
+    if continuous:
+        mean = sum(out) / len(out)
+        out = [mean.copy() for _ in out]
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class DiscPose:
+    """The pose of one new disc.
+
+    Attributes
+    ----------
+    pose : Pose
+    source : int
+        Index (within the segment) of the original disc IK started from.
+    residual : float
+        Distance of the contact point from its target after IK, metres.
+    iterations : int
+    """
+
+    pose: Pose
+    source: int
+    residual: float
+    iterations: int
+
+
+def _with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
+    return Pose(pose.root_translation + delta[0], pose.rotations + delta[1])
+
+
+def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
+               main: np.ndarray, start: Pose, end: Pose,
+               sub_delta: tuple[np.ndarray, np.ndarray], s: np.ndarray, targets: np.ndarray,
+               fixed_start: bool, ik_tol: float = 1e-7, ik_iter: int = 200) -> list[DiscPose]:
+    """Poses of the new discs by IK (METHOD.md §5.3 c).
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    originals : sequence of Pose, length N_c
+        The segment's original poses (in the edited placement, before posture editing).
+    track : ContactTrack
+    main : (k,) int
+        ``l_main``.
+    start, end : Pose
+        Posture-edited start and end poses.
+    sub_delta : ((3,), (J, 3))
+        The posture edit's change of ``l_sub``, applied to every frame.
+    s : (N,) float
+    targets : (N, 3) float
+        Contact point target per disc.
+    fixed_start : bool
+        The first disc is the previous segment's last pose: keep it as it is.
+    ik_tol, ik_iter : float, int
+        Passed to :func:`mhvlib.ik.solve_ik`.
+    """
+    main = np.asarray(main, dtype=np.int64)
+    d_st = start.rotations[main] - _with_delta(originals[0], sub_delta).rotations[main]
+    d_en = end.rotations[main] - _with_delta(originals[-1], sub_delta).rotations[main]
+    out = []
+    n = len(s)
+    for k in range(n):
+        j = track.nearest_disc(s[k])
+        if k == 0 and fixed_start:
+            out.append(DiscPose(start, 0, 0.0, 0))
+            continue
+        if k == 0:
+            init, j = start, 0
+        elif k == n - 1:
+            init, j = end, track.n_discs - 1
+        else:
+            base = _with_delta(originals[j], sub_delta)
+            rot = np.array(base.rotations)
+            rot[main] += (1 - s[k]) * d_st + s[k] * d_en
+            init = base.replace(rotations=skeleton.clip(rot))
+        res = solve_ik(skeleton, init, int(track.bones[j]), targets[k], main, tol=ik_tol,
+                       max_iter=ik_iter, local_point=track.local[j])
+        out.append(DiscPose(res.pose, j, res.residual, res.iterations))
+    return out

@@ -1,0 +1,405 @@
+"""Posture editing: the start and end postures of one segment (METHOD.md §5.2, eq. 6-12).
+
+For each performer ``c`` the pose splits into ``l_main`` (the joints that
+drive the interest volume) and ``l_sub`` (the root translation and the
+other joints).  Posture editing changes ``l_sub`` once for the segment and
+``l_main`` at the segment's start and end frames so that the contact points
+meet:
+
+``E = λ1 e_A + λ2 e_B + λ3 ρ(v^A_st − v^B_st) + λ4 ρ(v^A_end − v^B_end)``  (eq. 7-9)
+
+``e_c = w_sub ‖Δl_sub‖² + w_main (‖Δl_st,main‖² + ‖Δl_end,main‖²)``       (eq. 6)
+
+with the instantaneous forms keeping only the end terms (``+``, eq. 10-12)
+or only the start terms (``−``).  For segments after the first the start
+posture is fixed to the previous segment's result and only the end is free.
+
+**Decisions** (where the paper is silent or cannot be taken literally):
+
+* The pose-change terms are squared norms and the contact terms a smoothed
+  norm ``ρ(d) = sqrt(‖d‖² + ε²) − ε``: conjugate gradients need a
+  differentiable objective, and the paper's plain norm is not differentiable
+  at ``Δl = 0`` where the unchanged pose sits.  The contact term keeps the
+  norm's linear growth, so above a moderate ``λ3, λ4`` the minimum is exact
+  contact (an exact penalty), not a compromise.
+* Which parts of ``l_sub`` may change (:attr:`PostureWeights.sub_joints`):
+  by default the torso joints between the root and ``l_main`` (spine and
+  chest lean and turn) and the root translation in x, y; the legs and the
+  root height stay, so the feet stay on the floor rather than the body
+  floating or sinking to reach a partner of another height.
+* Joint limits: a quadratic penalty outside the limit box during the
+  minimisation, then the result is clipped to the limits.
+* Minimiser: ``scipy.optimize.minimize(method="CG")`` with the analytic
+  gradient from :meth:`mhvlib.skeleton.Skeleton.jacobian`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize
+
+from mhvlib.contact import Command
+from mhvlib.editing.track import ContactTrack, attached_point
+from mhvlib.errors import ParameterError
+from mhvlib.skeleton import Pose, Skeleton
+
+__all__ = ["PostureResult", "PostureSide", "PostureWeights", "edit_posture", "torso_joints"]
+
+
+@dataclass(frozen=True)
+class PostureWeights:
+    """Weights and options of eq. 6-12.
+
+    Attributes
+    ----------
+    lambdas : (4,) float, default: (1, 1, 10, 10)
+        ``λ1`` (A's pose change), ``λ2`` (B's), ``λ3`` (start contact),
+        ``λ4`` (end contact).  A contact weight of a few times the pose
+        weights already gives exact contact (see the module doc).
+    w_sub, w_main : float, default: 1, 1
+        Weights of the ``l_sub`` and ``l_main`` changes in ``e_c`` (eq. 6).
+    epsilon : float, default: 1e-3
+        Metres; smoothing of the contact norm.
+    limit_penalty : float, default: 1e3
+        Weight of the squared violation of the joint limits.
+    root_axes : str, default: "xy"
+        Which root translation components ``l_sub`` may change ("" for none,
+        "xyz" to let the body rise or sink).
+    sub_joints : tuple of str, optional
+        The joints of ``l_sub`` that may turn; default: :func:`torso_joints`.
+    max_iter : int, default: 2000
+    gtol : float, default: 1e-6
+    """
+
+    lambdas: tuple[float, float, float, float] = (1.0, 1.0, 10.0, 10.0)
+    w_sub: float = 1.0
+    w_main: float = 1.0
+    epsilon: float = 1e-3
+    limit_penalty: float = 1e3
+    root_axes: str = "xy"
+    sub_joints: tuple[str, ...] | None = None
+    max_iter: int = 2000
+    gtol: float = 1e-6
+
+    def __post_init__(self) -> None:
+        lam = tuple(float(x) for x in self.lambdas)
+        if len(lam) != 4 or any(not np.isfinite(x) or x < 0 for x in lam):
+            raise ParameterError(f"lambdas must be four non-negative numbers, got {self.lambdas!r}")
+        object.__setattr__(self, "lambdas", lam)
+        for name in ("w_sub", "w_main", "limit_penalty"):
+            v = float(getattr(self, name))
+            if not np.isfinite(v) or v < 0:
+                raise ParameterError(f"{name} must be a non-negative number, got {v!r}")
+        if not float(self.epsilon) > 0:
+            raise ParameterError(f"epsilon must be positive, got {self.epsilon!r}")
+        if set(self.root_axes) - set("xyz") or len(set(self.root_axes)) != len(self.root_axes):
+            raise ParameterError(f"root_axes must be letters of 'xyz', got {self.root_axes!r}")
+        if self.sub_joints is not None:
+            object.__setattr__(self, "sub_joints", tuple(self.sub_joints))
+
+
+def torso_joints(skeleton: Skeleton, main: np.ndarray) -> np.ndarray:
+    """Joints strictly between the root and the ``l_main`` chain, ``(k,) int64``.
+
+    For an arm these are the spine and chest: turning them leans the upper
+    body towards the partner without lifting a foot.
+    """
+    first = int(np.min(main))
+    anc = [int(j) for j in skeleton.ancestors(first) if int(j) not in set(main.tolist())]
+    return np.array(sorted(j for j in anc if j != 0), dtype=np.int64)
+
+
+@dataclass(frozen=True, eq=False)
+class PostureSide:
+    """One performer's part of a posture problem.
+
+    Attributes
+    ----------
+    skeleton : Skeleton
+    start, end : Pose
+        The segment's first and last pose (in the edited placement).
+    track : ContactTrack
+        Its contact points (disc 0 and disc N-1 are used).
+    main : (k,) int64
+        ``l_main`` joint indices.
+    sub : (m,) int64
+        ``l_sub`` joints that may turn.
+    root_axes : (r,) int64
+        Root translation components that may change.
+    vary_start, vary_end, vary_sub : bool
+    """
+
+    skeleton: Skeleton
+    start: Pose
+    end: Pose
+    track: ContactTrack
+    main: np.ndarray
+    sub: np.ndarray
+    root_axes: np.ndarray
+    vary_start: bool
+    vary_end: bool
+    vary_sub: bool
+
+    @property
+    def n_vars(self) -> int:
+        n = (len(self.root_axes) + 3 * len(self.sub)) if self.vary_sub else 0
+        return n + 3 * len(self.main) * (int(self.vary_start) + int(self.vary_end))
+
+    def unpack(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(d_root (3,), d_rot (J, 3), main_start (k, 3), main_end (k, 3))`` from ``x``."""
+        i = 0
+        d_root = np.zeros(3)
+        d_rot = np.zeros((self.skeleton.n_joints, 3))
+        if self.vary_sub:
+            d_root[self.root_axes] = x[i:i + len(self.root_axes)]
+            i += len(self.root_axes)
+            d_rot[self.sub] = x[i:i + 3 * len(self.sub)].reshape(-1, 3)
+            i += 3 * len(self.sub)
+        k = 3 * len(self.main)
+        ms = self.start.rotations[self.main]
+        me = self.end.rotations[self.main]
+        if self.vary_start:
+            ms = x[i:i + k].reshape(-1, 3)
+            i += k
+        if self.vary_end:
+            me = x[i:i + k].reshape(-1, 3)
+        return d_root, d_rot, ms, me
+
+    def poses(self, x: np.ndarray) -> tuple[Pose, Pose]:
+        """The edited start and end poses for variables ``x``."""
+        d_root, d_rot, ms, me = self.unpack(x)
+        out = []
+        for base, m in ((self.start, ms), (self.end, me)):
+            rot = np.array(base.rotations) + d_rot
+            rot[self.main] = m
+            out.append(Pose(base.root_translation + d_root, rot))
+        return out[0], out[1]
+
+    def x0(self) -> np.ndarray:
+        parts = []
+        if self.vary_sub:
+            parts.append(np.zeros(len(self.root_axes) + 3 * len(self.sub)))
+        if self.vary_start:
+            parts.append(self.start.rotations[self.main].ravel())
+        if self.vary_end:
+            parts.append(self.end.rotations[self.main].ravel())
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+    def change(self, x: np.ndarray, w_sub: float, w_main: float) -> tuple[float, np.ndarray]:
+        """``e_c`` (eq. 6 / 10) and its gradient."""
+        g = np.zeros_like(x)
+        e = 0.0
+        i = 0
+        if self.vary_sub:
+            n = len(self.root_axes) + 3 * len(self.sub)
+            e += w_sub * float(x[:n] @ x[:n])
+            g[:n] = 2 * w_sub * x[:n]
+            i = n
+        k = 3 * len(self.main)
+        for vary, base in ((self.vary_start, self.start), (self.vary_end, self.end)):
+            if vary:
+                d = x[i:i + k] - base.rotations[self.main].ravel()
+                e += w_main * float(d @ d)
+                g[i:i + k] = 2 * w_main * d
+                i += k
+        return e, g
+
+    def contact(self, x: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray]:
+        """Contact point at the start or end disc and its Jacobian ``(3, n_vars)``."""
+        start, end = self.poses(x)
+        pose, disc = (start, 0) if which == "start" else (end, self.track.n_discs - 1)
+        b = int(self.track.bones[disc])
+        T = self.skeleton.fk_pose(pose)
+        p = T[b, :3, :3] @ self.track.local[disc] + T[b, :3, 3]
+        wrt = np.concatenate([self.sub, self.main])
+        Jfull = self.skeleton.jacobian(pose, b, wrt, with_root_translation=True, point=p,
+                                       transforms=T)
+        J = np.zeros((3, self.n_vars))
+        i = 0
+        if self.vary_sub:
+            J[:, :len(self.root_axes)] = Jfull[:, -3:][:, self.root_axes]
+            i = len(self.root_axes)
+            J[:, i:i + 3 * len(self.sub)] = Jfull[:, :3 * len(self.sub)]
+            i += 3 * len(self.sub)
+        k = 3 * len(self.main)
+        main_cols = Jfull[:, 3 * len(self.sub):3 * len(self.sub) + k]
+        if self.vary_start:
+            if which == "start":
+                J[:, i:i + k] = main_cols
+            i += k
+        if self.vary_end and which == "end":
+            J[:, i:i + k] = main_cols
+        return p, J
+
+    def limits(self, x: np.ndarray, weight: float) -> tuple[float, np.ndarray]:
+        """Squared violation of the joint limits by the varied rotations, and its gradient."""
+        sk = self.skeleton
+        g = np.zeros_like(x)
+        pen = 0.0
+        i = 0
+        blocks = []
+        if self.vary_sub:
+            i = len(self.root_axes)
+            for j in self.sub:  # the torso's change is added to each frame: check the start
+                blocks.append((i, j, self.start.rotations[j]))
+                i += 3
+        for vary in (self.vary_start, self.vary_end):
+            if vary:
+                for j in self.main:
+                    blocks.append((i, j, np.zeros(3)))
+                    i += 3
+        for i0, j, base in blocks:
+            q = x[i0:i0 + 3] + base
+            over = np.maximum(q - sk.upper[j], 0.0) - np.maximum(sk.lower[j] - q, 0.0)
+            pen += weight * float(over @ over)
+            g[i0:i0 + 3] += 2 * weight * over
+        return pen, g
+
+
+@dataclass(frozen=True, eq=False)
+class PostureResult:
+    """Outcome of :func:`edit_posture`.
+
+    Attributes
+    ----------
+    start_a, end_a, start_b, end_b : Pose
+        Edited postures (clipped to the joint limits).
+    sub_delta_a, sub_delta_b : tuple of ((3,) float64, (J, 3) float64)
+        The change of ``l_sub`` (root translation, rotations) to apply to
+        every frame of the segment.
+    gap_start, gap_end : float
+        Distance between the contact points at the start and end after editing, metres.
+    gap_start_before, gap_end_before : float
+        The same before editing.
+    history : (k,) float64
+        Objective value per CG iteration (the first before any step).
+    iterations : int
+    converged : bool
+    skipped : bool
+        Posture editing was skipped (the postures are the inputs).
+    """
+
+    start_a: Pose
+    end_a: Pose
+    start_b: Pose
+    end_b: Pose
+    sub_delta_a: tuple[np.ndarray, np.ndarray]
+    sub_delta_b: tuple[np.ndarray, np.ndarray]
+    gap_start: float
+    gap_end: float
+    gap_start_before: float
+    gap_end_before: float
+    history: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    iterations: int = 0
+    converged: bool = True
+    skipped: bool = False
+
+
+def _gaps(a: PostureSide, b: PostureSide, xa: np.ndarray, xb: np.ndarray) -> tuple[float, float]:
+    return tuple(float(np.linalg.norm(a.contact(xa, w)[0] - b.contact(xb, w)[0]))
+                 for w in ("start", "end"))
+
+
+def _point(side: PostureSide, pose: Pose, disc: int) -> np.ndarray:
+    return attached_point(side.skeleton, pose, int(side.track.bones[disc]),
+                          side.track.local[disc])
+
+
+def make_side(skeleton: Skeleton, start: Pose, end: Pose, track: ContactTrack,
+              main: np.ndarray, weights: PostureWeights, vary_start: bool, vary_end: bool,
+              vary_sub: bool) -> PostureSide:
+    """The :class:`PostureSide` of one performer (``sub`` and root axes from ``weights``)."""
+    main = np.asarray(main, dtype=np.int64)
+    if weights.sub_joints is None:
+        sub = torso_joints(skeleton, main)
+    else:
+        sub = skeleton.indices(weights.sub_joints)
+        clash = set(sub.tolist()) & set(main.tolist())
+        if clash:
+            names = [skeleton.names[j] for j in sorted(clash)]
+            raise ParameterError(f"sub_joints {names} are also l_main joints; a joint is one or "
+                                 "the other")
+    axes = np.array(["xyz".index(c) for c in weights.root_axes], dtype=np.int64)
+    return PostureSide(skeleton, start, end, track, main, sub, axes, vary_start, vary_end,
+                       vary_sub)
+
+
+def edit_posture(a: PostureSide, b: PostureSide, command: Command | str,
+                 weights: PostureWeights | None = None) -> PostureResult:
+    """Minimise eq. 7-9 (continuous) or eq. 11-12 (instantaneous) by conjugate gradients.
+
+    Parameters
+    ----------
+    a, b : PostureSide
+        Built by :func:`make_side`; their ``vary_*`` flags say which
+        postures are free (e.g. the start is fixed after the first segment).
+    command : Command or str
+    weights : PostureWeights, optional
+
+    Returns
+    -------
+    PostureResult
+    """
+    cmd = Command.parse(command)
+    w = PostureWeights() if weights is None else weights
+    l1, l2, l3, l4 = w.lambdas
+    use_start, use_end = cmd.uses_start, cmd.uses_end
+    na = a.n_vars
+
+    def objective(x: np.ndarray) -> tuple[float, np.ndarray]:
+        xa, xb = x[:na], x[na:]
+        ea, ga = a.change(xa, w.w_sub, w.w_main)
+        eb, gb = b.change(xb, w.w_sub, w.w_main)
+        pa, gpa = a.limits(xa, w.limit_penalty)
+        pb, gpb = b.limits(xb, w.limit_penalty)
+        f = l1 * ea + l2 * eb + pa + pb
+        g = np.concatenate([l1 * ga + gpa, l2 * gb + gpb])
+        for use, lam, which in ((use_start, l3, "start"), (use_end, l4, "end")):
+            if not use or lam == 0:
+                continue
+            va, Ja = a.contact(xa, which)
+            vb, Jb = b.contact(xb, which)
+            d = va - vb
+            r = float(np.sqrt(d @ d + w.epsilon**2))
+            f += lam * (r - w.epsilon)
+            gd = lam * d / r
+            g[:na] += gd @ Ja
+            g[na:] += -gd @ Jb
+        return f, g
+
+    x0 = np.concatenate([a.x0(), b.x0()])
+    gap0 = _gaps(a, b, x0[:na], x0[na:])
+    history = [objective(x0)[0]]
+    if len(x0):
+        def record(intermediate_result) -> None:
+            history.append(float(intermediate_result.fun))
+
+        res = minimize(objective, x0, jac=True, method="CG", callback=record,
+                       options={"maxiter": w.max_iter, "gtol": w.gtol})
+        x, iterations, converged = res.x, int(res.nit), bool(res.success)
+    else:
+        x, iterations, converged = x0, 0, True
+    xa, xb = x[:na], x[na:]
+    poses = []
+    for side, xs in ((a, xa), (b, xb)):
+        st, en = side.poses(xs)
+        sk = side.skeleton
+        poses += [st.replace(rotations=sk.clip(st.rotations)),
+                  en.replace(rotations=sk.clip(en.rotations))]
+    gap = tuple(float(np.linalg.norm(_point(a, poses[k], d) - _point(b, poses[2 + k], d)))
+                for k, d in ((0, 0), (1, -1)))
+    deltas = tuple(side.unpack(xs)[:2] for side, xs in ((a, xa), (b, xb)))
+    return PostureResult(*poses, deltas[0], deltas[1], gap[0], gap[1], gap0[0], gap0[1],
+                         np.array(history), iterations, converged)
+
+
+def skip_posture(a: PostureSide, b: PostureSide) -> PostureResult:
+    """The identity posture edit (the paper skipped posture editing for the high five)."""
+    x = np.concatenate([a.x0(), b.x0()])
+    g = _gaps(a, b, x[:a.n_vars], x[a.n_vars:])
+    zero = (np.zeros(3), np.zeros((a.skeleton.n_joints, 3)))
+    zero_b = (np.zeros(3), np.zeros((b.skeleton.n_joints, 3)))
+    return PostureResult(a.start, a.end, b.start, b.end, zero, zero_b, g[0], g[1], g[0], g[1],
+                         skipped=True)

@@ -1,0 +1,216 @@
+"""Surface generation: a captured mesh for every new pose (METHOD.md §5.4, figure 12).
+
+For each new pose the original frame of the segment whose interest point is
+nearest is deformed to the pose by linear blend skinning, which keeps that
+frame's captured detail.  The edge-length distortion between the source mesh
+and the deformed one is measured; a source over the threshold is rejected
+for the next nearest.
+
+**Decisions**:
+
+* "Nearest interest point" is measured in the frame of the joint that carries
+  ``l_main`` (the chest for an arm), not in the world: after position and
+  posture editing the whole body has moved, and what tells which captured
+  frame looks most like the new pose is the arm's configuration.
+* The distortion is the paper's sum of edge-length changes over the region
+  the edit deforms (vertices skinned by the ``l_main`` chain and the joints
+  it carries), divided by that region's total edge length: a ratio that
+  does not grow with the mesh resolution (``0.02`` = edges changed by 2 % of
+  their length on average).  The paper's plain sum is reported too.
+* When every source frame is over the threshold the least distorted one is
+  used and the frame is flagged (:attr:`SurfaceResult.over_threshold`): the
+  limit of METHOD.md §7 ("surface never observed").
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib.errors import ParameterError
+from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.skinning import edges, relative_transforms, skin
+from mhvlib.transforms import T_inv
+from mhvlib.video import Frame
+
+__all__ = [
+    "SurfaceFrame",
+    "SurfaceResult",
+    "SurfaceSources",
+    "collect",
+    "generate_surface",
+    "region_joints",
+]
+
+DEFAULT_THRESHOLD = 0.02
+"""Default distortion threshold (mean relative edge-length change in the deformed region)."""
+
+
+@dataclass(frozen=True, eq=False)
+class SurfaceResult:
+    """Outcome of :func:`generate_surface`.
+
+    Attributes
+    ----------
+    frames : tuple of Frame
+        One mesh per new pose.
+    sources : (N,) int64
+        Index (into the given source frames) of the frame each mesh came from.
+    distortion : (N,) float64
+        Relative edge distortion of each output frame.
+    distortion_sum : (N,) float64
+        The paper's sum of edge-length changes, metres.
+    rejected : tuple of tuple of int
+        Per output frame, the sources rejected before the one used.
+    over_threshold : (N,) bool
+        No source stayed under the threshold; the least distorted was used.
+    points : (N, 3) float64 or None
+        The sources' given points (e.g. contact points) carried along by the skinning.
+    """
+
+    frames: tuple[Frame, ...]
+    sources: np.ndarray
+    distortion: np.ndarray
+    distortion_sum: np.ndarray
+    rejected: tuple[tuple[int, ...], ...]
+    over_threshold: np.ndarray
+    points: np.ndarray | None = None
+
+
+def region_joints(skeleton: Skeleton, main: np.ndarray) -> np.ndarray:
+    """The ``l_main`` joints and every joint they carry, ``(k,) int64``."""
+    root = int(np.min(main))
+    out = [j for j in range(skeleton.n_joints) if root in set(skeleton.ancestors(j).tolist())
+           or j == root]
+    return np.array(sorted(out), dtype=np.int64)
+
+
+def _local_interest(skeleton: Skeleton, pose: Pose, point: int, carrier: int) -> np.ndarray:
+    G = skeleton.fk_pose(pose)
+    return (T_inv(G[carrier]) @ np.append(G[point, :3, 3], 1.0))[:3]
+
+
+@dataclass(frozen=True, eq=False)
+class SurfaceFrame:
+    """One generated mesh: the frame, its source and the distortion measured."""
+
+    frame: Frame
+    source: int
+    distortion: float
+    distortion_sum: float
+    rejected: tuple[int, ...]
+    over_threshold: bool
+    point: np.ndarray | None
+
+
+class SurfaceSources:
+    """The captured frames of one segment, ready to be deformed to new poses.
+
+    Caches per source frame what does not depend on the new pose (its
+    interest point in the carrier frame, the edges of the deformed region and
+    their lengths), so deforming many poses, or the same poses again after a
+    widget change, costs only the skinning.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    sources : sequence of Frame
+        The segment's original frames (in the edited placement).
+    point : int
+        The interest point joint.
+    main : (k,) int
+        ``l_main``.
+    threshold : float, default: 0.02
+    points : (N_c, 3) float, optional
+        One world point per source frame (e.g. its contact point) carried
+        along by the skinning with the weights of its nearest vertex.
+    """
+
+    def __init__(self, skeleton: Skeleton, sources: Sequence[Frame], point: int,
+                 main: np.ndarray, threshold: float = DEFAULT_THRESHOLD,
+                 points: np.ndarray | None = None) -> None:
+        if not np.isfinite(threshold) or threshold <= 0:
+            raise ParameterError(f"the distortion threshold must be positive, got {threshold!r}")
+        if not sources:
+            raise ParameterError("surface generation needs at least one source frame")
+        self.skeleton = skeleton
+        self.sources = tuple(sources)
+        self.point = int(point)
+        self.threshold = float(threshold)
+        main = np.asarray(main, dtype=np.int64)
+        self.carrier = max(int(skeleton.parents[int(np.min(main))]), 0)
+        self.region = region_joints(skeleton, main)
+        self.local = np.array([_local_interest(skeleton, f.pose, self.point, self.carrier)
+                               for f in self.sources])
+        self.points = None if points is None else np.asarray(points, dtype=np.float64)
+        self._edges: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._point_weights: dict[int, np.ndarray] = {}
+
+    def order(self, pose: Pose) -> np.ndarray:
+        """Source indices, nearest interest point (in the carrier frame) first."""
+        q = _local_interest(self.skeleton, pose, self.point, self.carrier)
+        return np.argsort(np.linalg.norm(self.local - q, axis=1), kind="stable")
+
+    def _region_edges(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        if i not in self._edges:
+            f = self.sources[i]
+            e = edges(f.faces)
+            moving = f.weights[:, self.region].sum(axis=1) > 1e-9
+            e = e[moving[e[:, 0]] | moving[e[:, 1]]]
+            length = np.linalg.norm(f.vertices[e[:, 0]] - f.vertices[e[:, 1]], axis=1)
+            self._edges[i] = (e, length)
+        return self._edges[i]
+
+    def carried_point(self, i: int, pose: Pose) -> np.ndarray | None:
+        """Source ``i``'s point deformed to ``pose``, ``(3,)`` (None without points)."""
+        if self.points is None:
+            return None
+        f = self.sources[i]
+        if i not in self._point_weights:
+            nearest = int(np.argmin(np.sum((f.vertices - self.points[i]) ** 2, axis=1)))
+            self._point_weights[i] = f.weights[nearest:nearest + 1]
+        M = relative_transforms(self.skeleton, f.pose, pose)
+        return skin(self.points[i][None], self._point_weights[i], M)[0]
+
+    def deform(self, pose: Pose, first: int | None = None) -> SurfaceFrame:
+        """The mesh for ``pose`` from the nearest acceptable source (``first`` tried first)."""
+        order = [int(i) for i in self.order(pose)]
+        if first is not None:
+            order.remove(int(first))
+            order.insert(0, int(first))
+        tried: list[tuple[float, float, int, np.ndarray]] = []
+        for i in order:
+            f = self.sources[i]
+            V = skin(f.vertices, f.weights, relative_transforms(self.skeleton, f.pose, pose))
+            e, l0 = self._region_edges(i)
+            change = np.abs(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1) - l0)
+            rel = float(change.sum() / l0.sum()) if len(l0) and l0.sum() > 0 else 0.0
+            tried.append((rel, float(change.sum()), i, V))
+            if rel <= self.threshold:
+                break
+        ok = tried[-1][0] <= self.threshold
+        rel, total, i, V = tried[-1] if ok else min(tried, key=lambda t: t[0])
+        f = self.sources[i]
+        return SurfaceFrame(Frame(V, f.faces, f.weights, pose), i, rel, total,
+                            tuple(t[2] for t in tried if t[2] != i), not ok,
+                            self.carried_point(i, pose))
+
+
+def generate_surface(skeleton: Skeleton, sources: Sequence[Frame], poses: Sequence[Pose],
+                     point: int, main: np.ndarray, threshold: float = DEFAULT_THRESHOLD,
+                     points: np.ndarray | None = None) -> SurfaceResult:
+    """Deform the nearest captured frame to every new pose (see :class:`SurfaceSources`)."""
+    gen = SurfaceSources(skeleton, sources, point, main, threshold, points)
+    return collect([gen.deform(p) for p in poses])
+
+
+def collect(frames: Sequence[SurfaceFrame]) -> SurfaceResult:
+    """A :class:`SurfaceResult` from generated frames."""
+    pts = [f.point for f in frames]
+    return SurfaceResult(
+        tuple(f.frame for f in frames), np.array([f.source for f in frames], dtype=np.int64),
+        np.array([f.distortion for f in frames]), np.array([f.distortion_sum for f in frames]),
+        tuple(f.rejected for f in frames), np.array([f.over_threshold for f in frames]),
+        None if any(p is None for p in pts) else np.array(pts))

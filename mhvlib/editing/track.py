@@ -1,0 +1,170 @@
+"""Contact points tied to the skeleton: ``v_c(l)`` of METHOD.md §5.2.
+
+Posture and motion editing need the contact point of a disc as a function of
+the pose.  A :class:`ContactTrack` gives it for every disc of one performer's
+segment: the point found on the MHV's contact face (:func:`mhvlib.mhv.contact_points`)
+is attached to the bone that carries the nearest interest-volume vertex, in
+that bone's frame, so ``v_c(l) = G_b(l) q`` moves with the skeleton exactly as
+the mesh near it does.  The track also holds the contact points' positions
+along the axis normalised to ``[0, 1]`` (METHOD.md §5.3).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib._checks import frozen
+from mhvlib.contact import Face
+from mhvlib.errors import GeometryError, ParameterError
+from mhvlib.mhv import MHV, contact_points
+from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.transforms import T_inv
+
+__all__ = ["ContactTrack", "attached_point", "contact_track", "reattach"]
+
+
+@dataclass(frozen=True, eq=False)
+class ContactTrack:
+    """One performer's contact points over one segment.
+
+    Attributes
+    ----------
+    face : Face
+    points : (N, 3) float64
+        Contact point of each disc, world.
+    s : (N,) float64
+        Normalised disc positions (the MHV's ``p_int`` along the axis, ``0``
+        at the first disc and ``1`` at the last, made non-decreasing).
+    bones : (N,) int64
+        The bone the contact point is attached to (one bone, see
+        :func:`contact_track`).
+    local : (N, 3) float64
+        The point in its bone's frame (one point, repeated per disc).
+    frames : (N,) int64
+        Video frame of each disc.
+    directions : (N, 3) float64
+        Outward direction of the face at each disc (see :class:`~mhvlib.mhv.ContactPoints`).
+    """
+
+    face: Face
+    points: np.ndarray
+    s: np.ndarray
+    bones: np.ndarray
+    local: np.ndarray
+    frames: np.ndarray
+    directions: np.ndarray
+
+    @property
+    def n_discs(self) -> int:
+        return len(self.s)
+
+    def curve(self, s: np.ndarray) -> np.ndarray:
+        """The contact-point curve at normalised positions ``s (k,)``: ``(k, 3)``.
+
+        Piecewise linear through :attr:`points` over :attr:`s` (the recorded
+        path, not just its straight axis).
+        """
+        s = np.asarray(s, dtype=np.float64)
+        return np.stack([np.interp(s, self.s, self.points[:, d]) for d in range(3)], axis=-1)
+
+    def nearest_disc(self, s: float) -> int:
+        """The disc whose normalised position is nearest ``s``."""
+        return int(np.argmin(np.abs(self.s - float(s))))
+
+
+def attached_point(skeleton: Skeleton, pose: Pose, bone: int, local: np.ndarray) -> np.ndarray:
+    """World position ``G_bone(pose) @ local`` of a point fixed to a bone, ``(3,)``."""
+    G = skeleton.fk_pose(pose)[int(bone)]
+    return G[:3, :3] @ np.asarray(local, dtype=np.float64) + G[:3, 3]
+
+
+def _normalised(params: np.ndarray) -> np.ndarray:
+    span = float(params[-1] - params[0])
+    if abs(span) < 1e-12:
+        return np.linspace(0.0, 1.0, len(params))
+    s = np.maximum.accumulate(np.clip((params - params[0]) / span, 0.0, 1.0))
+    s[0], s[-1] = 0.0, 1.0
+    return s
+
+
+def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Face | str,
+                  lateral: str | np.ndarray | None = None,
+                  reference: str | int = "median") -> ContactTrack:
+    """Contact points of an MHV's face, attached to the skeleton.
+
+    The contact point of every disc is found on the face
+    (:func:`mhvlib.mhv.contact_points`) and expressed in the frame of the bone
+    that carries the nearest interest-volume vertex.  On a flat face (a palm
+    seen along its normal) any point of the face is a support point, so these
+    per-disc points wander over the face from one frame to the next though
+    the hand moves smoothly.  **Decision**: one point of the body is the
+    contact point of the whole segment, ``reference``: the median of the
+    per-disc points in the bone frame (``"median"``, for continuous contact,
+    where the same part of the hand touches throughout) or the point of one
+    disc (an index, for instantaneous contact: the touching frame's point).
+    Its world position in every disc then follows the bone smoothly.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    poses : sequence of Pose, length N
+        The pose of every disc (the segment's frames, in the MHV's placement).
+    mhv : MHV
+    face : Face or str
+    lateral : "palm" or array, optional
+        For ``0`` faces; see :func:`mhvlib.mhv.contact_points`.
+    reference : "median" or int, default: "median"
+
+    Raises
+    ------
+    GeometryError
+        The MHV does not know its vertices' bones (it was not made by
+        :func:`mhvlib.mhv.build_mhv`).
+    """
+    if not mhv.volume_bones:
+        raise GeometryError("this MHV has no per-vertex bones; build it with build_mhv")
+    if len(poses) != mhv.n_discs:
+        raise ParameterError(f"{len(poses)} poses for an MHV of {mhv.n_discs} discs")
+    cp = contact_points(mhv, face, lateral)
+    G = skeleton.fk(np.stack([p.root_translation for p in poses]),
+                    np.stack([p.rotations for p in poses]))
+    bones = np.empty(mhv.n_discs, dtype=np.int64)
+    local = np.empty((mhv.n_discs, 3))
+    for k, (p, V) in enumerate(zip(cp.points, mhv.volumes)):
+        b = int(mhv.volume_bones[k][int(np.argmin(np.sum((V - p) ** 2, axis=1)))])
+        bones[k] = b
+        local[k] = (T_inv(G[k, b]) @ np.append(p, 1.0))[:3]
+    if isinstance(reference, str):
+        if reference != "median":
+            raise ParameterError(f"reference must be 'median' or a disc index, got {reference!r}")
+        values, counts = np.unique(bones, return_counts=True)
+        b = int(values[np.argmax(counts)])
+        q = np.median(local[bones == b], axis=0)
+    else:
+        k = int(reference)
+        if not -mhv.n_discs <= k < mhv.n_discs:
+            raise ParameterError(f"reference disc {reference} outside 0..{mhv.n_discs - 1}")
+        b, q = int(bones[k]), local[k]
+    points = G[:, b, :3, :3] @ q + G[:, b, :3, 3]
+    return ContactTrack(cp.face, frozen(points), frozen(_normalised(mhv.params)),
+                        frozen(np.full(mhv.n_discs, b)), frozen(np.tile(q, (mhv.n_discs, 1))),
+                        mhv.frames, cp.directions)
+
+
+def reattach(track: ContactTrack, skeleton: Skeleton, poses: Sequence[Pose], bone: int,
+             local: np.ndarray) -> ContactTrack:
+    """The same track with its contact point moved to ``local`` on ``bone``.
+
+    Used when consecutive segments touch with the same face: the point of the
+    body that touches stays the same across the shared boundary frame.
+    """
+    G = skeleton.fk(np.stack([p.root_translation for p in poses]),
+                    np.stack([p.rotations for p in poses]))
+    q = np.asarray(local, dtype=np.float64)
+    points = G[:, int(bone), :3, :3] @ q + G[:, int(bone), :3, 3]
+    return ContactTrack(track.face, frozen(points), track.s, frozen(np.full(track.n_discs,
+                                                                            int(bone))),
+                        frozen(np.tile(q, (track.n_discs, 1))), track.frames, track.directions)
