@@ -1,14 +1,25 @@
 """The ``mhv`` command.
 
-``mhv reproduce handshake|high-five|all --out DIR`` writes, per experiment of
-METHOD.md §6, the two separately captured input videos (folder format of
-docs/format.md), a frame strip of them played simultaneously (the paper's
-figures 13 and 16), a strip of each performer coloured by bone (figure 3),
-and ``report.json`` with what was measured on the inputs.  The editing stages
-(issue 4) extend this output with the edited sequences.
+``mhv reproduce handshake|high-five|all --out DIR`` runs, per experiment of
+METHOD.md §6, the whole edit on the built-in synthetic performers and writes
+into ``DIR/<experiment>/``:
 
-``mhv info DIR`` summarises a saved video.  User errors print one line and
-exit with status 2; ``--debug`` shows the traceback.
+* ``input_a/``, ``input_b/`` and ``edited_a/``, ``edited_b/``: the videos
+  (folder format of docs/format.md);
+* ``report.json``: contact gap per contact frame, penetration, distortion,
+  joint change, runtime, for the edit and both baselines
+  (:func:`mhvlib.metrics.edit_report`);
+* ``comparison_strip.png`` (the paper's figures 15 and 17: as captured,
+  played simultaneously, above the edited pair), ``simultaneous_strip.png``
+  (figures 13 and 16), ``bones_a.png`` / ``bones_b.png`` (figure 3),
+  ``contact_gap.png`` (the edit against both baselines), ``disc_positions.png``
+  and ``edited.gif``.
+
+``mhv edit A_DIR B_DIR --commands "C0,0;C0,0" --frames 13,11 --out DIR``
+does the same for any two saved videos.  ``mhv info DIR`` summarises a saved
+video.  Every result folder is written to a temporary folder and renamed
+into place when complete.  User errors print one line and exit with status
+2; ``--debug`` shows the traceback.
 """
 
 from __future__ import annotations
@@ -22,59 +33,110 @@ from pathlib import Path
 
 import numpy as np
 
-from mhvlib.errors import MHVError
+from mhvlib.errors import MHVError, ParameterError
 
 __all__ = ["main"]
 
 EXPERIMENTS = {"handshake": "handshake", "high-five": "high_five"}
+SKIP_POSTURE = {"high_five"}
+"""The paper skipped posture editing for the high five (METHOD.md §6)."""
 
 
 def _progress(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
-def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float, seed: int) -> dict:
+def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mhvlib.io import save_video, write_text_atomic
+    from mhvlib.viz import (
+        comparison_strip,
+        frame_strip,
+        interest_masks,
+        plot_contact_gap,
+        plot_disc_positions,
+        render_frames,
+        save_gif,
+        save_image,
+    )
+
+    a, b = result.original_a, result.original_b
+    _progress(f"[{tag}] saving videos A ({len(a)} frames), B ({len(b)} frames) and the edited "
+              f"pair ({len(result.a)} frames)")
+    save_video(a, tmp / "input_a")
+    save_video(b, tmp / "input_b")
+    save_video(result.a, tmp / "edited_a")
+    save_video(result.b, tmp / "edited_b")
+    _progress(f"[{tag}] rendering strips and plots")
+    hl_in = [interest_masks(a, result.interest_a), interest_masks(b, result.interest_b)]
+    save_image(frame_strip([a, b], n=6, highlight=hl_in), tmp / "simultaneous_strip.png")
+    save_image(comparison_strip(result, n=6), tmp / "comparison_strip.png")
+    for key, v in (("a", a), ("b", b)):
+        save_image(render_frames([v], [0], colour_by_bone=True, show_skeleton=True,
+                                 view=(1.0, -0.7, 0.25), title=v.name), tmp / f"bones_{key}.png")
+    fig = plot_contact_gap(report)
+    fig.savefig(tmp / "contact_gap.png", dpi=110)
+    plt.close(fig)
+    fig, axes = plt.subplots(len(result.segment_edits), 1,
+                             figsize=(7, 2.2 * len(result.segment_edits)), squeeze=False)
+    for i, ax in enumerate(axes[:, 0]):
+        plot_disc_positions(result, i, ax=ax)
+    fig.tight_layout()
+    fig.savefig(tmp / "disc_positions.png", dpi=110)
+    plt.close(fig)
+    if gif:
+        _progress(f"[{tag}] rendering edited.gif ({len(result.a)} frames)")
+        save_gif([result.a, result.b], tmp / "edited.gif",
+                 highlight=[interest_masks(result.a, result.interest_a),
+                            interest_masks(result.b, result.interest_b)])
+    write_text_atomic(tmp / "report.json", json.dumps(report, indent=2))
+
+
+def _summary(tag: str, report: dict) -> None:
+    _progress(
+        f"[{tag}] {report['total_frames']} frames; max contact gap: edited "
+        f"{report['after']['max_contact_gap_mm']:.2f} mm, simultaneous "
+        f"{report['simultaneous']['max_contact_gap_mm']:.0f} mm, durations equalised "
+        f"{report['duration_matched']['max_contact_gap_mm']:.0f} mm; max penetration "
+        f"{report['after']['max_penetration_mm']:.2f} mm")
+
+
+def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float, seed: int,
+                   gif: bool) -> dict:
     from data_synth import scenarios  # the CLI is the one place mhvlib reaches data_synth
-    from mhvlib.io import atomic_folder, save_video
-    from mhvlib.viz import frame_strip, render_frames, save_image
+    from mhvlib.editing import EditParams, edit_pair
+    from mhvlib.io import atomic_folder
+    from mhvlib.metrics import edit_report
 
     t0 = time.perf_counter()
     _progress(f"[{key}] capturing the two performers (resolution {resolution:g}) ...")
-    sc = scenarios.SCENARIOS[EXPERIMENTS[key]](seed=seed, resolution=resolution)
+    name = EXPERIMENTS[key]
+    sc = scenarios.SCENARIOS[name](seed=seed, resolution=resolution)
     t_capture = time.perf_counter() - t0
+    result = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
+                       sc.lateral, params=EditParams(skip_posture=name in SKIP_POSTURE),
+                       progress=lambda m: _progress(f"[{key}] {m}"))
+    _progress(f"[{key}] measuring the edit and both baselines")
+    t = time.perf_counter()
+    report = {"experiment": sc.name, "description": sc.description,
+              **edit_report(result, sc.lateral)}
+    report["runtime_s"]["metrics"] = round(time.perf_counter() - t, 3)
+    report["runtime_s"]["capture"] = round(t_capture, 3)
+    report["inputs"] = {
+        tag: {"frames": len(v), "segment_frames": list(seg), "fps": v.fps,
+              "height_m": round(float(np.ptp(v.frames[0].vertices[:, 2])), 4),
+              "vertices_per_frame": [int(n) for n in v.vertex_counts()]}
+        for tag, v, seg in (("a", sc.a, sc.segment_frames_a), ("b", sc.b, sc.segment_frames_b))
+    }
+    report["seed"], report["resolution"] = seed, resolution
     with atomic_folder(out / key, overwrite=overwrite) as tmp:
-        _progress(f"[{key}] saving videos A ({len(sc.a)} frames) and B ({len(sc.b)} frames)")
-        save_video(sc.a, tmp / "input_a")
-        save_video(sc.b, tmp / "input_b")
-        _progress(f"[{key}] rendering frame strips")
-        hl = [[sc.interest_a.vertex_mask(f, sc.a.skeleton, i) for i, f in enumerate(sc.a)],
-              [sc.interest_b.vertex_mask(f, sc.b.skeleton, i) for i, f in enumerate(sc.b)]]
-        save_image(frame_strip([sc.a, sc.b], n=6, highlight=hl), tmp / "simultaneous_strip.png")
-        for tag, v in (("a", sc.a), ("b", sc.b)):
-            save_image(render_frames([v], [0], colour_by_bone=True, show_skeleton=True,
-                                     view=(1.0, -0.7, 0.25), title=v.name),
-                       tmp / f"bones_{tag}.png")
-        report = {
-            "experiment": sc.name,
-            "description": sc.description,
-            "stage": "inputs",
-            "commands": list(sc.commands),
-            "frames_per_segment": list(sc.n_frames),
-            "inputs": {
-                tag: {
-                    "frames": len(v),
-                    "segment_frames": list(seg),
-                    "fps": v.fps,
-                    "height_m": float(np.ptp(v.frames[0].vertices[:, 2])),
-                    "vertices_per_frame": [int(n) for n in v.vertex_counts()],
-                }
-                for tag, v, seg in (("a", sc.a, sc.segment_frames_a),
-                                    ("b", sc.b, sc.segment_frames_b))
-            },
-            "runtime_s": {"capture": t_capture, "total": time.perf_counter() - t0},
-        }
-        (tmp / "report.json").write_text(json.dumps(report, indent=2), encoding="utf-8")
-    _progress(f"[{key}] done in {report['runtime_s']['total']:.1f} s -> {out / key}")
+        _write_outputs(tmp, result, report, key, gif)
+    _summary(key, report)
+    _progress(f"[{key}] done in {time.perf_counter() - t0:.1f} s -> {out / key}")
     return report
 
 
@@ -85,7 +147,55 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         if (out / key).exists() and not args.overwrite:
             raise MHVError(f"{out / key} exists; pass --overwrite to replace it")
     for key in keys:
-        _reproduce_one(key, out, args.overwrite, args.resolution, args.seed)
+        _reproduce_one(key, out, args.overwrite, args.resolution, args.seed, not args.no_gif)
+    return 0
+
+
+def _ints(text: str | None, what: str) -> list[int] | None:
+    if text is None:
+        return None
+    try:
+        return [int(x) for x in text.replace(";", ",").split(",") if x.strip()]
+    except ValueError:
+        raise ParameterError(f"{what} must be comma-separated integers, got {text!r}") from None
+
+
+def _floats(text: str, what: str, n: int) -> tuple[float, ...]:
+    try:
+        vals = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise ParameterError(f"{what} must be {n} comma-separated numbers, got {text!r}") from None
+    if len(vals) != n:
+        raise ParameterError(f"{what} must be {n} comma-separated numbers, got {text!r}")
+    return vals
+
+
+def _cmd_edit(args: argparse.Namespace) -> int:
+    from mhvlib.editing import EditParams, edit_pair
+    from mhvlib.interest import Interest
+    from mhvlib.io import atomic_folder, load_video
+    from mhvlib.metrics import edit_report
+
+    out = Path(args.out)
+    if out.exists() and not args.overwrite:
+        raise MHVError(f"{out} exists; pass --overwrite to replace it")
+    a, b = load_video(args.a), load_video(args.b)
+    bones = tuple(x.strip() for x in args.interest.split(",") if x.strip())
+    palm = _floats(args.palm_normal, "--palm-normal", 3)
+    interest = Interest(bones, palm_bone=args.palm_bone or bones[-1], palm_normal=palm)
+    frames = _ints(args.frames, "--frames")
+    lateral: object = "palm" if args.lateral == "palm" else np.array(
+        _floats(args.lateral, "--lateral", 3))
+    result = edit_pair(a, b, args.commands, frames, interest, interest, lateral,
+                       segments_a=_ints(args.segments_a, "--segments-a"),
+                       segments_b=_ints(args.segments_b, "--segments-b"),
+                       params=EditParams(skip_posture=args.skip_posture),
+                       progress=lambda m: _progress(f"[edit] {m}"))
+    report = {"experiment": f"{a.name} + {b.name}", **edit_report(result, lateral)}
+    with atomic_folder(out, overwrite=args.overwrite) as tmp:
+        _write_outputs(tmp, result, report, "edit", not args.no_gif)
+    _summary("edit", report)
+    _progress(f"[edit] done -> {out}")
     return 0
 
 
@@ -110,7 +220,29 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--resolution", type=float, default=150.0,
                    help="marching-cubes cells per stature (default: 150)")
     r.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    r.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
     r.set_defaults(func=_cmd_reproduce)
+    e = sub.add_parser("edit", help="edit two saved videos into contact (METHOD.md §5)")
+    e.add_argument("a", help="folder of video A (moved by position editing)")
+    e.add_argument("b", help="folder of video B")
+    e.add_argument("--commands", required=True,
+                   help='one command per segment, e.g. "C0,0;C0,0"')
+    e.add_argument("--frames", required=True, help="N_i per segment, e.g. 13,11")
+    e.add_argument("--out", required=True, help="output folder")
+    e.add_argument("--overwrite", action="store_true", help="replace an existing result")
+    e.add_argument("--interest", default="r_elbow,r_wrist",
+                   help="interest bones (default: r_elbow,r_wrist)")
+    e.add_argument("--palm-bone", default=None, help="bone of the palm (default: last interest "
+                   "bone)")
+    e.add_argument("--palm-normal", default="0,0.978,-0.208",
+                   help="palm normal in the palm bone's frame (default: data_synth's right hand)")
+    e.add_argument("--lateral", default="palm",
+                   help='side of a 0 face that touches: "palm" or x,y,z (default: palm)')
+    e.add_argument("--segments-a", default=None, help="segment boundary frames of A, e.g. 11")
+    e.add_argument("--segments-b", default=None, help="segment boundary frames of B")
+    e.add_argument("--skip-posture", action="store_true", help="skip posture editing")
+    e.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
+    e.set_defaults(func=_cmd_edit)
     i = sub.add_parser("info", help="summarise a saved video folder")
     i.add_argument("folder")
     i.set_defaults(func=_cmd_info)

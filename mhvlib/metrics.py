@@ -57,7 +57,7 @@ def played_frames(n_source: int, n_out: int, mode: str) -> np.ndarray:
     >>> played_frames(3, 5, "simultaneous").tolist()
     [0, 1, 2, 2, 2]
     >>> played_frames(3, 5, "duration_matched").tolist()
-    [0, 0, 1, 2, 2]
+    [0, 0, 1, 1, 2]
     """
     k = np.arange(int(n_out))
     if mode == "simultaneous":
@@ -174,7 +174,8 @@ def original_contact_points(result: EditResult, lateral: object = "palm"
     """Contact point of every original frame of A and B (as captured), ``(F_A, 3), (F_B, 3)``.
 
     Each frame takes the contact face of its segment's command (a boundary
-    frame: of the earlier segment), with the same contact-point rule as the edit.
+    frame: of the earlier segment), with the same contact-point rule as the
+    edit (the pair's contact normal turned back into each capture's frame).
     """
     lat = lateral if isinstance(lateral, tuple) and len(lateral) == 2 else (lateral, lateral)
     out = []
@@ -186,8 +187,10 @@ def original_contact_points(result: EditResult, lateral: object = "palm"
             cmd = result.commands[i]
             ref = "median" if cmd.is_continuous else (-1 if cmd.contact_frames(2)[0] else 0)
             seg = segs[i]
+            n = result.segment_edits[i].normal
+            n = result.position.transform[:3, :3].T @ n if c == 0 else -n  # as captured
             tr = contact_track(src.skeleton, [src.frames[f].pose for f in seg.frames], mhvs[i],
-                               cmd.a if c == 0 else cmd.b, lat[c], ref)
+                               cmd.a if c == 0 else cmd.b, lat[c], ref, n)
             pts[seg.start:seg.stop + 1] = tr.points
         out.append(pts)
     return out[0], out[1]

@@ -336,7 +336,7 @@ def towards(mhv: MHV, other: MHV) -> np.ndarray:
 
 
 def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None = None,
-                   band: float = 0.005) -> ContactPoints:
+                   band: float = 0.005, direction: np.ndarray | None = None) -> ContactPoints:
     """Representative contact point of every disc on face ``face``.
 
     ``+`` (``−``): the leading (trailing) extreme of the disc's interest
@@ -357,19 +357,32 @@ def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         out further in that direction is not mistaken for the palm) or
         vectors, e.g. towards the partner (:func:`towards`).
     band : float, default: 0.005
+    direction : (3,) or (N, 3) float, optional
+        The outward direction to take the support point in, used as given
+        (not projected on the disc plane) instead of the face's own: the
+        contact normal of a *pair* of faces (see
+        :func:`mhvlib.editing.track.pair_normal`).  ``lateral`` still picks
+        the palm bone's vertices for a ``0`` face with ``"palm"``.
     """
     face = Face.parse(face) if isinstance(face, str) else face
-    volumes = mhv.volumes
-    if face is Face.ZERO:
+    if direction is not None:
+        dirs = np.broadcast_to(np.asarray(direction, dtype=np.float64), (mhv.n_discs, 3)).copy()
+        n = np.linalg.norm(dirs, axis=1)
+        if not np.all(np.isfinite(dirs)) or np.any(n < 1e-9):
+            raise ParameterError("direction must be finite and non-zero")
+        dirs /= n[:, None]
+    elif face is Face.ZERO:
         if lateral is None:
             raise ParameterError("a 0 contact face needs a lateral direction ('palm' or a vector)")
         dirs = _lateral(mhv, lateral)
-        if isinstance(lateral, str) and mhv.palm_bone is not None and mhv.volume_bones:
-            volumes = tuple(V[b == mhv.palm_bone] if np.any(b == mhv.palm_bone) else V
-                            for V, b in zip(mhv.volumes, mhv.volume_bones))
     else:
         sign = 1.0 if face is Face.PLUS else -1.0
         dirs = np.tile(sign * mhv.direction, (mhv.n_discs, 1))
+    volumes = mhv.volumes
+    if (face is Face.ZERO and isinstance(lateral, str) and mhv.palm_bone is not None
+            and mhv.volume_bones):
+        volumes = tuple(V[b == mhv.palm_bone] if np.any(b == mhv.palm_bone) else V
+                        for V, b in zip(mhv.volumes, mhv.volume_bones))
     pts = np.empty((mhv.n_discs, 3))
     for k, (V, e) in enumerate(zip(volumes, dirs)):
         h = V @ e

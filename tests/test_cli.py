@@ -4,22 +4,55 @@ import pytest
 
 from mhvlib.cli import main
 
+OUTPUTS = ["bones_a.png", "bones_b.png", "comparison_strip.png", "contact_gap.png",
+           "disc_positions.png", "edited.gif", "edited_a", "edited_b", "input_a", "input_b",
+           "report.json", "simultaneous_strip.png"]
 
-def test_reproduce_writes_inputs_strips_and_report(tmp_path, capsys):
+
+def test_reproduce_writes_videos_figures_and_report(tmp_path, capsys):
     assert main(["reproduce", "high-five", "--out", str(tmp_path), "--resolution", "35"]) == 0
     out = tmp_path / "high-five"
-    names = sorted(p.name for p in out.iterdir())
-    assert names == ["bones_a.png", "bones_b.png", "input_a", "input_b", "report.json",
-                     "simultaneous_strip.png"]
+    assert sorted(p.name for p in out.iterdir()) == OUTPUTS
     report = json.loads((out / "report.json").read_text())
     assert report["commands"] == ["C+,+"] and report["frames_per_segment"] == [8]
+    assert report["total_frames"] == 8 and report["contact_frames"] == [7]
     assert report["inputs"]["a"]["frames"] == 8 and report["inputs"]["b"]["frames"] == 13
-    assert (out / "simultaneous_strip.png").stat().st_size > 10_000
+    assert report["after"]["max_contact_gap_mm"] <= 5.0
+    assert report["simultaneous"]["max_contact_gap_mm"] >= 50.0
+    assert report["duration_matched"]["max_contact_gap_mm"] >= 50.0
+    assert report["segments"][0]["posture"]["skipped"]  # as in the paper (METHOD.md §6)
+    for key in ("position", "posture", "motion", "surface", "total"):
+        assert report["runtime_s"][key] >= 0
+    assert (out / "comparison_strip.png").stat().st_size > 10_000
+    assert (out / "edited.gif").read_bytes()[:6] == b"GIF89a"
+    assert not list(tmp_path.glob(".*"))  # no temporary folder left behind
     assert "done" in capsys.readouterr().err
     # a second run refuses to overwrite, with one line and status 2
     assert main(["reproduce", "high-five", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--overwrite" in err[0]
+
+
+def test_edit_two_saved_videos(tmp_path, capsys, high_five_low):
+    from mhvlib.io import load_video, save_video
+
+    save_video(high_five_low.a, tmp_path / "a")
+    save_video(high_five_low.b, tmp_path / "b")
+    args = ["edit", str(tmp_path / "a"), str(tmp_path / "b"), "--commands", "C+,+",
+            "--frames", "10", "--out", str(tmp_path / "out"), "--no-gif", "--skip-posture"]
+    assert main(args) == 0
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["total_frames"] == 10 and report["after"]["max_contact_gap_mm"] <= 5.0
+    assert len(load_video(tmp_path / "out" / "edited_a")) == 10
+    capsys.readouterr()
+    # N outside [8, 13]: one line naming the range, status 2, nothing written
+    bad = args[:6] + ["20", "--out", str(tmp_path / "bad"), "--no-gif"]
+    assert main(bad) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "[8, 13]" in err[0]
+    assert not (tmp_path / "bad").exists()
+    assert main(args[:4] + ["C7,7"] + args[5:7] + ["--out", str(tmp_path / "bad")]) == 2
+    assert "unknown" in capsys.readouterr().err
 
 
 def test_info_and_user_errors(tmp_path, capsys, high_five_low):

@@ -33,7 +33,13 @@ from mhvlib.editing.posture import (
     skip_posture,
 )
 from mhvlib.editing.surface import DEFAULT_THRESHOLD, SurfaceFrame, SurfaceSources
-from mhvlib.editing.track import ContactTrack, attached_point, contact_track, reattach
+from mhvlib.editing.track import (
+    ContactTrack,
+    attached_point,
+    contact_track,
+    pair_normal,
+    reattach,
+)
 from mhvlib.errors import ParameterError, VideoError
 from mhvlib.ik import solve_ik
 from mhvlib.interest import Interest
@@ -63,8 +69,8 @@ class EditParams:
         Surface generation (METHOD.md §5.4).
     envelope_spacing : float, default: 0.006
         Grid cell of the MHV envelopes used by position editing, metres.
-    rotate : bool, default: True
-        Position editing may turn A about z.
+    rotate : {"facing", "icp", "none"}, default: "facing"
+        How position editing may turn A (see :func:`mhvlib.editing.position.edit_position`).
     ik_tol : float, default: 1e-7
         Metres.
     ik_iter : int, default: 200
@@ -76,7 +82,7 @@ class EditParams:
     motion_weights: tuple[float, float] = (1.0, 1.0)
     distortion_threshold: float = DEFAULT_THRESHOLD
     envelope_spacing: float = 0.006
-    rotate: bool = True
+    rotate: str = "facing"
     ik_tol: float = 1e-7
     ik_iter: int = 200
 
@@ -94,6 +100,8 @@ class SegmentEdit:
         The originals' disc counts ``N^A_i``, ``N^B_i``.
     tracks : (ContactTrack, ContactTrack)
         A's and B's original contact points (A in its edited placement).
+    normal : (3,) float64
+        The pair's contact normal, A towards B (:func:`~mhvlib.editing.track.pair_normal`).
     posture : PostureResult
     discs_a, discs_b : DiscResult
         New disc positions (the same object for continuous contact).
@@ -116,6 +124,7 @@ class SegmentEdit:
     n_a: int
     n_b: int
     tracks: tuple[ContactTrack, ContactTrack]
+    normal: np.ndarray
     posture: PostureResult
     discs_a: DiscResult
     discs_b: DiscResult
@@ -355,14 +364,15 @@ def edit_pair(
         poses_a = [A.frames[f].pose for f in sa.frames]
         poses_b = [b.frames[f].pose for f in sb.frames]
         ref = "median" if cmd.is_continuous else (-1 if cmd.contact_frames(2)[0] else 0)
-        ta = contact_track(ska, poses_a, placed[i], cmd.a, lat_a, ref)
-        tb = contact_track(skb, poses_b, mhvs_b[i], cmd.b, lat_b, ref)
+        n_ab = pair_normal(placed[i], mhvs_b[i], cmd.a, cmd.b, lat_a, lat_b)
+        ta = contact_track(ska, poses_a, placed[i], cmd.a, lat_a, ref, n_ab)
+        tb = contact_track(skb, poses_b, mhvs_b[i], cmd.b, lat_b, ref, -n_ab)
         if edits and edits[-1].command.a is cmd.a:  # the same part of the hand keeps touching
             old = edits[-1].tracks[0]
-            ta = reattach(ta, ska, poses_a, old.bones[0], old.local[0])
+            ta = reattach(ta, ska, poses_a, placed[i], old.bones[0], old.local[-1])
         if edits and edits[-1].command.b is cmd.b:
             old = edits[-1].tracks[1]
-            tb = reattach(tb, skb, poses_b, old.bones[0], old.local[0])
+            tb = reattach(tb, skb, poses_b, mhvs_b[i], old.bones[0], old.local[-1])
         first = prev is None
         st_a = poses_a[0] if first else prev[0]
         st_b = poses_b[0] if first else prev[1]
@@ -428,7 +438,7 @@ def edit_pair(
         pts_b += [s.point for s in sf_b[skip:]]
         prev = (sf_a[-1].frame.pose, sf_b[-1].frame.pose)
         edits.append(SegmentEdit(
-            cmd, n, sa.n_frames, sb.n_frames, (ta, tb), post, da, db, tg_a, tg_b,
+            cmd, n, sa.n_frames, sb.n_frames, (ta, tb), n_ab, post, da, db, tg_a, tg_b,
             np.array([r[1] for r in res_a]), np.array([r[1] for r in res_b]),
             np.array([sa.start + x.source for x in sf_a]),
             np.array([sb.start + x.source for x in sf_b]),

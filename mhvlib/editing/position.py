@@ -186,39 +186,54 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
     return np.concatenate([env.vertices[mask], cp.points])
 
 
-def facing_transform(points_a: np.ndarray, dir_a: np.ndarray, points_b: np.ndarray,
-                     dir_b: np.ndarray, rotate: bool = True) -> np.ndarray:
-    """The planar motion of A that turns its contact face to face B's and centres it on B's.
+def facing_transform(points_a: np.ndarray, centre_a: np.ndarray, points_b: np.ndarray,
+                     centre_b: np.ndarray, rotate: bool = True) -> np.ndarray:
+    """The planar motion of A that makes the two performers face each other across the contact.
 
-    A turns about z so that the floor-plane part of its outward face
-    direction ``dir_a`` points opposite B's ``dir_b`` (two faces that touch
-    face each other), then shifts so that the x, y centroids of the point
-    sets coincide.  ICP refines from here: started from the identity it
-    would match the nearest points of two faces a metre apart, a local
-    minimum with the faces turned anyhow.
+    A turns about z so that its reach (from its body centre to its contact
+    points, in the floor plane) points opposite B's reach, then shifts so
+    that the x, y centroids of the contact points coincide.  Two people who
+    touch hands stand on either side of the hands: this holds for every
+    command of table 1.
 
     Parameters
     ----------
     points_a, points_b : (n, 3), (m, 3) float
-    dir_a, dir_b : (3,) float
+        Contact points (or contact-face points).
+    centre_a, centre_b : (3,) float
+        Where each performer stands (e.g. :attr:`mhvlib.mhv.MHV.body_centre`).
     rotate : bool, default: True
         False keeps A's facing (translation only).
     """
+    Pa, Pb = np.asarray(points_a, float), np.asarray(points_b, float)
+    reach_a = (Pa.mean(axis=0) - np.asarray(centre_a, float))[:2]
+    reach_b = -(Pb.mean(axis=0) - np.asarray(centre_b, float))[:2]
     angle = 0.0
-    a, b = np.asarray(dir_a, float)[:2], -np.asarray(dir_b, float)[:2]
-    if rotate and np.linalg.norm(a) > 1e-6 and np.linalg.norm(b) > 1e-6:
-        angle = float(np.arctan2(b[1], b[0]) - np.arctan2(a[1], a[0]))
+    if rotate and np.linalg.norm(reach_a) > 1e-6 and np.linalg.norm(reach_b) > 1e-6:
+        angle = float(np.arctan2(reach_b[1], reach_b[0]) - np.arctan2(reach_a[1], reach_a[0]))
     R = rotation_z(angle)
-    ca = R @ np.asarray(points_a, float).mean(axis=0)
-    cb = np.asarray(points_b, float).mean(axis=0)
+    ca = R @ Pa.mean(axis=0)
+    cb = Pb.mean(axis=0)
     return Rt_to_T(R, np.array([cb[0] - ca[0], cb[1] - ca[1], 0.0]))
+
+
+ROTATE = ("facing", "icp", "none")
 
 
 def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
                   lateral_a: str | np.ndarray | None = None,
                   lateral_b: str | np.ndarray | None = None, spacing: float = 0.006,
-                  rotate: bool = True, max_iter: int = 100) -> PositionResult:
+                  rotate: str = "facing", max_iter: int = 100) -> PositionResult:
     """Position editing (METHOD.md §5.1): the planar motion of A that brings the faces together.
+
+    ICP of A's contact-face points onto B's, started from
+    :func:`facing_transform`.  **Decision** (``rotate="facing"``, the
+    default): the rotation about z is the facing rotation and ICP fits the
+    x, y translation.  Full planar ICP (``rotate="icp"``) turns A until its
+    face *coincides in shape* with B's, i.e. until A faces the same way as
+    B: on the high five it turned A by 171° onto B's body.  Two faces that
+    touch are mirror images across the contact, not copies, so the facing
+    is decided by where the bodies stand and ICP by where the faces are.
 
     Parameters
     ----------
@@ -230,16 +245,22 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
         Lateral directions of ``0`` faces.
     spacing : float, default: 0.006
         Envelope grid cell, metres.
-    rotate : bool, default: True
-        Allow the rotation about z (False: translation only).
+    rotate : {"facing", "icp", "none"}, default: "facing"
+        How A may turn: to face B (then ICP translates), by planar ICP from
+        the facing start, or not at all (translation only).
     max_iter : int, default: 100
     """
+    if rotate not in ROTATE:
+        raise ParameterError(f"rotate must be one of {ROTATE}, got {rotate!r}")
+    if mhv_a.body_centre is None or mhv_b.body_centre is None:
+        raise ParameterError("position editing needs the MHVs' body centres (build_mhv sets them)")
     fa, fb = Face.parse(face_a), Face.parse(face_b)
     Pa = face_point_set(mhv_a, fa, lateral_a, spacing)
     Pb = face_point_set(mhv_b, fb, lateral_b, spacing)
     ca, cb = contact_points(mhv_a, fa, lateral_a), contact_points(mhv_b, fb, lateral_b)
-    T0 = facing_transform(Pa, ca.directions.mean(0), Pb, cb.directions.mean(0), rotate)
-    if rotate:
+    T0 = facing_transform(ca.points, mhv_a.body_centre, cb.points, mhv_b.body_centre,
+                          rotate != "none")
+    if rotate == "icp":
         icp = planar_icp(Pa, Pb, max_iter=max_iter, init=T0)
     else:
         icp = planar_icp_translation(Pa, Pb, max_iter=max_iter, init=T0)

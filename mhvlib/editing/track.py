@@ -23,7 +23,7 @@ from mhvlib.mhv import MHV, contact_points
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.transforms import T_inv
 
-__all__ = ["ContactTrack", "attached_point", "contact_track", "reattach"]
+__all__ = ["ContactTrack", "attached_point", "contact_track", "pair_normal", "reattach"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,9 +90,34 @@ def _normalised(params: np.ndarray) -> np.ndarray:
     return s
 
 
+def pair_normal(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
+                lateral_a: str | np.ndarray | None = None,
+                lateral_b: str | np.ndarray | None = None) -> np.ndarray:
+    """The contact normal of a pair of faces, from A towards B, ``(3,)``.
+
+    Each face has its own outward direction (the axis for ``+``, minus the
+    axis for ``−``, the lateral direction for ``0``); two faces touch where
+    A's surface is extreme along ``n`` and B's along ``−n``, with
+    ``n = normalise(d_A − d_B)``.  Taking each face's support point in its
+    own direction instead makes two leading faces that both move upwards (a
+    high five) meet at their tops, side by side and interpenetrating.
+    **Decision**: the contact points of a pair are the support points along
+    this shared normal (in the same scene, i.e. after position editing).
+    """
+    da = contact_points(mhv_a, face_a, lateral_a).directions.mean(axis=0)
+    db = contact_points(mhv_b, face_b, lateral_b).directions.mean(axis=0)
+    n = da - db
+    norm = float(np.linalg.norm(n))
+    if norm < 1e-6:
+        raise GeometryError("the two contact faces point the same way; they cannot touch. "
+                            "Check the command or the lateral directions")
+    return n / norm
+
+
 def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Face | str,
                   lateral: str | np.ndarray | None = None,
-                  reference: str | int = "median") -> ContactTrack:
+                  reference: str | int = "median",
+                  direction: np.ndarray | None = None) -> ContactTrack:
     """Contact points of an MHV's face, attached to the skeleton.
 
     The contact point of every disc is found on the face
@@ -105,7 +130,8 @@ def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Fac
     per-disc points in the bone frame (``"median"``, for continuous contact,
     where the same part of the hand touches throughout) or the point of one
     disc (an index, for instantaneous contact: the touching frame's point).
-    Its world position in every disc then follows the bone smoothly.
+    Its world position in every disc follows the bone, snapped onto that
+    frame's surface (frames are meshed independently; see ``_on_surface``).
 
     Parameters
     ----------
@@ -117,6 +143,9 @@ def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Fac
     lateral : "palm" or array, optional
         For ``0`` faces; see :func:`mhvlib.mhv.contact_points`.
     reference : "median" or int, default: "median"
+    direction : (3,) float, optional
+        Take the support points in this direction (e.g. :func:`pair_normal`)
+        instead of the face's own.
 
     Raises
     ------
@@ -128,7 +157,7 @@ def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Fac
         raise GeometryError("this MHV has no per-vertex bones; build it with build_mhv")
     if len(poses) != mhv.n_discs:
         raise ParameterError(f"{len(poses)} poses for an MHV of {mhv.n_discs} discs")
-    cp = contact_points(mhv, face, lateral)
+    cp = contact_points(mhv, face, lateral, direction=direction)
     G = skeleton.fk(np.stack([p.root_translation for p in poses]),
                     np.stack([p.rotations for p in poses]))
     bones = np.empty(mhv.n_discs, dtype=np.int64)
@@ -148,14 +177,37 @@ def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Fac
         if not -mhv.n_discs <= k < mhv.n_discs:
             raise ParameterError(f"reference disc {reference} outside 0..{mhv.n_discs - 1}")
         b, q = int(bones[k]), local[k]
-    points = G[:, b, :3, :3] @ q + G[:, b, :3, 3]
+    points, local = _on_surface(mhv, G, b, q)
     return ContactTrack(cp.face, frozen(points), frozen(_normalised(mhv.params)),
-                        frozen(np.full(mhv.n_discs, b)), frozen(np.tile(q, (mhv.n_discs, 1))),
-                        mhv.frames, cp.directions)
+                        frozen(np.full(mhv.n_discs, b)), frozen(local), mhv.frames,
+                        cp.directions)
 
 
-def reattach(track: ContactTrack, skeleton: Skeleton, poses: Sequence[Pose], bone: int,
-             local: np.ndarray) -> ContactTrack:
+def _on_surface(mhv: MHV, G: np.ndarray, bone: int, q: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The body point ``q`` of ``bone`` in every disc, snapped onto that frame's surface.
+
+    Every frame is meshed on its own, so a point fixed in the bone frame sits
+    a little in or out of the captured surface from frame to frame; snapping
+    it to the nearest surface point keeps the contact point *on* the mesh
+    that is later deformed (a gap between two contact points is then a gap
+    between two surfaces).  Returns world points and bone-frame points, ``(N, 3)`` each.
+    """
+    import igl
+
+    points = G[:, bone, :3, :3] @ q + G[:, bone, :3, 3]
+    local = np.tile(q, (len(points), 1))
+    for k, (V, F) in enumerate(zip(mhv.volumes, mhv.volume_faces)):
+        if len(F) == 0:
+            continue
+        _, _, C = igl.point_mesh_squared_distance(points[k][None], V, F)
+        points[k] = C[0]
+        local[k] = (T_inv(G[k, bone]) @ np.append(C[0], 1.0))[:3]
+    return points, local
+
+
+def reattach(track: ContactTrack, skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV,
+             bone: int, local: np.ndarray) -> ContactTrack:
     """The same track with its contact point moved to ``local`` on ``bone``.
 
     Used when consecutive segments touch with the same face: the point of the
@@ -163,8 +215,7 @@ def reattach(track: ContactTrack, skeleton: Skeleton, poses: Sequence[Pose], bon
     """
     G = skeleton.fk(np.stack([p.root_translation for p in poses]),
                     np.stack([p.rotations for p in poses]))
-    q = np.asarray(local, dtype=np.float64)
-    points = G[:, int(bone), :3, :3] @ q + G[:, int(bone), :3, 3]
-    return ContactTrack(track.face, frozen(points), track.s, frozen(np.full(track.n_discs,
-                                                                            int(bone))),
-                        frozen(np.tile(q, (track.n_discs, 1))), track.frames, track.directions)
+    points, loc = _on_surface(mhv, G, int(bone), np.asarray(local, dtype=np.float64))
+    return ContactTrack(track.face, frozen(points), track.s,
+                        frozen(np.full(track.n_discs, int(bone))), frozen(loc), track.frames,
+                        track.directions)

@@ -4,6 +4,13 @@
 them only when a function that needs them runs.
 """
 
+from mhvlib.viz.edit_view import (
+    comparison_strip,
+    interest_masks,
+    plot_contact_gap,
+    plot_disc_positions,
+    save_gif,
+)
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, render_mhv
 from mhvlib.viz.render import (
     bone_colours,
@@ -16,6 +23,11 @@ from mhvlib.viz.render import (
 __all__ = [
     "FACE_COLOURS",
     "bone_colours",
+    "comparison_strip",
+    "interest_masks",
+    "plot_contact_gap",
+    "plot_disc_positions",
+    "save_gif",
     "frame_strip",
     "plot_disc_spacing",
     "render_frames",

@@ -1,0 +1,153 @@
+"""Views of an edit: before/after strips (figures 15, 17), the contact gap plot, a GIF."""
+
+from __future__ import annotations
+
+import io
+import os
+from collections.abc import Sequence
+
+import numpy as np
+
+from mhvlib.editing.pipeline import EditResult
+from mhvlib.errors import ParameterError
+from mhvlib.io.atomic import write_bytes_atomic
+from mhvlib.metrics import played_frames
+from mhvlib.video import Video3D
+from mhvlib.viz.render import _bounds, frame_strip, render_frames
+
+__all__ = ["comparison_strip", "interest_masks", "plot_contact_gap", "plot_disc_positions",
+           "save_gif"]
+
+BASELINE_STYLE = {
+    "after": ("edited", "#2ca02c", "-"),
+    "simultaneous": ("simultaneous playback", "#d62728", "--"),
+    "duration_matched": ("durations equalised", "#ff7f0e", ":"),
+}
+
+
+def interest_masks(video: Video3D, interest) -> list[np.ndarray]:
+    """Per frame, the interest volume's vertex mask (for highlighting)."""
+    return [interest.vertex_mask(f, video.skeleton, i) for i, f in enumerate(video)]
+
+
+def comparison_strip(result: EditResult, n: int = 6, **kwargs) -> np.ndarray:
+    """Originals played simultaneously (top) against the edited pair (bottom), ``n`` columns.
+
+    The interest volumes are highlighted; each row keeps one camera.
+
+    Returns
+    -------
+    image : (2 * height, n * width, 3) uint8
+    """
+    n_out = result.n_output_frames
+    picks = np.unique(np.linspace(0, n_out - 1, max(1, int(n))).round().astype(int))
+    fa = played_frames(len(result.original_a), n_out, "simultaneous")
+    fb = played_frames(len(result.original_b), n_out, "simultaneous")
+    top = frame_strip(
+        [result.original_a, result.original_b], [[int(fa[k]), int(fb[k])] for k in picks],
+        highlight=[interest_masks(result.original_a, result.interest_a),
+                   interest_masks(result.original_b, result.interest_b)],
+        labels=[f"as captured, frame {k}" for k in picks], **kwargs)
+    bottom = frame_strip(
+        [result.a, result.b], [[int(k), int(k)] for k in picks],
+        highlight=[interest_masks(result.a, result.interest_a),
+                   interest_masks(result.b, result.interest_b)],
+        labels=[f"edited, frame {k}" for k in picks], **kwargs)
+    return np.concatenate([top, bottom], axis=0)
+
+
+def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):
+    """Contact gap per contact frame: the edit against both baselines (log scale).
+
+    Parameters
+    ----------
+    report : dict
+        From :func:`mhvlib.metrics.edit_report`.
+    threshold_mm : float, default: 5
+        Drawn as a horizontal line (the reproduction target).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 3.6))
+    else:
+        fig = ax.figure
+    for key, (label, colour, style) in BASELINE_STYLE.items():
+        if key not in report:
+            continue
+        m = report[key]
+        gap = np.maximum(np.asarray(m["contact_gap_mm"], dtype=float), 1e-3)
+        marker = "o" if len(gap) < 3 else None
+        ax.plot(m["frames"], gap, style, color=colour, marker=marker, lw=2,
+                label=f"{label} (max {m['max_contact_gap_mm']:.1f} mm)")
+    ax.axhline(threshold_mm, color="black", lw=0.8)
+    ax.text(ax.get_xlim()[0], threshold_mm * 1.15, f" {threshold_mm:g} mm", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xlabel("output frame (contact frames only)")
+    ax.set_ylabel("contact gap, mm")
+    ax.set_title(f"{report.get('experiment', '')} {' '.join(report['commands'])}".strip())
+    ax.legend(fontsize=8, loc="center right")
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_disc_positions(result: EditResult, segment: int = 0, ax=None):
+    """Disc positions of one segment: A's and B's originals and the edit (figure 10)."""
+    import matplotlib.pyplot as plt
+
+    if not 0 <= segment < len(result.segment_edits):
+        raise ParameterError(f"segment must be in 0..{len(result.segment_edits) - 1}")
+    e = result.segment_edits[segment]
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 2.2))
+    else:
+        fig = ax.figure
+    rows = [("A original", e.tracks[0].s), ("B original", e.tracks[1].s)]
+    if e.discs_a is e.discs_b:
+        rows.append((f"edited (N = {e.n_frames})", e.discs_a.s))
+    else:
+        rows += [(f"A edited (N = {e.n_frames})", e.discs_a.s),
+                 (f"B edited (N = {e.n_frames})", e.discs_b.s)]
+    for r, (name, s) in enumerate(rows):
+        y = len(rows) - 1 - r
+        ax.plot([0, 1], [y, y], color="#999999", lw=1, zorder=1)
+        ax.scatter(s, np.full_like(s, y), s=50, zorder=2, edgecolor="black", linewidth=0.5,
+                   c=np.arange(len(s)), cmap="viridis")
+        ax.text(-0.02, y, f"{name}, {len(s)} discs", ha="right", va="center", fontsize=9)
+    ax.set_xlim(-0.02, 1.02)
+    ax.set_ylim(-0.6, len(rows) - 0.4)
+    ax.set_yticks([])
+    ax.set_xlabel("normalised axis position")
+    ax.set_title(f"segment {segment + 1} ({e.command}): disc positions")
+    fig.tight_layout()
+    return fig
+
+
+def save_gif(videos: Sequence[Video3D], path: str | os.PathLike,
+             highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
+             size: tuple[int, int] = (420, 360), view: tuple[float, float, float] = (0.2, -1, 0.3),
+             fps: float | None = None) -> None:
+    """An animated GIF of videos played together (one camera for all frames), written atomically."""
+    from PIL import Image
+
+    n = max(len(v) for v in videos)
+    bounds = _bounds(videos, [list(range(len(v))) for v in videos])
+    images = []
+    for k in range(n):
+        hl = None
+        if highlight is not None:
+            hl = [None if h is None else h[min(k, len(h) - 1)] for h in highlight]
+        img = render_frames(videos, [k] * len(videos), highlight=hl, bounds=bounds, view=view,
+                            size=size, title=f"frame {k}")
+        images.append(Image.fromarray(img))
+    rate = float(fps if fps is not None else videos[0].fps)
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
+                   duration=int(round(1000 / rate)), loop=0)
+    write_bytes_atomic(path, buf.getvalue())
