@@ -39,3 +39,13 @@ def high_five_low():
     from data_synth import scenarios
 
     return scenarios.high_five(seed=0, resolution=LOW_RES)
+
+
+@pytest.fixture(scope="session")
+def handshake_edit(handshake_low):
+    """The handshake edit (C0,0 twice, N = 13, 11) on the low-resolution scenario."""
+    from mhvlib.editing import edit_pair
+
+    sc = handshake_low
+    return edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
+                     sc.lateral)

@@ -149,5 +149,5 @@ def save_gif(videos: Sequence[Video3D], path: str | os.PathLike,
     rate = float(fps if fps is not None else videos[0].fps)
     buf = io.BytesIO()
     images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
-                   duration=int(round(1000 / rate)), loop=0)
+                   duration=round(1000 / rate), loop=0)
     write_bytes_atomic(path, buf.getvalue())
