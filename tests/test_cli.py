@@ -48,8 +48,9 @@ def test_edit_two_saved_videos(tmp_path, capsys, high_five_low):
     # N outside [8, 13]: one line naming the range, status 2, nothing written
     bad = args[:6] + ["20", "--out", str(tmp_path / "bad"), "--no-gif"]
     assert main(bad) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "[8, 13]" in err[0]
+    err = capsys.readouterr().err
+    errors = [line for line in err.splitlines() if line.startswith("mhv: error")]
+    assert len(errors) == 1 and "[8, 13]" in errors[0] and "Traceback" not in err
     assert not (tmp_path / "bad").exists()
     assert main(args[:4] + ["C7,7"] + args[5:7] + ["--out", str(tmp_path / "bad")]) == 2
     assert "unknown" in capsys.readouterr().err

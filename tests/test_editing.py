@@ -272,3 +272,27 @@ def test_skipping_posture_keeps_the_postures(high_five_low):
     post = r.segment_edits[0].posture
     assert post.skipped and post.iterations == 0
     assert len(r.a) == 8 and r.contact_gap.max() < 0.005
+
+
+def test_editor_reruns_only_what_a_change_invalidates(handshake_low, handshake_edit):
+    from mhvlib.editing import Editor
+
+    sc = handshake_low
+    ed = Editor(sc.a, sc.b, sc.interest_a, sc.interest_b, sc.lateral)
+    assert ed.disc_ranges() == [(12, 16), (11, 12)]
+    first = ed.edit(sc.commands, (13, 11))
+    assert ed.ran == ["position", "posture 1", "motion 1", "surface 1", "posture 2", "motion 2",
+                      "surface 2"]
+    np.testing.assert_allclose(first.a.frames[5].vertices, handshake_edit.a.frames[5].vertices)
+    second = ed.edit(sc.commands, (13, 12))  # N_2 changed
+    assert ed.ran == ["motion 2", "surface 2"]
+    assert len(second.a) == 13 + 12 - 1 and second.contact_gap.max() < 0.005
+    # segment 1 is untouched, the shared boundary frame too
+    for k in range(13):
+        assert second.a.frames[k] is first.a.frames[k]
+    ed.edit(sc.commands, (14, 12))  # N_1 changed: segment 2 starts from the same last disc
+    assert ed.ran == ["motion 1", "surface 1"]
+    ed.edit(sc.commands, (14, 12), EditParams(motion_lambda=0.1))
+    assert ed.ran == ["motion 1", "surface 1", "motion 2", "surface 2"]
+    ed.edit(sc.commands, (14, 12), EditParams(posture=PostureWeights(w_sub=2.0)))
+    assert "posture 1" in ed.ran and "posture 2" in ed.ran and "position" not in ed.ran

@@ -5,7 +5,14 @@
 §5.4); :func:`edit_pair` runs them all.
 """
 
-from mhvlib.editing.pipeline import EditParams, EditResult, SegmentEdit, edit_pair, output_segments
+from mhvlib.editing.pipeline import (
+    EditParams,
+    EditResult,
+    Editor,
+    SegmentEdit,
+    edit_pair,
+    output_segments,
+)
 from mhvlib.editing.position import (
     PlanarICPResult,
     PositionResult,
@@ -18,6 +25,7 @@ from mhvlib.editing.posture import PostureResult, PostureWeights, edit_posture
 __all__ = [
     "EditParams",
     "EditResult",
+    "Editor",
     "PlanarICPResult",
     "PositionResult",
     "PostureResult",

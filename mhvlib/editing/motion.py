@@ -263,7 +263,8 @@ def _with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
 def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
                main: np.ndarray, start: Pose, end: Pose,
                sub_delta: tuple[np.ndarray, np.ndarray], s: np.ndarray, targets: np.ndarray,
-               fixed_start: bool, ik_tol: float = 1e-7, ik_iter: int = 200) -> list[DiscPose]:
+               fixed_start: bool, ik_tol: float = 1e-7, ik_iter: int = 200,
+               with_end: bool = True) -> list[DiscPose]:
     """Poses of the new discs by IK (METHOD.md §5.3 c).
 
     Parameters
@@ -285,6 +286,9 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
         The first disc is the previous segment's last pose: keep it as it is.
     ik_tol, ik_iter : float, int
         Passed to :func:`mhvlib.ik.solve_ik`.
+    with_end : bool, default: True
+        The last given disc is the segment's last (IK starts from ``end``);
+        False when the caller solves the last disc itself.
     """
     main = np.asarray(main, dtype=np.int64)
     d_st = start.rotations[main] - _with_delta(originals[0], sub_delta).rotations[main]
@@ -298,7 +302,7 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
             continue
         if k == 0:
             init, j = start, 0
-        elif k == n - 1:
+        elif k == n - 1 and with_end:
             init, j = end, track.n_discs - 1
         else:
             base = _with_delta(originals[j], sub_delta)

@@ -48,7 +48,7 @@ from mhvlib.segmentation import Segment, segment_video, segments_from_boundaries
 from mhvlib.skeleton import Pose
 from mhvlib.video import Video3D
 
-__all__ = ["EditParams", "EditResult", "SegmentEdit", "edit_pair", "output_segments"]
+__all__ = ["EditParams", "EditResult", "Editor", "SegmentEdit", "edit_pair", "output_segments"]
 
 
 @dataclass(frozen=True)
@@ -271,6 +271,341 @@ def _surface(gen: SurfaceSources, track: ContactTrack, skeleton, main, dp: DiscP
     return sf, residual
 
 
+@dataclass(frozen=True, eq=False)
+class _Posture:
+    """Segment i after posture editing: what motion editing of any N_i starts from."""
+
+    tracks: tuple[ContactTrack, ContactTrack]
+    normal: np.ndarray
+    posture: PostureResult
+    deltas: tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+    starts: tuple[np.ndarray, np.ndarray]
+    ends: tuple[np.ndarray, np.ndarray]
+    gens: tuple[SurfaceSources, SurfaceSources]
+    originals: tuple[list[Pose], list[Pose]]
+    first: bool
+    last: tuple[tuple[SurfaceFrame, float], tuple[SurfaceFrame, float]]
+    """The segment's last disc (mesh, IK residual): independent of N_i."""
+    seconds: float
+
+
+@dataclass(frozen=True, eq=False)
+class _Motion:
+    discs: tuple[DiscResult, DiscResult]
+    targets: tuple[np.ndarray, np.ndarray]
+    poses: tuple[list[DiscPose], list[DiscPose]]
+    seconds: float
+
+
+@dataclass(frozen=True, eq=False)
+class _Surface:
+    frames: tuple[list[SurfaceFrame], list[SurfaceFrame]]
+    residuals: tuple[np.ndarray, np.ndarray]
+    seconds: float
+
+
+class Editor:
+    """An edit problem whose stages are cached: re-running only what a change invalidates.
+
+    The inputs, their motion segments and MHVs are fixed at construction;
+    :meth:`edit` takes the commands, the disc counts and the parameters.
+    Every stage result is kept under a key of exactly what it depends on:
+
+    * position editing: the first command's faces, the envelope spacing, ``rotate``;
+    * posture editing of segment ``i`` (and its last disc, which does not depend
+      on ``N_i``): position, the commands up to ``i``, the posture, IK and
+      distortion parameters;
+    * motion editing of segment ``i``: its posture key, ``N_i``, ``λ`` and the weights;
+    * surface generation of segment ``i``: its motion key.
+
+    So changing ``N_2`` re-runs motion editing and surface generation of
+    segment 2 only (:attr:`ran` lists what the last call ran); this is what
+    lets the notebook widgets answer while a slider moves.
+
+    Parameters
+    ----------
+    a, b : Video3D
+    interest_a, interest_b : Interest
+    lateral : "palm", (3,) array, or a pair of them, default: "palm"
+    segments_a, segments_b : boundaries or Segments, optional
+    progress : callable, optional
+    """
+
+    def __init__(self, a: Video3D, b: Video3D, interest_a: Interest, interest_b: Interest,
+                 lateral: object = "palm",
+                 segments_a: Sequence[int] | Sequence[Segment] | None = None,
+                 segments_b: Sequence[int] | Sequence[Segment] | None = None,
+                 progress: Callable[[str], None] | None = None) -> None:
+        if a.fps != b.fps:
+            raise VideoError(f"A runs at {a.fps} fps and B at {b.fps} fps; resample one first")
+        self.a, self.b = a, b
+        self.interest_a, self.interest_b = interest_a, interest_b
+        self.lateral = _laterals(lateral)
+        self._say = progress or (lambda _msg: None)
+        t = time.perf_counter()
+        self.segments_a = _segments(a, interest_a, segments_a)
+        self.segments_b = _segments(b, interest_b, segments_b)
+        if len(self.segments_a) != len(self.segments_b):
+            raise ParameterError(
+                f"A has {len(self.segments_a)} motion segments and B {len(self.segments_b)}; "
+                "the method pairs segments one to one (METHOD.md §5): give segment boundaries "
+                "(segments_a / segments_b) so that both have the same number")
+        self._say(f"segments: A {[s.n_frames for s in self.segments_a]}, "
+                  f"B {[s.n_frames for s in self.segments_b]} frames")
+        self.mhvs_a = build_mhvs(a, interest_a, self.segments_a)
+        self.mhvs_b = build_mhvs(b, interest_b, self.segments_b)
+        self.mhv_seconds = time.perf_counter() - t
+        self.main_a = interest_a.main_indices(a.skeleton)
+        self.main_b = interest_b.main_indices(b.skeleton)
+        self._cache: dict = {}
+        self.ran: list[str] = []
+
+    @property
+    def n_segments(self) -> int:
+        return len(self.segments_a)
+
+    def disc_ranges(self) -> list[tuple[int, int]]:
+        """The allowed ``N_i`` per segment, ``[(lo, hi), ...]``."""
+        return [(min(x.n_frames, y.n_frames), max(x.n_frames, y.n_frames))
+                for x, y in zip(self.segments_a, self.segments_b)]
+
+    # ------------------------------------------------------------------ stages
+    def _cached(self, key: tuple, name: str, make: Callable[[], object]) -> object:
+        if key not in self._cache:
+            self._cache[key] = make()
+            self.ran.append(name)
+        return self._cache[key]
+
+    def _position(self, cmd: Command, p: EditParams) -> tuple:
+        def make():
+            t = time.perf_counter()
+            self._say("position editing (facing, then planar ICP)")
+            pos = edit_position(self.mhvs_a[0], self.mhvs_b[0], cmd.a, cmd.b, *self.lateral,
+                                p.envelope_spacing, p.rotate)
+            A = self.a.transformed(pos.transform)
+            placed = tuple(m.transformed(pos.transform) for m in self.mhvs_a)
+            return pos, A, placed, time.perf_counter() - t
+
+        return self._cached(("position", cmd.a, cmd.b, p.envelope_spacing, p.rotate),
+                            "position", make)
+
+    def _posture_key(self, i: int, cmds: tuple[Command, ...], p: EditParams) -> tuple:
+        return ("posture", i, cmds[0].a, cmds[0].b, cmds[:i + 1], p.envelope_spacing, p.rotate,
+                p.posture, p.skip_posture, p.ik_tol, p.ik_iter, p.distortion_threshold)
+
+    def _posture(self, i: int, cmds: tuple[Command, ...], p: EditParams) -> _Posture:
+        return self._cached(self._posture_key(i, cmds, p), f"posture {i + 1}",
+                            lambda: self._make_posture(i, cmds, p))
+
+    def _make_posture(self, i: int, cmds: tuple[Command, ...], p: EditParams) -> _Posture:
+        t = time.perf_counter()
+        _, A, placed, _ = self._position(cmds[0], p)
+        cmd = cmds[i]
+        prev = self._posture(i - 1, cmds, p) if i > 0 else None
+        ska, skb = self.a.skeleton, self.b.skeleton
+        lat_a, lat_b = self.lateral
+        sa, sb = self.segments_a[i], self.segments_b[i]
+        poses_a = [A.frames[f].pose for f in sa.frames]
+        poses_b = [self.b.frames[f].pose for f in sb.frames]
+        ref = "median" if cmd.is_continuous else (-1 if cmd.contact_frames(2)[0] else 0)
+        n_ab = pair_normal(placed[i], self.mhvs_b[i], cmd.a, cmd.b, lat_a, lat_b)
+        ta = contact_track(ska, poses_a, placed[i], cmd.a, lat_a, ref, n_ab)
+        tb = contact_track(skb, poses_b, self.mhvs_b[i], cmd.b, lat_b, ref, -n_ab)
+        if prev is not None and cmds[i - 1].a is cmd.a:  # the same part keeps touching
+            old = prev.tracks[0]
+            ta = reattach(ta, ska, poses_a, placed[i], old.bones[0], old.local[-1])
+        if prev is not None and cmds[i - 1].b is cmd.b:
+            old = prev.tracks[1]
+            tb = reattach(tb, skb, poses_b, self.mhvs_b[i], old.bones[0], old.local[-1])
+        first = prev is None
+        if first:
+            zero_a = (np.zeros(3), np.zeros((ska.n_joints, 3)))
+            zero_b = (np.zeros(3), np.zeros((skb.n_joints, 3)))
+            st_a, st_b, delta_a, delta_b = poses_a[0], poses_b[0], zero_a, zero_b
+        else:
+            st_a, st_b = prev.last[0][0].frame.pose, prev.last[1][0].frame.pose
+            delta_a, delta_b = prev.deltas
+        side_a = make_side(ska, st_a, _with_delta(poses_a[-1], delta_a), ta, self.main_a,
+                           p.posture, first and cmd.uses_start, cmd.uses_end, first)
+        side_b = make_side(skb, st_b, _with_delta(poses_b[-1], delta_b), tb, self.main_b,
+                           p.posture, first and cmd.uses_start, cmd.uses_end, first)
+        self._say(f"segment {i + 1} ({cmd}): posture editing"
+                  + (" skipped" if p.skip_posture else " (conjugate gradients)"))
+        post = skip_posture(side_a, side_b) if p.skip_posture else edit_posture(
+            side_a, side_b, cmd, p.posture)
+        if first:
+            delta_a = (np.array(post.sub_delta_a[0]), np.array(post.sub_delta_a[1]))
+            delta_b = (np.array(post.sub_delta_b[0]), np.array(post.sub_delta_b[1]))
+        if first:
+            starts = (attached_point(ska, post.start_a, ta.bones[0], ta.local[0]),
+                      attached_point(skb, post.start_b, tb.bones[0], tb.local[0]))
+        else:  # the previous segment's last output
+            starts = (prev.last[0][0].point, prev.last[1][0].point)
+        ends = (attached_point(ska, post.end_a, ta.bones[-1], ta.local[-1]),
+                attached_point(skb, post.end_b, tb.bones[-1], tb.local[-1]))
+        if cmd.is_continuous or cmd.contact_frames(2)[0] == 1:  # the end frame touches
+            meet = 0.5 * (ends[0] + ends[1])
+            ends = (meet, meet.copy())
+        if first and (cmd.is_continuous or cmd.contact_frames(2)[0] == 0):
+            meet = 0.5 * (starts[0] + starts[1])
+            starts = (meet, meet.copy())
+        gens = (SurfaceSources(ska, [A.frames[f] for f in sa.frames],
+                               self.interest_a.point_index(ska), self.main_a,
+                               p.distortion_threshold, ta.points),
+                SurfaceSources(skb, [self.b.frames[f] for f in sb.frames],
+                               self.interest_b.point_index(skb), self.main_b,
+                               p.distortion_threshold, tb.points))
+        last = []
+        for sk, tr, main, pose, end, gen in ((ska, ta, self.main_a, post.end_a, ends[0], gens[0]),
+                                             (skb, tb, self.main_b, post.end_b, ends[1],
+                                              gens[1])):
+            res = solve_ik(sk, pose, int(tr.bones[-1]), end, main, tol=p.ik_tol,
+                           max_iter=p.ik_iter, local_point=tr.local[-1])
+            last.append(_surface(gen, tr, sk, main,
+                                 DiscPose(res.pose, tr.n_discs - 1, res.residual,
+                                          res.iterations), end, p))
+        return _Posture((ta, tb), n_ab, post, (delta_a, delta_b), starts, ends, gens,
+                        (poses_a, poses_b), first, (last[0], last[1]),
+                        time.perf_counter() - t)
+
+    def _motion(self, i: int, cmds: tuple[Command, ...], n: int, p: EditParams) -> _Motion:
+        key = ("motion", self._posture_key(i, cmds, p), n, p.motion_lambda, p.motion_weights)
+        return self._cached(key, f"motion {i + 1}", lambda: self._make_motion(i, cmds, n, p))
+
+    def _make_motion(self, i: int, cmds: tuple[Command, ...], n: int, p: EditParams) -> _Motion:
+        st = self._posture(i, cmds, p)
+        t = time.perf_counter()
+        cmd = cmds[i]
+        ta, tb = st.tracks
+        self._say(f"segment {i + 1}: motion editing, N = {n} "
+                  f"(originals {ta.n_discs}, {tb.n_discs})")
+        if cmd.is_continuous:
+            da = db = optimise_discs(n, [ta.s, tb.s], p.motion_lambda, p.motion_weights)
+            tg_a, tg_b = contact_targets([ta, tb], da.s, list(st.starts), list(st.ends), True)
+        else:
+            da = optimise_discs(n, [ta.s], p.motion_lambda)
+            db = optimise_discs(n, [tb.s], p.motion_lambda)
+            tg_a = contact_targets([ta], da.s, [st.starts[0]], [st.ends[0]], False)[0]
+            tg_b = contact_targets([tb], db.s, [st.starts[1]], [st.ends[1]], False)[0]
+        post = st.posture
+        poses = []
+        for sk, originals, tr, main, start, end, delta, s, tg in (
+                (self.a.skeleton, st.originals[0], ta, self.main_a, post.start_a, post.end_a,
+                 st.deltas[0], da.s, tg_a),
+                (self.b.skeleton, st.originals[1], tb, self.main_b, post.start_b, post.end_b,
+                 st.deltas[1], db.s, tg_b)):
+            dp = disc_poses(sk, originals, tr, main, start, end, delta, s[:-1], tg[:-1],
+                            not st.first, p.ik_tol, p.ik_iter, with_end=False)
+            poses.append(dp)
+        return _Motion((da, db), (tg_a, tg_b), (poses[0], poses[1]), time.perf_counter() - t)
+
+    def _surface_stage(self, i: int, cmds: tuple[Command, ...], n: int, p: EditParams
+                       ) -> _Surface:
+        key = ("surface", self._posture_key(i, cmds, p), n, p.motion_lambda, p.motion_weights)
+        return self._cached(key, f"surface {i + 1}",
+                            lambda: self._make_surface(i, cmds, n, p))
+
+    def _make_surface(self, i: int, cmds: tuple[Command, ...], n: int, p: EditParams
+                      ) -> _Surface:
+        st = self._posture(i, cmds, p)
+        mo = self._motion(i, cmds, n, p)
+        t = time.perf_counter()
+        self._say(f"segment {i + 1}: surface generation ({n} frames each)")
+        frames, residuals = [], []
+        for c, (sk, tr, main) in enumerate(((self.a.skeleton, st.tracks[0], self.main_a),
+                                            (self.b.skeleton, st.tracks[1], self.main_b))):
+            out = []
+            for k, (dp, tg) in enumerate(zip(mo.poses[c], mo.targets[c][:-1])):
+                if k == 0 and not st.first:  # the previous segment's last frame
+                    out.append(self._posture(i - 1, cmds, p).last[c])
+                else:
+                    out.append(_surface(st.gens[c], tr, sk, main, dp, tg, p))
+            out.append(st.last[c])
+            frames.append([o[0] for o in out])
+            residuals.append(np.array([o[1] for o in out]))
+        return _Surface((frames[0], frames[1]), (residuals[0], residuals[1]),
+                        time.perf_counter() - t)
+
+    # ------------------------------------------------------------------ the edit
+    def edit(self, commands: Sequence[str | Command] | str, n_frames: Sequence[int],
+             params: EditParams | None = None) -> EditResult:
+        """Run (or reuse) every stage for these commands and disc counts.
+
+        Raises
+        ------
+        ParameterError
+            Commands and segments disagree in number, or an ``N_i`` is outside its range.
+        """
+        p = EditParams() if params is None else params
+        t_all = time.perf_counter()
+        self.ran = []
+        cmds = _parse_commands(commands)
+        try:
+            ns = [int(n) for n in n_frames]
+        except (TypeError, ValueError):
+            raise ParameterError(f"n_frames must be integers, got {n_frames!r}") from None
+        if len(cmds) != self.n_segments:
+            raise ParameterError(
+                f"A and B have {self.n_segments} motion segments, but {len(cmds)} commands were "
+                "given; give one command per segment, or segment boundaries "
+                "(segments_a / segments_b) that make as many segments as commands")
+        if len(ns) != len(cmds):
+            raise ParameterError(f"{len(cmds)} commands but {len(ns)} disc counts; give one N_i "
+                                 "per segment")
+        for i, (sa, sb, n) in enumerate(zip(self.segments_a, self.segments_b, ns)):
+            check_disc_count(n, sa.n_frames, sb.n_frames, i)
+        rt = {"mhv": self.mhv_seconds if "built" not in self._cache else 0.0}
+        self._cache["built"] = True
+        pos, A, _, t_pos = self._position(cmds[0], p)
+        rt["position"] = t_pos if "position" in self.ran else 0.0
+        rt["posture"] = rt["motion"] = rt["surface"] = 0.0
+        out_a: list = []
+        out_b: list = []
+        pts_a: list = []
+        pts_b: list = []
+        edits = []
+        for i, (cmd, n, sa, sb) in enumerate(zip(cmds, ns, self.segments_a, self.segments_b)):
+            n_ran = len(self.ran)
+            st = self._posture(i, cmds, p)
+            mo = self._motion(i, cmds, n, p)
+            su = self._surface_stage(i, cmds, n, p)
+            new = set(self.ran[n_ran:])
+            seg_rt = {"posture": st.seconds if f"posture {i + 1}" in new else 0.0,
+                      "motion": mo.seconds if f"motion {i + 1}" in new else 0.0,
+                      "surface": su.seconds if f"surface {i + 1}" in new else 0.0}
+            for k in seg_rt:
+                rt[k] += seg_rt[k]
+            sf_a, sf_b = su.frames
+            skip = 0 if i == 0 else 1  # the shared boundary frame is the previous segment's
+            out_a += [x.frame for x in sf_a[skip:]]
+            out_b += [x.frame for x in sf_b[skip:]]
+            pts_a += [x.point for x in sf_a[skip:]]
+            pts_b += [x.point for x in sf_b[skip:]]
+            da, db = mo.discs
+            edits.append(SegmentEdit(
+                cmd, n, sa.n_frames, sb.n_frames, st.tracks, st.normal, st.posture, da, db,
+                mo.targets[0], mo.targets[1], su.residuals[0], su.residuals[1],
+                np.array([sa.start + x.source for x in sf_a]),
+                np.array([sb.start + x.source for x in sf_b]),
+                tuple(tuple(sa.start + r for r in x.rejected) for x in sf_a),
+                tuple(tuple(sb.start + r for r in x.rejected) for x in sf_b),
+                np.array([x.distortion for x in sf_a]), np.array([x.distortion for x in sf_b]),
+                np.array([x.over_threshold for x in sf_a]),
+                np.array([x.over_threshold for x in sf_b]),
+                np.array([x.point for x in sf_a]), np.array([x.point for x in sf_b]), seg_rt))
+        out_segs = output_segments(ns)
+        contact = np.unique(np.concatenate([s.start + c.contact_frames(s.n_frames)
+                                            for s, c in zip(out_segs, cmds)]))
+        rt["total"] = time.perf_counter() - t_all + rt["mhv"]
+        ea = self.a.with_frames(out_a, name=f"{self.a.name} (edited)")
+        eb = self.b.with_frames(out_b, name=f"{self.b.name} (edited)")
+        self._say(f"done: {len(ea)} frames in {rt['total']:.2f} s")
+        return EditResult(ea, eb, cmds, tuple(ns), out_segs, contact, np.array(pts_a),
+                          np.array(pts_b), pos, tuple(edits), self.segments_a, self.segments_b,
+                          self.mhvs_a, self.mhvs_b, A, self.interest_a, self.interest_b, rt,
+                          self.a, self.b, p)
+
+
 def edit_pair(
     a: Video3D,
     b: Video3D,
@@ -285,6 +620,10 @@ def edit_pair(
     progress: Callable[[str], None] | None = None,
 ) -> EditResult:
     """Edit two separately captured videos into one consistent contact (METHOD.md §5).
+
+    Position editing once on all of A, then per segment posture editing,
+    motion editing and surface generation (see :class:`Editor`, which this
+    runs once).
 
     Parameters
     ----------
@@ -313,151 +652,5 @@ def edit_pair(
     ParameterError
         Commands and segments disagree in number, or an ``N_i`` is outside its range.
     """
-    p = EditParams() if params is None else params
-    say = progress or (lambda _msg: None)
-    t_all = time.perf_counter()
-    cmds = _parse_commands(commands)
-    ns = [int(n) for n in n_frames]
-    if len(ns) != len(cmds):
-        raise ParameterError(f"{len(cmds)} commands but {len(ns)} disc counts; give one N_i "
-                             "per segment")
-    if a.fps != b.fps:
-        raise VideoError(f"A runs at {a.fps} fps and B at {b.fps} fps; resample one first")
-    lat_a, lat_b = _laterals(lateral)
-    rt: dict[str, float] = {}
-
-    t = time.perf_counter()
-    segs_a, segs_b = _segments(a, interest_a, segments_a), _segments(b, interest_b, segments_b)
-    if len(segs_a) != len(cmds) or len(segs_b) != len(cmds):
-        raise ParameterError(
-            f"A has {len(segs_a)} motion segments and B {len(segs_b)}, but {len(cmds)} commands "
-            "were given; the method pairs segments one to one (METHOD.md §5): give segment "
-            "boundaries (segments_a / segments_b) or one command per segment")
-    for i, (sa, sb, n) in enumerate(zip(segs_a, segs_b, ns)):
-        check_disc_count(n, sa.n_frames, sb.n_frames, i)
-    say(f"segments: A {[s.n_frames for s in segs_a]}, B {[s.n_frames for s in segs_b]} frames")
-    mhvs_a, mhvs_b = build_mhvs(a, interest_a, segs_a), build_mhvs(b, interest_b, segs_b)
-    rt["mhv"] = time.perf_counter() - t
-
-    t = time.perf_counter()
-    say("position editing (planar ICP)")
-    pos = edit_position(mhvs_a[0], mhvs_b[0], cmds[0].a, cmds[0].b, lat_a, lat_b,
-                        p.envelope_spacing, p.rotate)
-    A = a.transformed(pos.transform)
-    placed = tuple(m.transformed(pos.transform) for m in mhvs_a)
-    rt["position"] = time.perf_counter() - t
-
-    ska, skb = a.skeleton, b.skeleton
-    main_a, main_b = interest_a.main_indices(ska), interest_b.main_indices(skb)
-    out_a: list = []
-    out_b: list = []
-    pts_a: list = []
-    pts_b: list = []
-    edits = []
-    delta_a = (np.zeros(3), np.zeros((ska.n_joints, 3)))
-    delta_b = (np.zeros(3), np.zeros((skb.n_joints, 3)))
-    prev: tuple[Pose, Pose] | None = None
-    rt["posture"] = rt["motion"] = rt["surface"] = 0.0
-    for i, (cmd, n, sa, sb) in enumerate(zip(cmds, ns, segs_a, segs_b)):
-        seg_rt: dict[str, float] = {}
-        t = time.perf_counter()
-        poses_a = [A.frames[f].pose for f in sa.frames]
-        poses_b = [b.frames[f].pose for f in sb.frames]
-        ref = "median" if cmd.is_continuous else (-1 if cmd.contact_frames(2)[0] else 0)
-        n_ab = pair_normal(placed[i], mhvs_b[i], cmd.a, cmd.b, lat_a, lat_b)
-        ta = contact_track(ska, poses_a, placed[i], cmd.a, lat_a, ref, n_ab)
-        tb = contact_track(skb, poses_b, mhvs_b[i], cmd.b, lat_b, ref, -n_ab)
-        if edits and edits[-1].command.a is cmd.a:  # the same part of the hand keeps touching
-            old = edits[-1].tracks[0]
-            ta = reattach(ta, ska, poses_a, placed[i], old.bones[0], old.local[-1])
-        if edits and edits[-1].command.b is cmd.b:
-            old = edits[-1].tracks[1]
-            tb = reattach(tb, skb, poses_b, mhvs_b[i], old.bones[0], old.local[-1])
-        first = prev is None
-        st_a = poses_a[0] if first else prev[0]
-        st_b = poses_b[0] if first else prev[1]
-        side_a = make_side(ska, st_a, _with_delta(poses_a[-1], delta_a), ta, main_a, p.posture,
-                           first and cmd.uses_start, cmd.uses_end, first)
-        side_b = make_side(skb, st_b, _with_delta(poses_b[-1], delta_b), tb, main_b, p.posture,
-                           first and cmd.uses_start, cmd.uses_end, first)
-        say(f"segment {i + 1} ({cmd}): posture editing"
-            + (" skipped" if p.skip_posture else " (conjugate gradients)"))
-        post = skip_posture(side_a, side_b) if p.skip_posture else edit_posture(
-            side_a, side_b, cmd, p.posture)
-        if first:
-            delta_a = (np.array(post.sub_delta_a[0]), np.array(post.sub_delta_a[1]))
-            delta_b = (np.array(post.sub_delta_b[0]), np.array(post.sub_delta_b[1]))
-        seg_rt["posture"] = time.perf_counter() - t
-
-        t = time.perf_counter()
-        say(f"segment {i + 1}: motion editing, N = {n} (originals {sa.n_frames}, {sb.n_frames})")
-        ends = {
-            "a": (attached_point(ska, post.start_a, ta.bones[0], ta.local[0]),
-                  attached_point(ska, post.end_a, ta.bones[-1], ta.local[-1])),
-            "b": (attached_point(skb, post.start_b, tb.bones[0], tb.local[0]),
-                  attached_point(skb, post.end_b, tb.bones[-1], tb.local[-1])),
-        }
-        if not first:  # the start is the previous segment's output
-            ends["a"] = (pts_a[-1], ends["a"][1])
-            ends["b"] = (pts_b[-1], ends["b"][1])
-        if cmd.is_continuous:
-            da = db = optimise_discs(n, [ta.s, tb.s], p.motion_lambda, p.motion_weights)
-            tg_a, tg_b = contact_targets([ta, tb], da.s, [ends["a"][0], ends["b"][0]],
-                                         [ends["a"][1], ends["b"][1]], True)
-        else:
-            da = optimise_discs(n, [ta.s], p.motion_lambda)
-            db = optimise_discs(n, [tb.s], p.motion_lambda)
-            tg_a = contact_targets([ta], da.s, [ends["a"][0]], [ends["a"][1]], False)[0]
-            tg_b = contact_targets([tb], db.s, [ends["b"][0]], [ends["b"][1]], False)[0]
-            # the touching frame: both meet at the mean of their edited contact points
-            k = int(cmd.contact_frames(n)[0])
-            meet = 0.5 * (tg_a[k] + tg_b[k])
-            if not (k == 0 and not first):
-                tg_a[k] = tg_b[k] = meet
-        dp_a = disc_poses(ska, poses_a, ta, main_a, post.start_a, post.end_a, delta_a, da.s,
-                          tg_a, not first, p.ik_tol, p.ik_iter)
-        dp_b = disc_poses(skb, poses_b, tb, main_b, post.start_b, post.end_b, delta_b, db.s,
-                          tg_b, not first, p.ik_tol, p.ik_iter)
-        seg_rt["motion"] = time.perf_counter() - t
-
-        t = time.perf_counter()
-        say(f"segment {i + 1}: surface generation ({n} frames each)")
-        gen_a = SurfaceSources(ska, [A.frames[f] for f in sa.frames], interest_a.point_index(ska),
-                               main_a, p.distortion_threshold, ta.points)
-        gen_b = SurfaceSources(skb, [b.frames[f] for f in sb.frames], interest_b.point_index(skb),
-                               main_b, p.distortion_threshold, tb.points)
-        res_a = [_surface(gen_a, ta, ska, main_a, d, tg, p) for d, tg in zip(dp_a, tg_a)]
-        res_b = [_surface(gen_b, tb, skb, main_b, d, tg, p) for d, tg in zip(dp_b, tg_b)]
-        seg_rt["surface"] = time.perf_counter() - t
-        sf_a = [r[0] for r in res_a]
-        sf_b = [r[0] for r in res_b]
-        skip = 0 if first else 1  # the shared boundary frame is the previous segment's
-        out_a += [s.frame for s in sf_a[skip:]]
-        out_b += [s.frame for s in sf_b[skip:]]
-        pts_a += [s.point for s in sf_a[skip:]]
-        pts_b += [s.point for s in sf_b[skip:]]
-        prev = (sf_a[-1].frame.pose, sf_b[-1].frame.pose)
-        edits.append(SegmentEdit(
-            cmd, n, sa.n_frames, sb.n_frames, (ta, tb), n_ab, post, da, db, tg_a, tg_b,
-            np.array([r[1] for r in res_a]), np.array([r[1] for r in res_b]),
-            np.array([sa.start + x.source for x in sf_a]),
-            np.array([sb.start + x.source for x in sf_b]),
-            tuple(tuple(sa.start + r for r in x.rejected) for x in sf_a),
-            tuple(tuple(sb.start + r for r in x.rejected) for x in sf_b),
-            np.array([x.distortion for x in sf_a]), np.array([x.distortion for x in sf_b]),
-            np.array([x.over_threshold for x in sf_a]),
-            np.array([x.over_threshold for x in sf_b]),
-            np.array([x.point for x in sf_a]), np.array([x.point for x in sf_b]), seg_rt))
-        for k in ("posture", "motion", "surface"):
-            rt[k] += seg_rt[k]
-
-    out_segs = output_segments(ns)
-    contact = np.unique(np.concatenate([s.start + c.contact_frames(s.n_frames)
-                                        for s, c in zip(out_segs, cmds)]))
-    rt["total"] = time.perf_counter() - t_all
-    ea = a.with_frames(out_a, name=f"{a.name} (edited)")
-    eb = b.with_frames(out_b, name=f"{b.name} (edited)")
-    say(f"done: {len(ea)} frames in {rt['total']:.2f} s")
-    return EditResult(ea, eb, cmds, tuple(ns), out_segs, contact, np.array(pts_a),
-                      np.array(pts_b), pos, tuple(edits), segs_a, segs_b, mhvs_a, mhvs_b, A,
-                      interest_a, interest_b, rt, a, b, p)
+    ed = Editor(a, b, interest_a, interest_b, lateral, segments_a, segments_b, progress)
+    return ed.edit(commands, n_frames, params)
