@@ -6,9 +6,9 @@
 """
 
 from mhvlib.editing.pipeline import (
+    Editor,
     EditParams,
     EditResult,
-    Editor,
     SegmentEdit,
     edit_pair,
     output_segments,
