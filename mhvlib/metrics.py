@@ -34,6 +34,7 @@ from mhvlib.video import Frame, Video3D
 
 __all__ = [
     "PairMetrics",
+    "contact_gaps",
     "edit_report",
     "original_contact_points",
     "pair_metrics",
@@ -308,4 +309,21 @@ def edit_report(result: EditResult, lateral: object = "palm") -> dict:
         ],
         "runtime_s": {k: round(v, 3) for k, v in result.runtime_s.items()},
     })
+    return out
+
+
+def contact_gaps(result: EditResult, lateral: object = "palm") -> dict[str, np.ndarray]:
+    """Contact gap per contact frame for the edit and both baselines, metres (fast).
+
+    The contact points only (no surface queries): what an interactive view
+    redraws on every change.  Keys: ``"after"``, ``"simultaneous"``,
+    ``"duration_matched"``.
+    """
+    cf = result.contact_frames
+    out = {"after": result.contact_gap}
+    cpa, cpb = original_contact_points(result, lateral)
+    for mode in PLAYBACK:
+        fa = played_frames(len(result.original_a), result.n_output_frames, mode)
+        fb = played_frames(len(result.original_b), result.n_output_frames, mode)
+        out[mode] = np.linalg.norm(cpa[fa][cf] - cpb[fb][cf], axis=1)
     return out

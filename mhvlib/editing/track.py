@@ -109,8 +109,11 @@ def pair_normal(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
     n = da - db
     norm = float(np.linalg.norm(n))
     if norm < 1e-6:
-        raise GeometryError("the two contact faces point the same way; they cannot touch. "
-                            "Check the command or the lateral directions")
+        raise GeometryError(
+            f"A's {Face.parse(face_a)} face and B's {Face.parse(face_b)} face both point "
+            f"{np.round(da / np.linalg.norm(da), 2).tolist()}: faces that point the same way "
+            "cannot touch; choose other faces (e.g. one leading, one trailing) or lateral "
+            "directions")
     return n / norm
 
 

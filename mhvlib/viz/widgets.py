@@ -1,10 +1,31 @@
-"""ipywidgets helpers for the notebooks; the logic is plain functions tested without a browser."""
+"""ipywidgets for the notebooks; the logic is plain functions tested without a browser.
+
+* :func:`contact_picker`: two face dropdowns and the command they make (table 1).
+* :class:`EditorPanel`: the interactive editor over an :class:`~mhvlib.editing.Editor`:
+  one slider per segment for ``N_i``, one face dropdown per performer and
+  segment, the weights in an expandable box; a frame scrubber, the contact
+  gap plot and the disc positions update in place.  What a change does is
+  :func:`apply_controls`, a plain function: it re-runs only the stages the
+  change invalidates (the editor's cache), so moving ``N_2`` re-runs motion
+  editing and surface generation of segment 2 only.
+"""
 
 from __future__ import annotations
 
-from mhvlib.contact import TABLE1, Command, Face
+import io
+from dataclasses import dataclass, replace
 
-__all__ = ["command_text", "contact_picker"]
+import numpy as np
+
+from mhvlib.contact import TABLE1, Command, Face
+from mhvlib.editing.pipeline import Editor, EditParams, EditResult
+from mhvlib.editing.posture import PostureWeights
+from mhvlib.errors import MHVError, ParameterError
+
+__all__ = ["Controls", "EditorPanel", "PanelState", "apply_controls", "command_text",
+           "contact_picker", "controls_for"]
+
+FACES = [("+ (leading)", "+"), ("− (trailing)", "-"), ("0 (side)", "0")]
 
 
 def command_text(face_a: str | Face, face_b: str | Face) -> str:
@@ -30,9 +51,8 @@ def contact_picker():
     """Two dropdowns (A's face, B's face) and the resulting command, as an ipywidgets box."""
     import ipywidgets as w
 
-    faces = [("+ (leading)", "+"), ("− (trailing)", "-"), ("0 (side)", "0")]
-    a = w.Dropdown(options=faces, value="0", description="A's face")
-    b = w.Dropdown(options=faces, value="0", description="B's face")
+    a = w.Dropdown(options=FACES, value="0", description="A's face")
+    b = w.Dropdown(options=FACES, value="0", description="B's face")
     out = w.HTML(command_text(a.value, b.value))
 
     def update(_change=None) -> None:
@@ -41,3 +61,245 @@ def contact_picker():
     a.observe(update, names="value")
     b.observe(update, names="value")
     return w.VBox([w.HBox([a, b]), out])
+
+
+# --------------------------------------------------------------------------- the editor panel
+@dataclass(frozen=True)
+class Controls:
+    """Everything the editor panel lets a user change.
+
+    Attributes
+    ----------
+    n_frames : tuple of int
+        ``N_i`` per segment.
+    faces_a, faces_b : tuple of str
+        Contact face per segment (``"+"``, ``"-"``, ``"0"``).
+    lambdas : (4,) float
+        Posture weights ``λ1..λ4`` (eq. 7-12).
+    motion_lambda : float
+        ``λ`` of eq. 14-19.
+    skip_posture : bool
+    """
+
+    n_frames: tuple[int, ...]
+    faces_a: tuple[str, ...]
+    faces_b: tuple[str, ...]
+    lambdas: tuple[float, float, float, float] = PostureWeights().lambdas
+    motion_lambda: float = EditParams().motion_lambda
+    skip_posture: bool = False
+
+    def commands(self) -> tuple[Command, ...]:
+        if not len(self.faces_a) == len(self.faces_b) == len(self.n_frames):
+            raise ParameterError("one face per performer and one N_i per segment")
+        return tuple(Command(Face.parse(a), Face.parse(b))
+                     for a, b in zip(self.faces_a, self.faces_b))
+
+    def params(self, base: EditParams | None = None) -> EditParams:
+        base = EditParams() if base is None else base
+        return replace(base, posture=replace(base.posture, lambdas=tuple(self.lambdas)),
+                       motion_lambda=float(self.motion_lambda), skip_posture=self.skip_posture)
+
+
+def controls_for(commands, n_frames, params: EditParams | None = None) -> Controls:
+    """The :class:`Controls` of commands, disc counts and parameters."""
+    from mhvlib.editing.pipeline import _parse_commands
+
+    cmds = _parse_commands(commands)
+    p = EditParams() if params is None else params
+    ascii_face = {Face.PLUS: "+", Face.MINUS: "-", Face.ZERO: "0"}
+    return Controls(tuple(int(n) for n in n_frames), tuple(ascii_face[c.a] for c in cmds),
+                    tuple(ascii_face[c.b] for c in cmds), p.posture.lambdas, p.motion_lambda,
+                    p.skip_posture)
+
+
+@dataclass(frozen=True, eq=False)
+class PanelState:
+    """What the panel shows after a change.
+
+    Attributes
+    ----------
+    controls : Controls
+    result : EditResult or None
+        None when the controls were refused (see ``error``).
+    text : str
+        Commands, kinds, frame count, stages re-run, gaps (HTML-free).
+    ran : tuple of str
+        Stages that ran for this change.
+    gaps : dict of str -> (k,) float64
+        Contact gap per contact frame, metres: the edit and both baselines.
+    error : str
+    """
+
+    controls: Controls
+    result: EditResult | None
+    text: str
+    ran: tuple[str, ...]
+    gaps: dict
+    error: str = ""
+
+
+def apply_controls(editor: Editor, controls: Controls, base: EditParams | None = None
+                   ) -> PanelState:
+    """Run the edit for ``controls``, reusing every stage the change leaves valid.
+
+    Never raises for a user's choice: an :class:`~mhvlib.errors.MHVError`
+    (e.g. two faces that cannot touch) comes back as ``error`` text, so the
+    panel can say what is wrong and keep the last good views.
+    """
+    from mhvlib.metrics import contact_gaps
+
+    try:
+        cmds = controls.commands()
+        result = editor.edit(cmds, controls.n_frames, controls.params(base))
+    except MHVError as exc:
+        return PanelState(controls, None, f"cannot edit: {exc}", tuple(editor.ran), {},
+                          str(exc))
+    gaps = contact_gaps(result, editor.lateral)
+    lines = [" ; ".join(f"segment {i + 1}: {c} ({c.kind}), N = {n}"
+                        for i, (c, n) in enumerate(zip(cmds, controls.n_frames))),
+             f"{len(result.a)} frames (Σ N_i − {len(cmds) - 1} shared); re-ran: "
+             f"{', '.join(editor.ran) or 'nothing'} in {result.runtime_s['total'] * 1000:.0f} ms",
+             f"max contact gap: edited {gaps['after'].max() * 1000:.2f} mm, simultaneous "
+             f"{gaps['simultaneous'].max() * 1000:.0f} mm, durations equalised "
+             f"{gaps['duration_matched'].max() * 1000:.0f} mm"]
+    return PanelState(controls, result, "\n".join(lines), tuple(editor.ran), gaps)
+
+
+def _png(fig) -> bytes:
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+class EditorPanel:
+    """The interactive editor: controls on the left of what they change.
+
+    Parameters
+    ----------
+    editor : Editor
+    controls : Controls
+        The starting values (e.g. :func:`controls_for` of the paper's edit).
+    base : EditParams, optional
+        Parameters the panel does not expose.
+    size : (int, int), default: (420, 360)
+        Pixels of the 3D view.
+
+    Attributes
+    ----------
+    widget : ipywidgets.VBox
+        Display this.
+    state : PanelState
+        The last update.
+    """
+
+    def __init__(self, editor: Editor, controls: Controls, base: EditParams | None = None,
+                 size: tuple[int, int] = (420, 360)) -> None:
+        import ipywidgets as w
+
+        self.editor, self.base, self.size = editor, base, size
+        ranges = editor.disc_ranges()
+        self.sliders = [w.IntSlider(value=n, min=lo, max=hi, description=f"N_{i + 1}",
+                                    continuous_update=False)
+                        for i, (n, (lo, hi)) in enumerate(zip(controls.n_frames, ranges))]
+        self.faces_a = [w.Dropdown(options=FACES, value=f, description=f"A face {i + 1}")
+                        for i, f in enumerate(controls.faces_a)]
+        self.faces_b = [w.Dropdown(options=FACES, value=f, description=f"B face {i + 1}")
+                        for i, f in enumerate(controls.faces_b)]
+        self.lambdas = [w.FloatText(value=v, description=f"λ{k + 1}", layout={"width": "160px"})
+                        for k, v in enumerate(controls.lambdas)]
+        self.motion_lambda = w.FloatText(value=controls.motion_lambda, description="motion λ",
+                                         layout={"width": "180px"})
+        self.skip = w.Checkbox(value=controls.skip_posture, description="skip posture editing")
+        self.text = w.HTML()
+        self.frame = w.IntSlider(value=0, min=0, max=1, description="frame",
+                                 continuous_update=False)
+        self.view = w.Image(format="png")
+        self.gap_plot = w.Image(format="png")
+        self.disc_plot = w.Image(format="png")
+        weights = w.Accordion(children=[w.VBox([w.HBox(self.lambdas),
+                                                w.HBox([self.motion_lambda, self.skip])])])
+        weights.set_title(0, "weights (posture λ1-λ4, motion λ)")
+        per_segment = [w.HBox([s, fa, fb])
+                       for s, fa, fb in zip(self.sliders, self.faces_a, self.faces_b)]
+        self.widget = w.VBox([*per_segment, weights, self.text,
+                              w.HBox([w.VBox([self.frame, self.view]),
+                                      w.VBox([self.gap_plot, self.disc_plot])])])
+        for c in (*self.sliders, *self.faces_a, *self.faces_b, *self.lambdas,
+                  self.motion_lambda, self.skip):
+            c.observe(self._changed, names="value")
+        self.frame.observe(self._draw_frame, names="value")
+        self.state = self.update()
+
+    def controls(self) -> Controls:
+        """The controls as the widgets show them now."""
+        return Controls(tuple(s.value for s in self.sliders),
+                        tuple(d.value for d in self.faces_a), tuple(d.value for d in self.faces_b),
+                        tuple(float(x.value) for x in self.lambdas),
+                        float(self.motion_lambda.value), bool(self.skip.value))
+
+    def _changed(self, _change=None) -> None:
+        self.state = self.update()
+
+    def update(self) -> PanelState:
+        """Apply the widgets' controls and redraw (what every control change calls)."""
+        state = apply_controls(self.editor, self.controls(), self.base)
+        self.text.value = "<br>".join(state.text.splitlines())
+        if state.result is None:
+            return state
+        r = state.result
+        self.frame.max = len(r.a) - 1
+        self.frame.value = min(self.frame.value, self.frame.max)
+        self.gap_plot.value = _png(self._gap_figure(state))
+        self.disc_plot.value = _png(self._disc_figure(r))
+        self.state = state
+        self._draw_frame()
+        return state
+
+    def _gap_figure(self, state: PanelState):
+        from mhvlib.viz.edit_view import plot_contact_gap
+
+        r = state.result
+        rep = {"commands": [str(c) for c in r.commands]}
+        for key, gap in state.gaps.items():
+            mm = np.asarray(gap) * 1000
+            rep[key] = {"frames": r.contact_frames.tolist(), "contact_gap_mm": mm.tolist(),
+                        "max_contact_gap_mm": float(mm.max())}
+        fig = plot_contact_gap(rep)
+        fig.set_size_inches(5.5, 3.0)
+        return fig
+
+    def _disc_figure(self, r: EditResult):
+        import matplotlib.pyplot as plt
+
+        from mhvlib.viz.edit_view import plot_disc_positions
+
+        n = len(r.segment_edits)
+        fig, axes = plt.subplots(n, 1, figsize=(5.5, 1.9 * n), squeeze=False)
+        for i, ax in enumerate(axes[:, 0]):
+            plot_disc_positions(r, i, ax=ax)
+        fig.tight_layout()
+        return fig
+
+    def _draw_frame(self, _change=None) -> None:
+        from mhvlib.viz.edit_view import interest_masks
+        from mhvlib.viz.render import _bounds, render_frames
+
+        r = self.state.result
+        if r is None:
+            return
+        k = int(self.frame.value)
+        key = id(r)
+        if getattr(self, "_bounds_key", None) != key:
+            self._bounds_key = key
+            self._scene_bounds = _bounds([r.a, r.b], [list(range(len(r.a)))] * 2)
+            self._masks = [interest_masks(r.a, r.interest_a), interest_masks(r.b, r.interest_b)]
+        img = render_frames([r.a, r.b], [k, k], highlight=[m[k] for m in self._masks],
+                            bounds=self._scene_bounds, size=self.size, title=f"frame {k}")
+        import matplotlib.image
+
+        buf = io.BytesIO()
+        matplotlib.image.imsave(buf, img, format="png")
+        self.view.value = buf.getvalue()
