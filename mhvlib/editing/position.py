@@ -159,14 +159,20 @@ class PositionResult:
 
 
 def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None = None,
-                   spacing: float = 0.006, cone: float = 60.0) -> np.ndarray:
+                   spacing: float = 0.006, cone: float = 60.0, radius: float = 0.05
+                   ) -> np.ndarray:
     """The points of one contact face of an MHV: envelope vertices and contact points.
 
     For ``+`` and ``−`` these are the envelope vertices with that label; for
     ``0`` (a side face all around the axis) only the side vertices whose
     normal is within ``cone`` degrees of the mean lateral direction, i.e. the
-    side that touches.  The contact points of every disc are appended
-    (METHOD.md §5.1: "contact points included").
+    side that touches.  Of these, only the vertices within ``radius`` of a
+    contact point are kept: the side face of a hand-and-forearm volume runs
+    back along the forearm, and two forearms that meet hand to hand point in
+    opposite directions, so the whole faces would be matched centre to
+    centre (A's palm against B's wrist) rather than where they touch.  The
+    contact points of every disc are appended (METHOD.md §5.1: "contact
+    points included").
 
     Returns
     -------
@@ -183,6 +189,9 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         d = cp.directions.mean(axis=0)
         d /= np.linalg.norm(d)
         mask &= n @ d >= np.cos(np.deg2rad(cone))
+    if radius is not None and radius > 0:
+        near, _ = cKDTree(cp.points).query(env.vertices, distance_upper_bound=radius)
+        mask &= np.isfinite(near)
     return np.concatenate([env.vertices[mask], cp.points])
 
 
