@@ -198,17 +198,32 @@ def original_contact_points(result: EditResult, lateral: object = "palm"
 
 
 def _joint_change_deg(result: EditResult) -> float:
+    """Largest joint-angle change from the original at the same place along the axis, degrees.
+
+    Output frame ``k`` of a segment sits at disc position ``s(k)``; the
+    original's pose there is interpolated between its two discs around
+    ``s(k)`` (rotation vectors, linearly), so a retimed but otherwise
+    unchanged motion measures 0.  Every joint but the root (which position
+    editing turns) counts.
+    """
     worst = 0.0
-    for c, (video, src_video) in enumerate(((result.a, result.placed_a),
-                                            (result.b, result.original_b))):
-        sources = np.concatenate([
-            (e.sources_a if c == 0 else e.sources_b)[0 if i == 0 else 1:]
-            for i, e in enumerate(result.segment_edits)])
-        R_out = r_to_R(video.rotations[:, 1:])
-        R_src = r_to_R(src_video.rotations[sources][:, 1:])
-        rel = np.swapaxes(R_src, -1, -2) @ R_out
-        cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
-        worst = max(worst, float(np.degrees(np.arccos(cos)).max()))
+    for c, (video, source, segs) in enumerate(
+            ((result.a, result.placed_a, result.input_segments_a),
+             (result.b, result.original_b, result.input_segments_b))):
+        start = 0
+        for e, seg in zip(result.segment_edits, segs):
+            s_new = (e.discs_a if c == 0 else e.discs_b).s
+            s_old = e.tracks[c].s
+            rot = source.rotations[seg.start:seg.stop + 1]
+            j = np.clip(np.searchsorted(s_old, s_new, side="right") - 1, 0, len(s_old) - 2)
+            span = np.maximum(s_old[j + 1] - s_old[j], 1e-12)
+            w = np.clip((s_new - s_old[j]) / span, 0.0, 1.0)[:, None, None]
+            ref = (1 - w) * rot[j] + w * rot[j + 1]
+            out = video.rotations[start:start + len(s_new)]
+            rel = np.swapaxes(r_to_R(ref[:, 1:]), -1, -2) @ r_to_R(out[:, 1:])
+            cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
+            worst = max(worst, float(np.degrees(np.arccos(cos)).max()))
+            start += len(s_new) - 1
     return worst
 
 

@@ -77,21 +77,33 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):
         fig, ax = plt.subplots(figsize=(7, 3.6))
     else:
         fig = ax.figure
-    for key, (label, colour, style) in BASELINE_STYLE.items():
-        if key not in report:
-            continue
+    keys = [k for k in BASELINE_STYLE if k in report]
+    single = len(report[keys[0]]["frames"]) == 1
+    for x, key in enumerate(keys):
+        label, colour, style = BASELINE_STYLE[key]
         m = report[key]
         gap = np.maximum(np.asarray(m["contact_gap_mm"], dtype=float), 1e-3)
-        marker = "o" if len(gap) < 3 else None
-        ax.plot(m["frames"], gap, style, color=colour, marker=marker, lw=2,
-                label=f"{label} (max {m['max_contact_gap_mm']:.1f} mm)")
+        text = f"{label} (max {m['max_contact_gap_mm']:.1f} mm)"
+        if single:  # one contact frame (instantaneous): a bar per playback
+            ax.bar(x, gap[0], color=colour, label=text)
+            ax.text(x, gap[0] * 1.2, f"{m['max_contact_gap_mm']:.2f} mm", ha="center",
+                    fontsize=8)
+        else:
+            ax.plot(m["frames"], gap, style, color=colour, marker="o" if len(gap) < 3 else None,
+                    lw=2, label=text)
     ax.axhline(threshold_mm, color="black", lw=0.8)
     ax.text(ax.get_xlim()[0], threshold_mm * 1.15, f" {threshold_mm:g} mm", fontsize=8)
     ax.set_yscale("log")
-    ax.set_xlabel("output frame (contact frames only)")
+    if single:
+        ax.set_xticks(range(len(keys)), [BASELINE_STYLE[k][0] for k in keys], fontsize=8)
+        ax.set_xlabel(f"contact frame {report[keys[0]]['frames'][0]}")
+        ax.set_ylim(top=max(ax.get_ylim()[1], 3000))
+    else:
+        ax.set_xlabel("output frame (contact frames only)")
     ax.set_ylabel("contact gap, mm")
     ax.set_title(f"{report.get('experiment', '')} {' '.join(report['commands'])}".strip())
-    ax.legend(fontsize=8, loc="center right")
+    if not single:
+        ax.legend(fontsize=8, loc="center right")
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     return fig
