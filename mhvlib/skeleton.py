@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -218,9 +219,24 @@ class Skeleton:
         local[:, :, 3, 3] = 1.0
         world = np.empty_like(local)
         world[:, 0] = local[:, 0]
-        for j in range(1, J):  # one pass over joints, vectorised over frames
-            world[:, j] = world[:, self.parents[j]] @ local[:, j]
+        if F == 1:  # one pose: a plain loop of 4x4 products has the least overhead
+            W, L, par = world[0], local[0], self._parent_list
+            for j in range(1, J):
+                np.matmul(W[par[j]], L[j], out=W[j])
+        else:
+            for level in self._levels:  # one batched product per tree depth
+                world[:, level] = world[:, self.parents[level]] @ local[:, level]
         return world[0] if single else world
+
+    @cached_property
+    def _parent_list(self) -> list[int]:
+        return [int(p) for p in self.parents]
+
+    @cached_property
+    def _levels(self) -> list[np.ndarray]:
+        """Non-root joints grouped by depth (each group's parents are all computed before it)."""
+        d = self.depth()
+        return [np.flatnonzero(d == k) for k in range(1, int(d.max()) + 1)]
 
     def fk_pose(self, pose: Pose) -> np.ndarray:
         """World transforms ``(J, 4, 4)`` of one :class:`Pose`."""

@@ -96,7 +96,11 @@ def edges(faces: np.ndarray) -> np.ndarray:
     """Unique undirected edges of a triangle mesh, ``(E, 2) int64``, ``e[:, 0] < e[:, 1]``."""
     F = int_array(faces, (None, 3), "faces", GeometryError)
     e = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    return np.unique(e, axis=0)
+    if len(e) == 0:
+        return e.reshape(0, 2)
+    n = int(e.max()) + 1
+    key = np.unique(e[:, 0] * n + e[:, 1])  # one int64 per edge: a 1-D sort, not a row sort
+    return np.stack([key // n, key % n], axis=1)
 
 
 def edge_length_change(before: np.ndarray, after: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -67,7 +67,7 @@ class EditParams:
         Weights of A's and B's originals in continuous motion editing.
     distortion_threshold : float, default: 0.02
         Surface generation (METHOD.md §5.4).
-    envelope_spacing : float, default: 0.006
+    envelope_spacing : float, default: 0.01
         Grid cell of the MHV envelopes used by position editing, metres.
     rotate : {"facing", "icp", "none"}, default: "facing"
         How position editing may turn A (see :func:`mhvlib.editing.position.edit_position`).
@@ -81,7 +81,7 @@ class EditParams:
     motion_lambda: float = 0.01
     motion_weights: tuple[float, float] = (1.0, 1.0)
     distortion_threshold: float = DEFAULT_THRESHOLD
-    envelope_spacing: float = 0.006
+    envelope_spacing: float = 0.01
     rotate: str = "facing"
     ik_tol: float = 1e-7
     ik_iter: int = 200
