@@ -23,5 +23,9 @@ lint: $(BIN)/.installed
 test: lint
 	VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow MPLBACKEND=Agg $(BIN)/python -m pytest -q
 
+bench: $(BIN)/.installed
+	$(BIN)/python -m pip install --quiet -e ".[bench]"
+	$(BIN)/python -m benchmarks --json benchmarks/last.json
+
 clean:
 	rm -rf $(VENV) $(OUT)

@@ -86,31 +86,29 @@ def solve_ik(
     q_local = np.zeros(3) if local_point is None else float_array(local_point, (3,),
                                                                     "local_point")
 
-    def place(p: Pose) -> np.ndarray:
-        G = skeleton.fk_pose(p)[j]
-        return G[:3, :3] @ q_local + G[:3, 3]
-
+    root = np.array(start.root_translation)
     rot = skeleton.clip(np.array(start.rotations))
     lo, hi = skeleton.lower[idx].ravel(), skeleton.upper[idx].ravel()
-    pose = start.replace(rotations=rot)
-    best = (np.inf, pose)
+    movable = hi > lo  # components pinned by their limits (hinges) are not unknowns
+    best_r, best_rot = np.inf, rot
     it = 0
     for it in range(1, max_iter + 1):  # noqa: B007
-        p = place(pose)
+        p, Jfull = skeleton.point_jacobian(root, rot, j, q_local, idx)
         e = target - p
         r = float(np.linalg.norm(e))
-        if r < best[0]:
-            best = (r, pose)
+        if r < best_r:
+            best_r, best_rot = r, rot
         if r <= tol:
             break
-        Jm = skeleton.jacobian(pose, j, idx, point=p)
+        Jm = Jfull[:, :-3]
         q = rot[idx].ravel()
-        free = ~(((q <= lo + 1e-12) & (Jm.T @ e < 0)) | ((q >= hi - 1e-12) & (Jm.T @ e > 0)))
+        g = Jm.T @ e
+        free = movable & ~(((q <= lo + 1e-12) & (g < 0)) | ((q >= hi - 1e-12) & (g > 0)))
         Jf = Jm[:, free]
         dq = np.zeros_like(q)
         if Jf.shape[1]:
             A = Jf.T @ Jf + damping**2 * np.eye(Jf.shape[1])
-            dq[free] = np.linalg.solve(A, Jf.T @ e)
+            dq[free] = np.linalg.solve(A, g[free])
         n = np.abs(dq).max()
         if n > step:
             dq *= step / n
@@ -118,8 +116,8 @@ def solve_ik(
             break
         rot = np.array(rot)
         rot[idx] = np.clip(q + dq, lo, hi).reshape(-1, 3)
-        pose = pose.replace(rotations=rot)
-    r = float(np.linalg.norm(target - place(pose)))
-    if r < best[0]:
-        best = (r, pose)
-    return IKResult(best[1], best[0], it, best[0] <= tol)
+    p, _ = skeleton.point_jacobian(root, rot, j, q_local, idx)
+    r = float(np.linalg.norm(target - p))
+    if r < best_r:
+        best_r, best_rot = r, rot
+    return IKResult(start.replace(rotations=best_rot), best_r, it, best_r <= tol)

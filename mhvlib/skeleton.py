@@ -306,6 +306,67 @@ class Skeleton:
             cols[:, -3:] = np.eye(3)
         return cols
 
+    def point_jacobian(self, root_translation: np.ndarray, rotations: np.ndarray, joint: int,
+                       local: np.ndarray, wrt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """A point fixed to ``joint`` and its Jacobian, computed along that joint's chain only.
+
+        The fast path of :meth:`jacobian` for optimisers that call it thousands
+        of times (IK, posture editing): no validation, forward kinematics of
+        the root-to-``joint`` chain alone (a handful of 3 x 3 products instead
+        of the whole skeleton), one batched left Jacobian.
+
+        Parameters
+        ----------
+        root_translation : (3,) float
+        rotations : (J, 3) float
+        joint : int
+        local : (3,) float
+            The point in ``joint``'s frame.
+        wrt : (k,) int
+            Joints whose rotations vary; joints off the chain give zero columns.
+
+        Returns
+        -------
+        p : (3,) float64
+            World position.
+        Jp : (3, 3k + 3) float64
+            ``d p / d r_wrt`` in blocks of three, then ``d p / d root_translation``.
+        """
+        chain = self._chain(int(joint))
+        R_loc = r_to_R(rotations[chain])
+        Rw = np.empty((len(chain), 3, 3))
+        tw = np.empty((len(chain), 3))
+        Rw[0] = R_loc[0]
+        tw[0] = self.offsets[0] + root_translation
+        for i in range(1, len(chain)):
+            Rw[i] = Rw[i - 1] @ R_loc[i]
+            tw[i] = tw[i - 1] + Rw[i - 1] @ self.offsets[chain[i]]
+        p = Rw[-1] @ local + tw[-1]
+        J = np.zeros((3, 3 * len(wrt) + 3))
+        pos = self._chain_position(int(joint))
+        ks = [k for k, j in enumerate(wrt) if int(j) in pos]
+        if ks:
+            at = np.array([pos[int(wrt[k])] for k in ks])
+            parent_R = np.concatenate([np.eye(3)[None], Rw[:-1]])[at]
+            omega = parent_R @ left_jacobian(rotations[chain[at]])  # (m, 3, 3), columns
+            cols = np.cross(np.swapaxes(omega, 1, 2), (p - tw[at])[:, None, :])  # (m, 3, 3)
+            for n, k in enumerate(ks):
+                J[:, 3 * k:3 * k + 3] = cols[n].T
+        J[:, -3:] = np.eye(3)
+        return p, J
+
+    def _chain(self, joint: int) -> np.ndarray:
+        cache = self.__dict__.setdefault("_chains", {})
+        if joint not in cache:
+            cache[joint] = self.ancestors(joint)[::-1].copy()  # root first
+        return cache[joint]
+
+    def _chain_position(self, joint: int) -> dict[int, int]:
+        cache = self.__dict__.setdefault("_chain_positions", {})
+        if joint not in cache:
+            cache[joint] = {int(j): i for i, j in enumerate(self._chain(joint))}
+        return cache[joint]
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Skeleton):
             return NotImplemented

@@ -171,11 +171,13 @@ def left_jacobian(r: np.ndarray) -> np.ndarray:
     J : (..., 3, 3) float64
     """
     r = np.asarray(r, dtype=np.float64)
-    a = np.linalg.norm(r, axis=-1)
-    small = a < 1e-6
-    a_safe = np.where(small, 1.0, a)
-    c1 = np.where(small, 0.5 - a**2 / 24.0, (1.0 - np.cos(a_safe)) / a_safe**2)
-    c2 = np.where(small, 1.0 / 6.0 - a**2 / 120.0, (a_safe - np.sin(a_safe)) / a_safe**3)
-    K = skew(r)
-    eye = np.broadcast_to(np.eye(3), K.shape)
-    return eye + c1[..., None, None] * K + c2[..., None, None] * (K @ K)
+    a2 = np.einsum("...i,...i->...", r, r)
+    small = a2 < 1e-12
+    a = np.sqrt(np.where(small, 1.0, a2))
+    c1 = np.where(small, 0.5 - a2 / 24.0, (1.0 - np.cos(a)) / a**2)
+    c2 = np.where(small, 1.0 / 6.0 - a2 / 120.0, (a - np.sin(a)) / a**3)
+    # [r]^2 = r r^T - a^2 I, so J = (1 - c2 a^2) I + c1 [r] + c2 r r^T
+    J = c2[..., None, None] * (r[..., :, None] * r[..., None, :])
+    J += c1[..., None, None] * skew(r)
+    J[..., [0, 1, 2], [0, 1, 2]] += (1.0 - c2 * a2)[..., None]
+    return J

@@ -90,3 +90,18 @@ def test_pose_arrays_are_copied_and_read_only():
 def test_non_finite_pose_is_rejected():
     with pytest.raises(SkeletonError, match="non-finite"):
         Pose(np.array([0, np.nan, 0]), np.zeros((2, 3)))
+
+
+def test_point_jacobian_matches_the_full_jacobian(chain, random_pose):
+    from mhvlib.skeleton import Pose
+
+    local = np.array([0.1, -0.2, 0.3])
+    T = chain.fk_pose(random_pose)
+    world = T[2, :3, :3] @ local + T[2, :3, 3]
+    wrt = np.array([0, 1, 2, 3])
+    p, J = chain.point_jacobian(random_pose.root_translation, random_pose.rotations, 2, local,
+                                wrt)
+    np.testing.assert_allclose(p, world, atol=1e-12)
+    full = chain.jacobian(Pose(random_pose.root_translation, random_pose.rotations), 2, wrt,
+                          with_root_translation=True, point=world)
+    np.testing.assert_allclose(J, full, atol=1e-12)

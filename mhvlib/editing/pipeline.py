@@ -369,6 +369,20 @@ class Editor:
         return [(min(x.n_frames, y.n_frames), max(x.n_frames, y.n_frames))
                 for x, y in zip(self.segments_a, self.segments_b)]
 
+    def forget(self, stages: Sequence[str] = ("position", "posture", "motion", "surface"),
+               segment: int | None = None) -> None:
+        """Drop cached stage results (of one segment, 0-based, or all), e.g. to time a stage."""
+        def hit(key: tuple) -> bool:
+            if key[0] not in stages:
+                return False
+            if segment is None or key[0] == "position":
+                return True
+            i = key[1] if key[0] == "posture" else key[1][1]
+            return i == segment
+
+        self._cache = {k: v for k, v in self._cache.items() if not (isinstance(k, tuple)
+                                                                    and hit(k))}
+
     # ------------------------------------------------------------------ stages
     def _cached(self, key: tuple, name: str, make: Callable[[], object]) -> object:
         if key not in self._cache:

@@ -214,11 +214,9 @@ class PostureSide:
         start, end = self.poses(x)
         pose, disc = (start, 0) if which == "start" else (end, self.track.n_discs - 1)
         b = int(self.track.bones[disc])
-        T = self.skeleton.fk_pose(pose)
-        p = T[b, :3, :3] @ self.track.local[disc] + T[b, :3, 3]
         wrt = np.concatenate([self.sub, self.main])
-        Jfull = self.skeleton.jacobian(pose, b, wrt, with_root_translation=True, point=p,
-                                       transforms=T)
+        p, Jfull = self.skeleton.point_jacobian(pose.root_translation, pose.rotations, b,
+                                                self.track.local[disc], wrt)
         J = np.zeros((3, self.n_vars))
         i = 0
         if self.vary_sub:

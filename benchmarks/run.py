@@ -1,0 +1,344 @@
+"""Speed and scale of mhvlib (issue 7): prints a table, optionally writes and compares JSON.
+
+Run ``python -m benchmarks`` (about 3 minutes on a 2-core machine), ``python -m
+benchmarks --quick`` (a smoke run on small inputs, part of the test suite),
+``--json out.json`` to keep the numbers and ``--compare old.json`` to print the
+ratio of every timing to an earlier run.  Every figure is the median of
+several runs; every ratio is between timings taken in the same run, so the
+noise of a shared machine cancels out of it.
+
+Benchmark-only dependencies: ``ikpy`` (the IK reference); ``trimesh`` is a
+project dependency.  A benchmark whose reference is missing is reported as
+skipped, not failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import os
+import platform
+import resource
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROWS: list[dict] = []
+
+
+def median_time(f: Callable[[], object], repeat: int = 5, warmup: int = 1) -> float:
+    """Median wall time of ``f()`` over ``repeat`` runs after ``warmup`` runs, seconds."""
+    for _ in range(warmup):
+        f()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
+def row(name: str, seconds: float, ratio: float | None = None, target: str = "",
+        met: bool | None = None, note: str = "") -> None:
+    ROWS.append({"name": name, "seconds": seconds, "ratio": ratio, "target": target, "met": met,
+                 "note": note})
+    r = "" if ratio is None else f"{ratio:8.2f}"
+    m = "" if met is None else ("met" if met else "NOT met")
+    print(f"{name:48s} {seconds * 1000:10.2f} ms {r:>8s}  {target:22s} {m:7s} {note}",
+          flush=True)
+
+
+# --------------------------------------------------------------------------- 1 skinning
+def bench_skinning(n: int, repeat: int) -> None:
+    import scipy.sparse as sp
+    from scipy.spatial.transform import Rotation
+
+    from mhvlib.skinning import skin
+
+    rng = np.random.default_rng(0)
+    J = 22
+    V = rng.normal(size=(n, 3))
+    idx = np.argsort(rng.random((n, J)), axis=1)[:, :4]  # 4 distinct influences per vertex
+    w = rng.random((n, 4))
+    w /= w.sum(axis=1, keepdims=True)
+    W = sp.csr_matrix((w.ravel(), idx.ravel(), np.arange(0, 4 * n + 1, 4)), shape=(n, J))
+    M = np.tile(np.eye(4), (J, 1, 1))
+    M[:, :3, :3] = Rotation.random(J, random_state=1).as_matrix()
+    M[:, :3, 3] = rng.normal(size=(J, 3))
+    # the memory floor: copying as many bytes as skinning reads (positions, 4 weights and
+    # 4 indices per vertex), which also writes at least the bytes skinning writes
+    nbytes = V.nbytes + W.data.nbytes + W.indices.nbytes
+    src = np.ones(nbytes // 8)
+    dst = np.empty_like(src)
+    floor = median_time(lambda: np.copyto(dst, src), repeat)
+    t_sparse = median_time(lambda: skin(V, W, M), repeat)
+    t_dense = median_time(lambda: skin(V, W.toarray(), M), repeat) if n <= 200_000 else np.nan
+    product = median_time(lambda: W @ M[:, :3, :].reshape(J, 12), repeat)
+    row(f"skinning {n // 1000}k vertices, 4 influences (sparse)", t_sparse, t_sparse / floor,
+        "<= 5x memory floor", t_sparse / floor <= 5,
+        f"floor {floor * 1000:.2f} ms; sparse product alone {product / floor:.1f}x")
+    row(f"skinning {n // 1000}k vertices, dense weights", t_dense, t_dense / floor)
+
+
+# --------------------------------------------------------------------------- 2 ICP
+def bench_icp(n: int, repeat: int) -> None:
+    import trimesh
+
+    from mhvlib.editing.position import planar_icp
+    from mhvlib.transforms import Rt_to_T, rotation_z
+
+    rng = np.random.default_rng(2)
+    xy = rng.uniform(-0.3, 0.3, size=(n, 2))
+    z = 0.2 * np.sin(4 * xy[:, 0]) * np.cos(3 * xy[:, 1]) + 0.1 * xy[:, 0] ** 2
+    P = np.column_stack([xy, z])
+    T = Rt_to_T(rotation_z(0.12), np.array([0.03, -0.02, 0.0]))
+    Q = (P @ T[:3, :3].T + T[:3, 3])[rng.permutation(n)]
+    ours = planar_icp(P, Q)
+    t_ours = median_time(lambda: planar_icp(P, Q), repeat)
+
+    def reference():
+        return trimesh.registration.icp(P, Q, initial=np.eye(4), threshold=1e-12,
+                                        max_iterations=200, reflection=False, scale=False)
+
+    from scipy.spatial import cKDTree
+
+    matrix, _, _ = reference()
+    d, _ = cKDTree(Q).query(P @ matrix[:3, :3].T + matrix[:3, 3])
+    rms_ref = float(np.sqrt(np.mean(d**2)))
+    t_ref = median_time(reference, max(1, repeat // 2))
+    row(f"position ICP, {n // 1000}k points (planar)", t_ours, t_ref / t_ours,
+        ">= 2x faster than trimesh", t_ref / t_ours >= 2,
+        f"RMS ours {ours.rms:.1e} m, trimesh {rms_ref:.1e} m, trimesh {t_ref * 1000:.0f} ms")
+
+
+# --------------------------------------------------------------------------- 3 IK
+def _arm():
+    from mhvlib.skeleton import Skeleton
+
+    # base -> shoulder (about z) -> elbow (about y) -> wrist (about y) -> tip
+    offsets = np.array([[0, 0, 0], [0, 0, 0.0], [0.3, 0, 0], [0.25, 0, 0], [0.1, 0, 0]])
+    axes = [None, 2, 1, 1, None]
+    lower = np.zeros((5, 3))
+    upper = np.zeros((5, 3))
+    for j, ax in enumerate(axes):
+        if ax is not None:
+            lower[j, ax], upper[j, ax] = -np.pi, np.pi
+    return Skeleton(("base", "shoulder", "elbow", "wrist", "tip"), np.array([-1, 0, 1, 2, 3]),
+                    offsets, lower, upper), axes
+
+
+def bench_ik(repeat: int, solves: int = 20) -> None:
+    from mhvlib.ik import solve_ik
+
+    sk, axes = _arm()
+    rng = np.random.default_rng(3)
+    qs = rng.uniform(-1.2, 1.2, size=(solves, 3))
+    targets = []
+    for q in qs:
+        r = np.zeros((5, 3))
+        for j, val in zip((1, 2, 3), q):
+            r[j, axes[j]] = val
+        targets.append(sk.fk(np.zeros(3), r)[4, :3, 3])
+    start = sk.rest_pose()
+    joints = ["shoulder", "elbow", "wrist"]
+
+    def ours():
+        return [solve_ik(sk, start, "tip", t, joints, tol=1e-6).residual for t in targets]
+
+    res_ours = ours()
+    t_ours = median_time(ours, repeat) / solves
+    try:
+        from ikpy.chain import Chain
+        from ikpy.link import OriginLink, URDFLink
+    except ImportError:
+        row("IK, 3-joint arm (per solve)", t_ours, None, ">= 10x faster than ikpy", None,
+            "ikpy not installed: pip install ikpy")
+        return
+    chain = Chain(name="arm", links=[
+        OriginLink(),
+        URDFLink("shoulder", np.zeros(3), np.zeros(3), rotation=np.array([0, 0, 1.0])),
+        URDFLink("elbow", np.array([0.3, 0, 0]), np.zeros(3), rotation=np.array([0, 1.0, 0])),
+        URDFLink("wrist", np.array([0.25, 0, 0]), np.zeros(3), rotation=np.array([0, 1.0, 0])),
+        URDFLink("tip", np.array([0.1, 0, 0]), np.zeros(3), rotation=None, joint_type="fixed"),
+    ], active_links_mask=[False, True, True, True, False])
+
+    def reference():
+        out = []
+        for t in targets:
+            q = chain.inverse_kinematics(target_position=t)
+            out.append(float(np.linalg.norm(chain.forward_kinematics(q)[:3, 3] - t)))
+        return out
+
+    res_ref = reference()
+    t_ref = median_time(reference, max(1, repeat // 2)) / solves
+    row("IK, 3-joint arm (per solve)", t_ours, t_ref / t_ours, ">= 10x faster than ikpy",
+        t_ref / t_ours >= 10,
+        f"max residual ours {max(res_ours):.1e} m, ikpy {max(res_ref):.1e} m")
+
+
+# --------------------------------------------------------------------------- 4-6 the edit
+def _subdivided(video, times: int):
+    """Every frame's mesh split ``times`` times at edge midpoints (weights averaged)."""
+    from mhvlib.video import Frame
+
+    frames = []
+    for f in video.frames:
+        V, F, W = f.vertices, f.faces, f.weights
+        for _ in range(times):
+            e = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+            key = e[:, 0] * len(V) + e[:, 1]
+            uniq, inv = np.unique(key, return_inverse=True)
+            ea, eb = uniq // len(V), uniq % len(V)
+            mid = len(V) + inv.reshape(-1, 3)  # midpoints of edges (01, 12, 20) per face
+            V = np.concatenate([V, 0.5 * (V[ea] + V[eb])])
+            W = np.concatenate([W, 0.5 * (W[ea] + W[eb])])
+            a, b, c = F[:, 0], F[:, 1], F[:, 2]
+            m01, m12, m20 = mid[:, 0], mid[:, 1], mid[:, 2]
+            F = np.concatenate([np.stack([a, m01, m20], 1), np.stack([m01, b, m12], 1),
+                                np.stack([m20, m12, c], 1), np.stack([m01, m12, m20], 1)])
+        frames.append(Frame(V, F, W, f.pose))
+    return video.with_frames(frames)
+
+
+def bench_edit(quick: bool, repeat: int) -> float:
+    from data_synth import scenarios
+    from mhvlib.editing import Editor, edit_pair
+
+    res = 45.0 if quick else 150.0
+    sc = scenarios.handshake(seed=0, resolution=res)
+
+    def run():
+        return edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b)
+
+    r = run()
+    t_edit = median_time(run, max(1, repeat // 2), warmup=0)
+    stages = ", ".join(f"{k} {v:.2f}" for k, v in r.runtime_s.items() if k != "total")
+    nv = int(np.mean(sc.a.vertex_counts()))
+    row(f"edit_pair handshake, res {res:g} ({nv // 1000}k vertices)", t_edit, None, "<= 1 s",
+        t_edit <= 1.0, f"stages (s): {stages}")
+    per_frame = t_edit / len(r.a)
+
+    # 5 interactive update: N_2 changes -> motion + surface of segment 2
+    ed = Editor(sc.a, sc.b, sc.interest_a, sc.interest_b)
+    ed.edit(sc.commands, sc.n_frames)
+    lo, hi = ed.disc_ranges()[1]
+    values = [n for n in range(lo, hi + 1)]
+    k = [0]
+
+    def update():
+        k[0] += 1
+        ed.forget(("motion", "surface"), segment=1)  # so that it really re-runs
+        ed.edit(sc.commands, (sc.n_frames[0], values[k[0] % len(values)]))
+        assert ed.ran == ["motion 2", "surface 2"], ed.ran
+
+    t_upd = median_time(update, repeat)
+    row("widget update after an N_2 change", t_upd, None, "<= 150 ms", t_upd <= 0.15,
+        "motion editing + surface generation of segment 2, no rendering")
+
+    # 6 scaling in vertices: the same edit with every mesh subdivided
+    if not quick:
+        times = {}
+        for level in (0, 1):  # 2 would be ~300k vertices: dense weights need ~3 GB
+            a, b = _subdivided(sc.a, level), _subdivided(sc.b, level)
+            nv = int(np.mean(a.vertex_counts()))
+            times[nv] = median_time(lambda a=a, b=b: edit_pair(
+                a, b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b), 1, warmup=0)
+            row(f"edit_pair handshake, {nv // 1000}k vertices per frame", times[nv],
+                times[nv] / t_edit)
+        nvs = sorted(times)
+        for x, y in itertools.pairwise(nvs):
+            growth = (times[y] / times[x]) / (y / x)
+            row(f"  scaling {x // 1000}k -> {y // 1000}k vertices", times[y], growth,
+                "time ratio / size ratio <= 1.1", growth <= 1.1)
+    return per_frame
+
+
+def bench_frames(quick: bool) -> None:
+    """Scaling in frames: a take of k handshake cycles (2 segments each), edited whole."""
+    from data_synth import scenarios
+    from mhvlib.editing import edit_pair
+    from mhvlib.video import concatenate
+
+    sc = scenarios.handshake(seed=0, resolution=45.0)
+    times = {}
+    for cycles in ((1, 2) if quick else (1, 4, 12)):
+        a = concatenate([sc.a] * cycles, shared_boundary=True)
+        b = concatenate([sc.b] * cycles, shared_boundary=True)
+        ba = [k * (len(sc.a) - 1) + x for k in range(cycles) for x in (0, 11)][1:]
+        bb = [k * (len(sc.b) - 1) + x for k in range(cycles) for x in (0, 15)][1:]
+        t0 = time.perf_counter()
+        r = edit_pair(a, b, list(sc.commands) * cycles, list(sc.n_frames) * cycles,
+                      sc.interest_a, sc.interest_b, segments_a=ba, segments_b=bb)
+        times[len(r.a)] = time.perf_counter() - t0
+        row(f"edit_pair, {len(a)}+{len(b)} input frames -> {len(r.a)}", times[len(r.a)])
+    ns = sorted(times)
+    for x, y in itertools.pairwise(ns):
+        growth = (times[y] / times[x]) / (y / x)
+        row(f"  scaling {x} -> {y} output frames", times[y], growth,
+            "time ratio / size ratio <= 1.1", growth <= 1.1)
+
+
+def bench_long(frames: int = 1000) -> None:
+    """A take of ``frames`` frames per performer (handshake cycles), edited whole: memory."""
+    from data_synth import scenarios
+    from mhvlib.editing import edit_pair
+    from mhvlib.video import concatenate
+
+    sc = scenarios.handshake(seed=0, resolution=45.0)
+    cycles = int(np.ceil((frames - 1) / (len(sc.a) - 1)))
+    a = concatenate([sc.a] * cycles, shared_boundary=True)
+    b = concatenate([sc.b] * cycles, shared_boundary=True)
+    ba = [k * (len(sc.a) - 1) + x for k in range(cycles) for x in (0, 11)][1:]
+    bb = [k * (len(sc.b) - 1) + x for k in range(cycles) for x in (0, 15)][1:]
+    t0 = time.perf_counter()
+    r = edit_pair(a, b, list(sc.commands) * cycles, list(sc.n_frames) * cycles, sc.interest_a,
+                  sc.interest_b, segments_a=ba, segments_b=bb)
+    row(f"long take: {len(a)}+{len(b)} frames -> {len(r.a)}", time.perf_counter() - t0, None,
+        "fits in memory", True, f"peak memory {peak_memory_mb():.0f} MB, max gap "
+        f"{r.contact_gap.max() * 1000:.2f} mm")
+
+
+def peak_memory_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__.split("\n\n")[0])
+    p.add_argument("--quick", action="store_true", help="small inputs: a smoke run (~30 s)")
+    p.add_argument("--json", help="write the table as JSON here")
+    p.add_argument("--compare", help="a JSON of an earlier run: print time ratios to it")
+    p.add_argument("--long", action="store_true",
+                   help="also edit a 1000-frame take and report peak memory (~2 minutes)")
+    args = p.parse_args(argv)
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    repeat = 3 if args.quick else 7
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python "
+          f"{platform.python_version()}, numpy {np.__version__}")
+    print(f"{'benchmark':48s} {'median':>13s} {'ratio':>8s}  {'target':22s} {'':7s} notes")
+    t0 = time.perf_counter()
+    bench_skinning(10_000 if args.quick else 100_000, repeat)
+    bench_icp(2_000 if args.quick else 10_000, repeat)
+    bench_ik(repeat, 5 if args.quick else 20)
+    bench_edit(args.quick, repeat)
+    bench_frames(args.quick)
+    if args.long:
+        bench_long()
+    print(f"peak memory {peak_memory_mb():.0f} MB; whole run {time.perf_counter() - t0:.0f} s")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"rows": ROWS, "peak_memory_mb": peak_memory_mb()},
+                                              indent=2), encoding="utf-8")
+    if args.compare:
+        old = {r["name"]: r for r in json.loads(Path(args.compare).read_text())["rows"]}
+        print("\ncompared with", args.compare)
+        for r in ROWS:
+            if r["name"] in old and old[r["name"]]["seconds"]:
+                print(f"{r['name']:48s} {r['seconds'] / old[r['name']]['seconds']:6.2f}x the time")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

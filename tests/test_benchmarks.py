@@ -1,0 +1,24 @@
+"""A smoke run of the benchmarks, so that they do not rot (the timings are not checked)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_benchmarks_quick_run_prints_writes_and_compares_a_table(tmp_path):
+    out, old = tmp_path / "bench.json", tmp_path / "old.json"
+    old.write_text(json.dumps({"rows": [{"name": "IK, 3-joint arm (per solve)", "seconds": 1.0}]}))
+    proc = subprocess.run([sys.executable, "-m", "benchmarks", "--quick", "--json", str(out),
+                           "--compare", str(old)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    rows = json.loads(out.read_text())["rows"]
+    names = " ".join(r["name"] for r in rows)
+    for part in ("skinning", "position ICP", "IK", "edit_pair handshake", "widget update",
+                 "scaling"):
+        assert part in names
+    assert all(r["seconds"] > 0 for r in rows if r["seconds"] == r["seconds"])
+    assert "peak memory" in proc.stdout and "x the time" in proc.stdout
