@@ -86,6 +86,27 @@ class EditParams:
     ik_tol: float = 1e-7
     ik_iter: int = 200
 
+    def __post_init__(self) -> None:
+        from mhvlib.editing.position import ROTATE
+
+        if not isinstance(self.posture, PostureWeights):
+            raise ParameterError("posture must be a PostureWeights")
+        for name in ("distortion_threshold", "envelope_spacing", "ik_tol"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ParameterError(f"{name} must be a positive number, got {v!r}")
+        if not (np.isfinite(self.motion_lambda) and self.motion_lambda >= 0):
+            raise ParameterError(f"motion_lambda must be >= 0, got {self.motion_lambda!r}")
+        w = tuple(float(x) for x in self.motion_weights)
+        if len(w) != 2 or min(w) < 0 or max(w) == 0:
+            raise ParameterError(f"motion_weights must be two non-negative numbers, not both 0, "
+                                 f"got {self.motion_weights!r}")
+        object.__setattr__(self, "motion_weights", w)
+        if self.rotate not in ROTATE:
+            raise ParameterError(f"rotate must be one of {ROTATE}, got {self.rotate!r}")
+        if int(self.ik_iter) < 1:
+            raise ParameterError(f"ik_iter must be at least 1, got {self.ik_iter!r}")
+
 
 @dataclass(frozen=True, eq=False)
 class SegmentEdit:

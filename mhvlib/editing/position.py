@@ -16,7 +16,7 @@ from scipy.spatial import cKDTree
 
 from mhvlib._checks import float_array
 from mhvlib.contact import Command, Face
-from mhvlib.errors import ParameterError
+from mhvlib.errors import GeometryError, ParameterError
 from mhvlib.mhv import MHV, contact_points, envelope
 from mhvlib.transforms import Rt_to_T, rotation_z
 
@@ -114,7 +114,7 @@ def planar_icp(source: np.ndarray, target: np.ndarray, max_iter: int = 100, tol:
     tree = cKDTree(Q)
     T = np.eye(4) if init is None else float_array(init, (4, 4), "init")
     P = P0 @ T[:3, :3].T + T[:3, 3]
-    d, idx = tree.query(P)
+    d, idx = tree.query(P, workers=-1)
     history = [float(np.sqrt(np.mean(d**2)))]
     converged = False
     for _ in range(max_iter):
@@ -122,7 +122,7 @@ def planar_icp(source: np.ndarray, target: np.ndarray, max_iter: int = 100, tol:
         step = Rt_to_T(rotation_z(angle), np.array([t[0], t[1], 0.0]))
         T = step @ T
         P = P0 @ T[:3, :3].T + T[:3, 3]
-        d, idx = tree.query(P)
+        d, idx = tree.query(P, workers=-1)
         history.append(float(np.sqrt(np.mean(d**2))))
         if history[-2] - history[-1] < tol:
             converged = True
@@ -189,6 +189,10 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         d = cp.directions.mean(axis=0)
         d /= np.linalg.norm(d)
         mask &= n @ d >= np.cos(np.deg2rad(cone))
+    if not mask.any():
+        raise GeometryError(
+            f"the MHV's envelope has no {face} face vertices (labels present: "
+            f"{sorted(set(env.labels.tolist()))}); choose a face it has, or a finer spacing")
     if radius is not None and radius > 0:
         near, _ = cKDTree(cp.points).query(env.vertices, distance_upper_bound=radius)
         mask &= np.isfinite(near)
@@ -291,13 +295,13 @@ def planar_icp_translation(source: np.ndarray, target: np.ndarray, max_iter: int
     tree = cKDTree(Q)
     T = np.eye(4) if init is None else np.array(float_array(init, (4, 4), "init"))
     P = P0 @ T[:3, :3].T + T[:3, 3]
-    d, idx = tree.query(P)
+    d, idx = tree.query(P, workers=-1)
     history = [float(np.sqrt(np.mean(d**2)))]
     converged = False
     for _ in range(max_iter):
         T[:2, 3] += (Q[idx] - P)[:, :2].mean(axis=0)
         P = P0 @ T[:3, :3].T + T[:3, 3]
-        d, idx = tree.query(P)
+        d, idx = tree.query(P, workers=-1)
         history.append(float(np.sqrt(np.mean(d**2))))
         if history[-2] - history[-1] < tol:
             converged = True
