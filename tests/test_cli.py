@@ -66,3 +66,33 @@ def test_info_and_user_errors(tmp_path, capsys, high_five_low):
     assert "not a folder" in capsys.readouterr().err
     with pytest.raises(Exception, match="not a folder"):
         main(["--debug", "info", str(tmp_path / "nothing")])
+
+
+def test_an_interrupted_edit_leaves_nothing_and_keeps_the_old_result(tmp_path, capsys,
+                                                                     high_five_low, monkeypatch):
+    import mhvlib.viz
+    from mhvlib.io import save_video
+
+    save_video(high_five_low.a, tmp_path / "a")
+    save_video(high_five_low.b, tmp_path / "b")
+    out = tmp_path / "out"
+    args = ["edit", str(tmp_path / "a"), str(tmp_path / "b"), "--commands", "C+,+",
+            "--frames", "8", "--out", str(out), "--skip-posture"]
+
+    def interrupted(*_a, **_k):
+        raise KeyboardInterrupt  # as a user pressing Ctrl-C while the GIF renders
+
+    monkeypatch.setattr(mhvlib.viz, "save_gif", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        main(args)
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["a", "b"]
+    # an existing result survives an interrupted --overwrite
+    monkeypatch.undo()
+    assert main(args + ["--no-gif"]) == 0
+    before = (out / "report.json").read_bytes()
+    monkeypatch.setattr(mhvlib.viz, "save_gif", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        main(args + ["--overwrite"])
+    assert (out / "report.json").read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "b", "out"]
+    capsys.readouterr()
