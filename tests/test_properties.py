@@ -134,3 +134,26 @@ def test_same_seed_gives_byte_identical_folders(tmp_path):
                                                     for p in (folders[0] / tag).rglob("*")
                                                     if p.is_file()], shallow=False)
         assert not mismatch and not errors and len(match) == len(files)
+
+
+def test_edit_is_unchanged_by_a_uniform_time_shift(handshake_low, handshake_edit):
+    """The same takes with k extra frames in front, edited on the same (shifted) segments."""
+    from mhvlib.segmentation import Segment
+
+    sc = handshake_low
+    k_a, k_b = 3, 5
+    a = sc.a.with_frames([*sc.a.frames[-k_a:], *sc.a.frames])  # any frames: they are not used
+    b = sc.b.with_frames([*sc.b.frames[-k_b:], *sc.b.frames])
+    ref = handshake_edit
+    segs_a = [Segment(s.start + k_a, s.stop + k_a) for s in ref.input_segments_a]
+    segs_b = [Segment(s.start + k_b, s.stop + k_b) for s in ref.input_segments_b]
+    shifted = Editor(a, b, sc.interest_a, sc.interest_b, sc.lateral, segs_a, segs_b).edit(
+        sc.commands, sc.n_frames)
+    assert len(shifted.a) == len(ref.a)
+    for k in range(len(ref.a)):
+        np.testing.assert_allclose(shifted.a.frames[k].vertices, ref.a.frames[k].vertices,
+                                   atol=1e-9)
+        np.testing.assert_allclose(shifted.b.frames[k].vertices, ref.b.frames[k].vertices,
+                                   atol=1e-9)
+    src = np.concatenate([e.sources_a for e in shifted.segment_edits])
+    assert src.min() >= k_a  # the padding frames never serve as a source

@@ -253,9 +253,12 @@ def _segments(video: Video3D, interest: Interest,
     given = list(given)
     if given and all(isinstance(s, Segment) for s in given):
         segs = tuple(given)
-        if segs[0].start != 0 or any(x.stop != y.start for x, y in itertools.pairwise(segs)):
-            raise ParameterError("given segments must start at frame 0 and share boundaries")
-        return segs
+        if any(x.stop != y.start for x, y in itertools.pairwise(segs)):
+            raise ParameterError("given segments must follow each other, sharing boundaries")
+        if segs[-1].stop >= len(video):
+            raise ParameterError(f"segment {segs[-1].start}..{segs[-1].stop} exceeds the "
+                                 f"{len(video)} frames of {video.name!r}")
+        return segs  # they may start after frame 0: the edit then uses that part of the take
     return segments_from_boundaries([int(x) for x in given], len(video))
 
 
@@ -674,6 +677,9 @@ def edit_pair(
         Which side of a ``0`` contact face touches (per performer as a pair).
     segments_a, segments_b : boundaries or Segments, optional
         Motion segments; default: automatic (:func:`mhvlib.segmentation.segment_video`).
+        Boundary frames split the whole take; a sequence of consecutive
+        :class:`~mhvlib.segmentation.Segment` may cover only part of it (the
+        edit then uses those frames).
     params : EditParams, optional
     progress : callable, optional
         Called with a short message at every stage.
