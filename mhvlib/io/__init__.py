@@ -1,15 +1,19 @@
-"""Reading and writing 3D videos (the folder format of docs/format.md, PLY meshes)."""
+"""Reading and writing 3D videos (the folder format of docs/format.md, PLY meshes, BVH)."""
 
 from mhvlib.io.atomic import atomic_folder, write_bytes_atomic, write_text_atomic
+from mhvlib.io.bvh import BVHMotion, read_bvh, write_bvh
 from mhvlib.io.folder import FORMAT_VERSION, load_video, save_video
 from mhvlib.io.ply import read_ply, write_ply
 
 __all__ = [
     "FORMAT_VERSION",
+    "BVHMotion",
     "atomic_folder",
     "load_video",
+    "read_bvh",
     "read_ply",
     "save_video",
+    "write_bvh",
     "write_bytes_atomic",
     "write_ply",
     "write_text_atomic",

@@ -1,0 +1,145 @@
+"""BVH import and export (issue 6, first part), checked against facts measured on CMU data."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mhvlib.errors import FormatError, MHVError, ParameterError
+from mhvlib.io import read_bvh, write_bvh
+
+CMU = Path(__file__).resolve().parents[1] / "data" / "cmu"
+
+SMALL = """HIERARCHY
+ROOT hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Xrotation Zrotation Yrotation
+  JOINT arm
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Yrotation Xrotation Zrotation
+    End Site
+    {
+      OFFSET 5 0 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.04
+1 2 3 0 0 0 0 0 0
+1 2 3 90 0 0 0 0 30
+"""
+
+
+def test_cmu_handshake_facts():
+    a, b = read_bvh(CMU / "18_01.bvh"), read_bvh(CMU / "19_01.bvh")
+    assert a.n_frames == 304 and a.fps == pytest.approx(120, abs=0.01)
+    assert a.scale == 0.056444  # inferred from the legs
+    assert a.skeleton.n_joints == 31 + 7  # joints and end sites
+    pa, pb = a.joint_positions(), b.joint_positions()
+    tip_a, tip_b = a.skeleton.index("RightHandIndex1_end"), b.skeleton.index("RightHandIndex1_end")
+    d = np.linalg.norm(pa[:, tip_a] - pb[:, tip_b], axis=1)
+    assert int(np.argmin(d)) == 124 and d.min() == pytest.approx(0.227, abs=0.001)
+    assert np.linalg.norm((pa[124, 0] - pb[124, 0])[:2]) == pytest.approx(0.74, abs=0.01)
+    # z is up: the head is high, the toes low, and the wrist bone has zero length
+    head = a.skeleton.index("Head_end")
+    assert 1.4 < pa[1, head, 2] < 1.7 and pa[1, :, 2].min() < 0.15
+    hand, base = a.skeleton.index("RightHand"), a.skeleton.index("RightFingerBase")
+    assert np.allclose(a.skeleton.offsets[base], 0)
+    assert np.allclose(pa[:, hand], pa[:, base])
+
+
+def test_cmu_high_five_facts():
+    a, b = read_bvh(CMU / "20_11.bvh"), read_bvh(CMU / "21_11.bvh")
+    pa, pb = a.joint_positions(), b.joint_positions()
+    d = np.linalg.norm(pa[:, a.skeleton.index("RightHandIndex1_end")]
+                       - pb[:, b.skeleton.index("RightHand")], axis=1)
+    assert int(np.argmin(d)) == 132 and d.min() == pytest.approx(0.106, abs=0.001)
+    t = read_bvh(CMU / "20_11.bvh", drop_tpose=True)
+    assert t.n_frames == a.n_frames - 1
+    np.testing.assert_allclose(t.rotations[0], a.rotations[1])
+
+
+def test_channel_orders_and_units(tmp_path):
+    from scipy.spatial.transform import Rotation
+
+    path = tmp_path / "small.bvh"
+    path.write_text(SMALL)
+    m = read_bvh(path, scale="cm", up="z")
+    assert m.names == ("hips", "arm", "arm_end") and m.fps == pytest.approx(25)
+    np.testing.assert_allclose(m.root_positions[0], [0.01, 0.02, 0.03])
+    R_root = Rotation.from_euler("XZY", [90, 0, 0], degrees=True)
+    R_arm = Rotation.from_euler("YXZ", [0, 0, 30], degrees=True)
+    expect = (np.array([0.01, 0.02, 0.03]) + R_root.apply([0, 0.1, 0])
+              + (R_root * R_arm).apply([0.05, 0, 0]))
+    np.testing.assert_allclose(m.joint_positions()[1, 2], expect, atol=1e-12)
+    # y up -> z up: the arm offset (0, 10, 0) points up
+    up = read_bvh(path, scale=0.01)
+    np.testing.assert_allclose(up.joint_positions()[0, 1] - up.joint_positions()[0, 0],
+                               [0, 0, 0.1], atol=1e-12)
+
+
+@pytest.mark.parametrize("up", ["y", "z"])
+def test_write_then_read_gives_the_same_motion(tmp_path, up):
+    m = read_bvh(CMU / "18_01.bvh")
+    rng = np.random.default_rng(0)
+    rot = m.rotations[100:104] + rng.normal(scale=0.05, size=m.rotations[100:104].shape)
+    end = [j for j, n in enumerate(m.names) if n.endswith("_end")]
+    rot[:, end] = 0
+    write_bvh(tmp_path / "out.bvh", m.skeleton, m.root_positions[100:104], rot, m.fps,
+              scale=m.scale, up=up)
+    back = read_bvh(tmp_path / "out.bvh", scale=m.scale, up=up)
+    assert back.names == m.names
+    np.testing.assert_allclose(back.joint_positions(),
+                               m.skeleton.joint_positions(m.root_positions[100:104], rot),
+                               atol=1e-5)
+
+
+@pytest.mark.parametrize(("text", "words"), [
+    (SMALL.replace("HIERARCHY", "HIERARCH"), "line 1"),
+    (SMALL.replace("Yrotation Xrotation Zrotation", "Yrotation Xrotation Qrotation"),
+     "unknown channel"),
+    (SMALL.replace("CHANNELS 3 Yrotation", "CHANNELS 4 Xposition Yrotation"), "position"),
+    (SMALL.replace("Frames: 2", "Frames: 3"), "need"),
+    (SMALL.replace("1 2 3 90", "1 2 nan 90"), "not finite"),
+    (SMALL.replace("Frame Time: 0.04", "Frame Time: 0"), "frame time"),
+    (SMALL[:120], "ends"),
+    (SMALL.replace("JOINT arm", "JOINT hips"), "repeat"),
+    ("", "HIERARCHY"),
+])
+def test_malformed_files_name_the_problem(tmp_path, text, words):
+    path = tmp_path / "bad.bvh"
+    path.write_text(text)
+    with pytest.raises(FormatError, match=words):
+        read_bvh(path, scale=1.0)
+
+
+def test_bad_arguments(tmp_path):
+    with pytest.raises(FormatError, match="does not exist"):
+        read_bvh(tmp_path / "none.bvh")
+    (tmp_path / "s.bvh").write_text(SMALL)
+    with pytest.raises(ParameterError):
+        read_bvh(tmp_path / "s.bvh", up="x")
+    with pytest.raises(ParameterError):
+        read_bvh(tmp_path / "s.bvh", scale="furlong")
+    (tmp_path / "bin.bvh").write_bytes(b"\xff\xfe\x00" * 10)
+    with pytest.raises(FormatError):
+        read_bvh(tmp_path / "bin.bvh")
+
+
+def test_fuzzed_bvh_raises_only_mhv_errors(tmp_path):
+    from test_fuzz import CASES, _mutations
+
+    path = tmp_path / "f.bvh"
+    rng = np.random.default_rng(5)
+    seen = {"loaded": 0, "MHVError": 0}
+    for _, data in _mutations(SMALL.encode(), rng, CASES):
+        path.write_bytes(data)
+        try:
+            read_bvh(path, scale=1.0)
+            seen["loaded"] += 1
+        except MHVError:
+            seen["MHVError"] += 1
+    assert sum(seen.values()) == CASES and seen["MHVError"] > 0
