@@ -143,3 +143,23 @@ def test_fuzzed_bvh_raises_only_mhv_errors(tmp_path):
         except MHVError:
             seen["MHVError"] += 1
     assert sum(seen.values()) == CASES and seen["MHVError"] > 0
+
+
+def test_a_bvh_dressed_as_a_3d_video():
+    from data_synth.dress import dress
+    from mhvlib.interest import Interest
+
+    m = read_bvh(CMU / "18_01.bvh", drop_tpose=True)
+    frames = slice(100, 104)
+    v = dress(m.skeleton, m.root_positions[frames], m.rotations[frames], m.fps,
+              resolution=45, name="18")
+    assert len(v) == 4 and v.fps == pytest.approx(120, abs=0.01)
+    counts = v.vertex_counts()
+    assert counts.min() > 500 and len(set(counts.tolist())) > 1  # own topology per frame
+    # the body follows the skeleton: the right hand's vertices sit around the hand joint
+    hand = Interest(("RightForeArm", "RightHand", "RightFingerBase", "RightHandIndex1"))
+    mask = hand.vertex_mask(v.frames[0], v.skeleton)
+    P = v.joint_positions()[0]
+    near = np.linalg.norm(v.frames[0].vertices[mask] - P[v.skeleton.index("RightHand")],
+                          axis=1)
+    assert np.median(near) < 0.2
