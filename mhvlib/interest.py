@@ -133,3 +133,57 @@ class Interest:
 def right_hand(palm_normal: Sequence[float] = (0.0, 1.0, 0.0)) -> Interest:
     """The right hand and forearm of a :mod:`data_synth` performer."""
     return Interest(("r_elbow", "r_wrist"), palm_bone="r_wrist", palm_normal=tuple(palm_normal))
+
+
+_FOREARM = ("forearm", "lowerarm", "elbow", "lower_arm", "fore_arm")
+_HAND = ("hand", "wrist")
+_NOT_HAND = ("index", "finger", "thumb", "middle", "ring", "pinky", "_end")
+
+
+def _side_of(name: str, side: str) -> bool:
+    """``Right*``, ``r_*``, ``r.*``, ``*_r``, ``*.r`` or ``R`` + capital (CMU's ``RThumb``)."""
+    n = name.split(":")[-1]  # Mixamo: "mixamorig:RightHand"
+    low, letter = n.lower(), side[0]
+    return (low.startswith(side) or low.startswith((f"{letter}_", f"{letter}."))
+            or low.endswith((f"_{letter}", f".{letter}"))
+            or (len(n) > 1 and n[0] == letter.upper() and n[1].isupper()))
+
+
+def find_hand(skeleton: Skeleton, side: str = "right") -> Interest:
+    """The hand-and-forearm interest volume of a skeleton, found by joint names.
+
+    Recognises this project's names (``r_elbow``, ``r_wrist``), CMU's
+    (``RightForeArm``, ``RightHand`` and its finger joints) and Mixamo's
+    (``mixamorig:RightForeArm``, ``mixamorig:RightHand``...): the forearm joint,
+    the hand joint and every joint below the hand.  The palm bone is the hand
+    joint; its normal is not known from names, so a ``0`` contact face needs a
+    lateral vector (or set ``palm_normal``).
+
+    Raises
+    ------
+    SkeletonError
+        No forearm or hand joint of that side is found; the message lists the names.
+    """
+    from mhvlib.errors import SkeletonError
+
+    if side not in ("right", "left"):
+        raise ParameterError(f"side must be 'right' or 'left', got {side!r}")
+    names = skeleton.names
+
+    def pick(words: tuple[str, ...], exclude: tuple[str, ...] = ()) -> int | None:
+        for j, n in enumerate(names):
+            low = n.lower().split(":")[-1]
+            if (any(w in low for w in words) and not any(x in low for x in exclude)
+                    and _side_of(n, side)):
+                return j
+        return None
+
+    hand = pick(_HAND, _NOT_HAND + _FOREARM)
+    fore = pick(_FOREARM)
+    if hand is None or fore is None:
+        raise SkeletonError(
+            f"no {side} forearm and hand joints recognised among: {', '.join(names)}; "
+            "build the Interest from the bone names yourself")
+    below = [j for j in range(skeleton.n_joints)
+             if hand in set(skeleton.ancestors(j).tolist()) and j != hand]
+    return Interest(tuple(names[j] for j in [fore, hand, *below]), palm_bone=names[hand])

@@ -163,3 +163,27 @@ def test_a_bvh_dressed_as_a_3d_video():
     near = np.linalg.norm(v.frames[0].vertices[mask] - P[v.skeleton.index("RightHand")],
                           axis=1)
     assert np.median(near) < 0.2
+
+
+def test_the_hand_is_found_by_name_in_common_skeletons():
+    from data_synth.performer import make_performer
+    from mhvlib.errors import SkeletonError
+    from mhvlib.interest import find_hand
+    from mhvlib.skeleton import Skeleton
+
+    cmu = read_bvh(CMU / "18_01.bvh").skeleton
+    right = find_hand(cmu, "right")
+    assert right.bones[:2] == ("RightForeArm", "RightHand")
+    assert {"RightFingerBase", "RightHandIndex1", "RThumb"} <= set(right.bones)
+    assert cmu.names[right.point_index(cmu)] in ("RightHandIndex1_end", "RThumb_end")
+    assert find_hand(cmu, "left").bones[:2] == ("LeftForeArm", "LeftHand")
+    own = make_performer(1.7).skeleton
+    assert find_hand(own, "right").bones[:2] == ("r_elbow", "r_wrist")
+    assert find_hand(own, "left").bones[:2] == ("l_elbow", "l_wrist")
+    mixamo = Skeleton(("mixamorig:Hips", "mixamorig:RightArm", "mixamorig:RightForeArm",
+                       "mixamorig:RightHand", "mixamorig:RightHandIndex1"),
+                      np.array([-1, 0, 1, 2, 3]), np.tile([0.0, 0.0, 0.1], (5, 1)))
+    assert find_hand(mixamo).bones == ("mixamorig:RightForeArm", "mixamorig:RightHand",
+                                       "mixamorig:RightHandIndex1")
+    with pytest.raises(SkeletonError, match="no right forearm"):
+        find_hand(Skeleton(("a", "b"), np.array([-1, 0]), np.zeros((2, 3))))
