@@ -14,15 +14,21 @@ the facing disagree with a consistent contact.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
 
 from data_synth import motions
 from data_synth.capture import placement, record
 from data_synth.performer import make_performer
 from mhvlib.interest import Interest
+from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
-__all__ = ["SCENARIOS", "Scenario", "dap", "handshake", "high_five", "punch", "push"]
+__all__ = ["SCENARIOS", "Scenario", "cmu_handshake", "cmu_high_five", "dap", "handshake",
+           "high_five", "punch", "push"]
 
 
 @dataclass(frozen=True)
@@ -41,9 +47,15 @@ class Scenario:
     segment_frames_a, segment_frames_b : tuple of int
         How many frames each motion segment was generated with (for checking
         automatic segmentation; the library never reads them).
-    lateral : str
-        Lateral direction of a ``0`` contact face: ``"palm"`` (the palm normal).
+    lateral : str, (3,) array or a pair of them
+        Lateral direction of a ``0`` contact face: ``"palm"`` (the palm normal),
+        or vectors (e.g. towards the partner, for skeletons without a palm).
     description : str
+    segments_a, segments_b : sequence of Segment, optional
+        The motion segments to edit (default: automatic segmentation); real
+        takes give them because their phases are known (data/cmu/README.md).
+    skip_posture : bool
+        Posture editing is skipped for this experiment (the paper's high five).
     """
 
     name: str
@@ -55,8 +67,11 @@ class Scenario:
     interest_b: Interest
     segment_frames_a: tuple[int, ...]
     segment_frames_b: tuple[int, ...]
-    lateral: str = "palm"
+    lateral: object = "palm"
     description: str = ""
+    segments_a: tuple | None = None
+    segments_b: tuple | None = None
+    skip_posture: bool = False
 
 
 def handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
@@ -156,6 +171,70 @@ def dap(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
                     "Dap (fist bump): C+,+ as the fists meet, C−,− as they part.")
 
 
+CMU = Path(__file__).resolve().parents[1] / "data" / "cmu"
+"""The CMU takes copied into the project (see data/cmu/README.md for the credit)."""
+
+
+def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, mode: str):
+    from data_synth.dress import dress
+    from mhvlib.interest import find_hand
+    from mhvlib.io import read_bvh
+
+    videos = []
+    for k, f in enumerate(files):
+        m = read_bvh(CMU / f"{f}.bvh", drop_tpose=True)  # frame 0 is a T-pose
+        sl = slice(0, None, int(step))
+        videos.append(dress(m.skeleton, m.root_positions[sl], m.rotations[sl], m.fps / step,
+                            mode, seed + k, resolution, name=f))
+    a, b = videos
+    # no palm normal in BVH: the 0 faces touch on the side towards the partner
+    d = b.joint_positions()[:, 0].mean(axis=0) - a.joint_positions()[:, 0].mean(axis=0)
+    d[2] = 0.0
+    d /= np.linalg.norm(d)
+    return a, b, find_hand(a.skeleton), find_hand(b.skeleton), (d, -d)
+
+
+def cmu_handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
+                  step: int = 6) -> Scenario:
+    """CMU subjects 18 and 19, take 01: a real handshake captured together, as captured.
+
+    Played at 120 / ``step`` fps (20 by default).  The phases of table 1's
+    handshake row, read off the take (data/cmu/README.md): the hands rise to
+    meet until 0.56 s (``C+,+``), shake up and down until 1.68 s (``C0,0`` on
+    three monotonic pieces at 0.9 s and 1.25 s), then drop (``C−,−``).  The same
+    boundaries for both (one clock) and ``N_i`` equal to the segment lengths keep
+    the capture's own timing; the edit only closes the gap the dropped wrist
+    bone leaves (0.23-0.29 m as captured).
+    """
+    a, b, ia, ib, lateral = _cmu_pair(("18_01", "19_01"), step, resolution, seed, mode)
+    fps = a.fps
+    bounds = [round(t * fps) for t in (0.56, 0.9, 1.25, 1.68)]
+    edges = [0, *bounds, len(a) - 1]
+    segs = tuple(Segment(x, y) for x, y in itertools.pairwise(edges))
+    n = tuple(s.n_frames for s in segs)
+    return Scenario("cmu_handshake", a, b, ("C+,+", "C0,0", "C0,0", "C0,0", "C-,-"), n, ia, ib,
+                    n, n, lateral,
+                    "CMU 18/19 take 01: a real handshake captured together, edited into contact.",
+                    segs, segs)
+
+
+def cmu_high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
+                  step: int = 6) -> Scenario:
+    """CMU subjects 20 and 21, take 11: a real high five captured together, as captured.
+
+    One ``C+,+`` segment: both right hands rise from 0.4 s to the slap at
+    1.10 s (about 1.6 m high), the same frames for both; posture editing is
+    skipped, as in the paper's high five.
+    """
+    a, b, ia, ib, lateral = _cmu_pair(("20_11", "21_11"), step, resolution, seed, mode)
+    fps = a.fps
+    seg = Segment(round(0.4 * fps), round(1.10 * fps))
+    return Scenario("cmu_high_five", a, b, ("C+,+",), (seg.n_frames,), ia, ib,
+                    (seg.n_frames,), (seg.n_frames,), lateral,
+                    "CMU 20/21 take 11: a real high five captured together, edited into contact.",
+                    (seg,), (seg,), skip_posture=True)
+
+
 SCENARIOS = {"handshake": handshake, "high_five": high_five, "push": push, "punch": punch,
-             "dap": dap}
+             "dap": dap, "cmu_handshake": cmu_handshake, "cmu_high_five": cmu_high_five}
 """Every scenario by name."""

@@ -38,6 +38,8 @@ from mhvlib.errors import MHVError, ParameterError
 __all__ = ["main"]
 
 EXPERIMENTS = {"handshake": "handshake", "high-five": "high_five"}
+REAL = {"cmu-handshake": "cmu_handshake", "cmu-high-five": "cmu_high_five"}
+"""Real motion capture (data/cmu), not part of ``all``, which is the paper's experiments."""
 SKIP_POSTURE = {"high_five"}
 """The paper skipped posture editing for the high five (METHOD.md §6)."""
 
@@ -105,7 +107,7 @@ def _summary(tag: str, report: dict) -> None:
         f"{report['after']['max_penetration_mm']:.2f} mm")
 
 
-def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float, seed: int,
+def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | None, seed: int,
                    gif: bool) -> dict:
     from data_synth import scenarios  # the CLI is the one place mhvlib reaches data_synth
     from mhvlib.editing import EditParams, edit_pair
@@ -113,12 +115,16 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float, seed
     from mhvlib.metrics import edit_report
 
     t0 = time.perf_counter()
-    _progress(f"[{key}] capturing the two performers (resolution {resolution:g}) ...")
-    name = EXPERIMENTS[key]
-    sc = scenarios.SCENARIOS[name](seed=seed, resolution=resolution)
+    what = "reading and dressing the two takes" if key in REAL else "capturing the two performers"
+    _progress(f"[{key}] {what} (resolution {resolution or 'default'}) ...")
+    name = {**EXPERIMENTS, **REAL}[key]
+    kwargs = {"seed": seed} if resolution is None else {"seed": seed, "resolution": resolution}
+    sc = scenarios.SCENARIOS[name](**kwargs)
     t_capture = time.perf_counter() - t0
+    skip = name in SKIP_POSTURE or sc.skip_posture
     result = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
-                       sc.lateral, params=EditParams(skip_posture=name in SKIP_POSTURE),
+                       sc.lateral, sc.segments_a, sc.segments_b,
+                       params=EditParams(skip_posture=skip),
                        progress=lambda m: _progress(f"[{key}] {m}"))
     _progress(f"[{key}] measuring the edit and both baselines")
     t = time.perf_counter()
@@ -214,11 +220,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("reproduce", help="reproduce the paper's experiments (METHOD.md §6)")
-    r.add_argument("experiment", choices=[*EXPERIMENTS, "all"])
+    r.add_argument("experiment", choices=[*EXPERIMENTS, "all", *REAL],
+                   help="the paper's experiments (all = both), or real motion capture")
     r.add_argument("--out", required=True, help="output folder")
     r.add_argument("--overwrite", action="store_true", help="replace existing results")
-    r.add_argument("--resolution", type=float, default=150.0,
-                   help="marching-cubes cells per stature (default: 150)")
+    r.add_argument("--resolution", type=float, default=None,
+                   help="marching-cubes cells per stature (default: 150; 60 for CMU takes)")
     r.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     r.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
     r.set_defaults(func=_cmd_reproduce)

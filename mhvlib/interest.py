@@ -155,7 +155,9 @@ def find_hand(skeleton: Skeleton, side: str = "right") -> Interest:
     Recognises this project's names (``r_elbow``, ``r_wrist``), CMU's
     (``RightForeArm``, ``RightHand`` and its finger joints) and Mixamo's
     (``mixamorig:RightForeArm``, ``mixamorig:RightHand``...): the forearm joint,
-    the hand joint and every joint below the hand.  The palm bone is the hand
+    the hand joint and every joint below the hand; ``l_main`` is the arm from
+    the first branching joint down to the hand joint (the fingers keep their
+    captured motion).  The palm bone is the hand
     joint; its normal is not known from names, so a ``0`` contact face needs a
     lateral vector (or set ``palm_normal``).
 
@@ -186,4 +188,7 @@ def find_hand(skeleton: Skeleton, side: str = "right") -> Interest:
             "build the Interest from the bone names yourself")
     below = [j for j in range(skeleton.n_joints)
              if hand in set(skeleton.ancestors(j).tolist()) and j != hand]
-    return Interest(tuple(names[j] for j in [fore, hand, *below]), palm_bone=names[hand])
+    # l_main: the arm down to the hand joint, not the fingers (IK should not curl them)
+    main = Interest((names[fore], names[hand])).main_indices(skeleton)
+    return Interest(tuple(names[j] for j in [fore, hand, *below]),
+                    main=tuple(names[j] for j in main), palm_bone=names[hand])

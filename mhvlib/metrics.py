@@ -34,6 +34,7 @@ from mhvlib.video import Frame, Video3D
 
 __all__ = [
     "PairMetrics",
+    "baseline_frames",
     "contact_gaps",
     "edit_report",
     "original_contact_points",
@@ -68,6 +69,19 @@ def played_frames(n_source: int, n_out: int, mode: str) -> np.ndarray:
             return np.zeros(int(n_out), dtype=np.int64)
         return np.rint(k * (n_source - 1) / (n_out - 1) - 1e-9).astype(np.int64)
     raise ParameterError(f"playback mode must be one of {PLAYBACK}, got {mode!r}")
+
+
+def baseline_frames(result: EditResult, mode: str) -> tuple[np.ndarray, np.ndarray]:
+    """The input frames each baseline plays at every output frame, for A and B.
+
+    Over the part of each take that was edited (its first segment's start to
+    its last segment's end; the whole take unless segments said otherwise).
+    """
+    out = []
+    for segs in (result.input_segments_a, result.input_segments_b):
+        start, stop = segs[0].start, segs[-1].stop
+        out.append(start + played_frames(stop - start + 1, result.n_output_frames, mode))
+    return out[0], out[1]
 
 
 def penetration_depth(a: Frame, b: Frame, margin: float = 0.01) -> float:
@@ -272,8 +286,7 @@ def edit_report(result: EditResult, lateral: object = "palm") -> dict:
         "after": after.as_dict(),
     }
     for mode in PLAYBACK:
-        fa = played_frames(len(result.original_a), n_out, mode)
-        fb = played_frames(len(result.original_b), n_out, mode)
+        fa, fb = baseline_frames(result, mode)
         m = pair_metrics([result.original_a.frames[f] for f in fa],
                          [result.original_b.frames[f] for f in fb], cpa[fa], cpb[fb], cf, ia, ib,
                          result.original_a, result.original_b)
@@ -338,7 +351,6 @@ def contact_gaps(result: EditResult, lateral: object = "palm") -> dict[str, np.n
     out = {"after": result.contact_gap}
     cpa, cpb = original_contact_points(result, lateral)
     for mode in PLAYBACK:
-        fa = played_frames(len(result.original_a), result.n_output_frames, mode)
-        fb = played_frames(len(result.original_b), result.n_output_frames, mode)
+        fa, fb = baseline_frames(result, mode)
         out[mode] = np.linalg.norm(cpa[fa][cf] - cpb[fb][cf], axis=1)
     return out

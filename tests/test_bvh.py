@@ -37,6 +37,9 @@ def test_cmu_handshake_facts():
     a, b = read_bvh(CMU / "18_01.bvh"), read_bvh(CMU / "19_01.bvh")
     assert a.n_frames == 304 and a.fps == pytest.approx(120, abs=0.01)
     assert a.scale == 0.056444  # inferred from the legs
+    rest = a.skeleton.joint_positions(np.zeros(3), np.zeros((a.skeleton.n_joints, 3)))
+    leg = np.linalg.norm(rest[a.skeleton.index("RightUpLeg")] - rest[a.skeleton.index("RightFoot")])
+    assert 0.8 <= leg <= 0.95
     assert a.skeleton.n_joints == 31 + 7  # joints and end sites
     pa, pb = a.joint_positions(), b.joint_positions()
     tip_a, tip_b = a.skeleton.index("RightHandIndex1_end"), b.skeleton.index("RightHandIndex1_end")
@@ -94,7 +97,7 @@ def test_write_then_read_gives_the_same_motion(tmp_path, up):
     assert back.names == m.names
     np.testing.assert_allclose(back.joint_positions(),
                                m.skeleton.joint_positions(m.root_positions[100:104], rot),
-                               atol=1e-5)
+                               atol=1e-6)
 
 
 @pytest.mark.parametrize(("text", "words"), [
@@ -102,8 +105,12 @@ def test_write_then_read_gives_the_same_motion(tmp_path, up):
     (SMALL.replace("Yrotation Xrotation Zrotation", "Yrotation Xrotation Qrotation"),
      "unknown channel"),
     (SMALL.replace("CHANNELS 3 Yrotation", "CHANNELS 4 Xposition Yrotation"), "position"),
-    (SMALL.replace("Frames: 2", "Frames: 3"), "need"),
-    (SMALL.replace("1 2 3 90", "1 2 nan 90"), "not finite"),
+    (SMALL.replace("Frames: 2", "Frames: 3"), "line 20: MOTION holds 18 numbers"),
+    (SMALL.replace("1 2 3 90", "1 2 nan 90"), "line 20: frame 1 has a value that is not"),
+    (SMALL.replace("1 2 3 90", "1 2 x 90"), "line 20: MOTION value 'x'"),
+    (SMALL[:SMALL.index("MOTION")], "ends where 'MOTION'"),
+    (SMALL.replace("CHANNELS 3 Yrotation", "CHANNELS 4 Yrotation"),
+     "line 10: unknown channel 'End'"),
     (SMALL.replace("Frame Time: 0.04", "Frame Time: 0"), "frame time"),
     (SMALL[:120], "ends"),
     (SMALL.replace("JOINT arm", "JOINT hips"), "repeat"),
@@ -187,3 +194,22 @@ def test_the_hand_is_found_by_name_in_common_skeletons():
                                        "mixamorig:RightHandIndex1")
     with pytest.raises(SkeletonError, match="no right forearm"):
         find_hand(Skeleton(("a", "b"), np.array([-1, 0]), np.zeros((2, 3))))
+
+
+@pytest.mark.parametrize(("name", "contact_s"), [("cmu_handshake", 1.03), ("cmu_high_five", 1.10)])
+def test_real_takes_edited_into_contact_as_captured(name, contact_s):
+    """Experiment 1 of issue 6: gap <= 1 cm on every contact frame, at the capture's time."""
+    from data_synth import scenarios
+    from mhvlib.editing import EditParams, edit_pair
+    from mhvlib.metrics import contact_gaps
+
+    sc = scenarios.SCENARIOS[name](resolution=45)
+    r = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
+                  sc.lateral, sc.segments_a, sc.segments_b,
+                  params=EditParams(skip_posture=sc.skip_posture))
+    gaps = contact_gaps(r, sc.lateral)
+    assert gaps["after"].max() <= 0.01
+    assert gaps["simultaneous"].min() >= 0.05  # as captured, the hands never touch
+    # the closest approach of the capture is a contact frame (within 2 frames)
+    frame = contact_s * sc.a.fps - sc.segments_a[0].start
+    assert np.min(np.abs(r.contact_frames - frame)) <= 2

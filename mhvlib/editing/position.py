@@ -159,8 +159,8 @@ class PositionResult:
 
 
 def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None = None,
-                   spacing: float = 0.006, cone: float = 60.0, radius: float = 0.05
-                   ) -> np.ndarray:
+                   spacing: float = 0.006, cone: float = 60.0, radius: float = 0.05,
+                   discs: np.ndarray | None = None) -> np.ndarray:
     """The points of one contact face of an MHV: envelope vertices and contact points.
 
     For ``+`` and ``−`` these are the envelope vertices with that label; for
@@ -171,8 +171,8 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
     back along the forearm, and two forearms that meet hand to hand point in
     opposite directions, so the whole faces would be matched centre to
     centre (A's palm against B's wrist) rather than where they touch.  The
-    contact points of every disc are appended (METHOD.md §5.1: "contact
-    points included").
+    contact points of the ``discs`` that touch (default: every disc) are
+    appended (METHOD.md §5.1: "contact points included").
 
     Returns
     -------
@@ -193,10 +193,11 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         raise GeometryError(
             f"the MHV's envelope has no {face} face vertices (labels present: "
             f"{sorted(set(env.labels.tolist()))}); choose a face it has, or a finer spacing")
+    pts = cp.points if discs is None else cp.points[np.asarray(discs, dtype=np.int64)]
     if radius is not None and radius > 0:
-        near, _ = cKDTree(cp.points).query(env.vertices, distance_upper_bound=radius)
+        near, _ = cKDTree(pts).query(env.vertices, distance_upper_bound=radius)
         mask &= np.isfinite(near)
-    return np.concatenate([env.vertices[mask], cp.points])
+    return np.concatenate([env.vertices[mask], pts])
 
 
 def facing_transform(points_a: np.ndarray, centre_a: np.ndarray, points_b: np.ndarray,
@@ -268,10 +269,14 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
     if mhv_a.body_centre is None or mhv_b.body_centre is None:
         raise ParameterError("position editing needs the MHVs' body centres (build_mhv sets them)")
     fa, fb = Face.parse(face_a), Face.parse(face_b)
-    Pa = face_point_set(mhv_a, fa, lateral_a, spacing)
-    Pb = face_point_set(mhv_b, fb, lateral_b, spacing)
+    cmd = Command(fa, fb)
+    ka, kb = cmd.contact_frames(mhv_a.n_discs), cmd.contact_frames(mhv_b.n_discs)
+    Pa = face_point_set(mhv_a, fa, lateral_a, spacing, discs=ka)
+    Pb = face_point_set(mhv_b, fb, lateral_b, spacing, discs=kb)
     ca, cb = contact_points(mhv_a, fa, lateral_a), contact_points(mhv_b, fb, lateral_b)
-    T0 = facing_transform(ca.points, mhv_a.body_centre, cb.points, mhv_b.body_centre,
+    # the discs that touch decide where the bodies stand (for C+,+ the end, not the whole
+    # trajectory, which in a take where both walk in starts far apart)
+    T0 = facing_transform(ca.points[ka], mhv_a.body_centre, cb.points[kb], mhv_b.body_centre,
                           rotate != "none")
     if rotate == "icp":
         icp = planar_icp(Pa, Pb, max_iter=max_iter, init=T0)

@@ -234,15 +234,21 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
     width = sum(len(c) for c in channels)
     rest = tk.items[tk.i:]
     if len(rest) != int(n) * width:
-        raise FormatError(f"{path}: MOTION holds {len(rest)} numbers; {int(n)} frames of "
-                          f"{width} channels need {int(n) * width}")
-    try:
-        data = np.array([float(t) for t, _ in rest], dtype=np.float64).reshape(int(n), width)
-    except ValueError as exc:
-        raise FormatError(f"{path}: a MOTION value is not a number ({exc})") from None
+        last = rest[-1][1] if rest else tk.items[-1][1]
+        raise FormatError(f"{path}, line {last}: MOTION holds {len(rest)} numbers; {int(n)} "
+                          f"frames of {width} channels need {int(n) * width}")
+    values = []
+    for t, line in rest:
+        try:
+            values.append(float(t))
+        except ValueError:
+            raise FormatError(f"{path}, line {line}: MOTION value {t!r} is not a number"
+                              ) from None
+    data = np.array(values, dtype=np.float64).reshape(int(n), width)
     if not np.all(np.isfinite(data)):
         bad = int(np.argwhere(~np.isfinite(data))[0, 0])
-        raise FormatError(f"{path}: frame {bad} has a value that is not finite")
+        line = rest[bad * width][1]
+        raise FormatError(f"{path}, line {line}: frame {bad} has a value that is not finite")
     if len(set(names)) != len(names):
         dup = sorted({x for x in names if names.count(x) > 1})
         raise FormatError(f"{path}: joint names repeat: {dup}")

@@ -11,7 +11,7 @@ import numpy as np
 from mhvlib.editing.pipeline import EditResult
 from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
-from mhvlib.metrics import played_frames
+from mhvlib.metrics import baseline_frames
 from mhvlib.video import Video3D
 from mhvlib.viz.render import _bounds, frame_strip, render_frames
 
@@ -41,8 +41,7 @@ def comparison_strip(result: EditResult, n: int = 6, **kwargs) -> np.ndarray:
     """
     n_out = result.n_output_frames
     picks = np.unique(np.linspace(0, n_out - 1, max(1, int(n))).round().astype(int))
-    fa = played_frames(len(result.original_a), n_out, "simultaneous")
-    fb = played_frames(len(result.original_b), n_out, "simultaneous")
+    fa, fb = baseline_frames(result, "simultaneous")
     top = frame_strip(
         [result.original_a, result.original_b], [[int(fa[k]), int(fb[k])] for k in picks],
         highlight=[interest_masks(result.original_a, result.interest_a),
