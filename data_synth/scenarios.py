@@ -27,8 +27,8 @@ from mhvlib.interest import Interest
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
-__all__ = ["SCENARIOS", "Scenario", "cmu_handshake", "cmu_high_five", "dap", "handshake",
-           "high_five", "punch", "push"]
+__all__ = ["SCENARIOS", "Scenario", "Separately", "cmu_handshake", "cmu_high_five", "dap",
+           "handshake", "high_five", "punch", "push"]
 
 
 @dataclass(frozen=True)
@@ -175,64 +175,139 @@ CMU = Path(__file__).resolve().parents[1] / "data" / "cmu"
 """The CMU takes copied into the project (see data/cmu/README.md for the credit)."""
 
 
-def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, mode: str):
+@dataclass(frozen=True)
+class Separately:
+    """How experiment 2 pretends one performer of a real pair was captured alone.
+
+    B is moved ``shift`` metres in the floor plane (direction seeded), turned
+    ``turn`` degrees about its own vertical axis, and replayed with a tempo that
+    varies over the take: speed ``1 + tempo * sin(2 pi t / period + phase)``
+    (phase seeded), so B's phases start and end at other times than A's.
+    """
+
+    shift: float = 0.5
+    turn: float = 30.0
+    tempo: float = 0.2
+    period: float = 1.5
+    seed: int = 0
+
+    def source_times(self, duration: float, fps: float) -> np.ndarray:
+        """Source time (s) of every output frame at ``fps``, up to ``duration``."""
+        rng = np.random.default_rng(self.seed)
+        phase = rng.uniform(0, 2 * np.pi)
+        t = np.arange(0.0, 4 * duration, 1.0 / fps / 8)
+        speed = 1.0 + self.tempo * np.sin(2 * np.pi * t / self.period + phase)
+        src = np.concatenate([[0.0], np.cumsum(speed[:-1]) / (fps * 8)])
+        k = np.arange(0.0, 4 * duration, 1.0 / fps)
+        out = np.interp(k, t, src)
+        return out[out <= duration]
+
+    def placement(self, centre: np.ndarray) -> np.ndarray:
+        """The planar motion applied to B (turn about ``centre``, then shift)."""
+        from mhvlib.transforms import Rt_to_T, rotation_z
+
+        rng = np.random.default_rng(self.seed + 1)
+        ang = rng.uniform(0, 2 * np.pi)
+        R = rotation_z(np.deg2rad(self.turn))
+        c = np.array([centre[0], centre[1], 0.0])
+        shift = self.shift * np.array([np.cos(ang), np.sin(ang), 0.0])
+        return Rt_to_T(R, c - R @ c + shift)
+
+
+def _resample(m, times: np.ndarray):
+    """Poses of a BVH motion at ``times`` (s): slerp per joint, linear root."""
+    from scipy.spatial.transform import Rotation, Slerp
+
+    src = np.arange(m.n_frames) / m.fps
+    times = np.clip(times, 0.0, src[-1])
+    root = np.stack([np.interp(times, src, m.root_positions[:, d]) for d in range(3)], axis=1)
+    rot = np.empty((len(times), m.skeleton.n_joints, 3))
+    for j in range(m.skeleton.n_joints):
+        rot[:, j] = Slerp(src, Rotation.from_rotvec(m.rotations[:, j]))(times).as_rotvec()
+    return root, rot
+
+
+def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, mode: str,
+              separately: Separately | None = None):
     from data_synth.dress import dress
     from mhvlib.interest import find_hand
     from mhvlib.io import read_bvh
 
-    videos = []
+    videos, warp = [], None
     for k, f in enumerate(files):
         m = read_bvh(CMU / f"{f}.bvh", drop_tpose=True)  # frame 0 is a T-pose
-        sl = slice(0, None, int(step))
-        videos.append(dress(m.skeleton, m.root_positions[sl], m.rotations[sl], m.fps / step,
-                            mode, seed + k, resolution, name=f))
+        fps = m.fps / step
+        if k == 1 and separately is not None:
+            warp = separately.source_times((m.n_frames - 1) / m.fps, fps)
+            root, rot = _resample(m, warp)
+        else:
+            root, rot = m.root_positions[::step], m.rotations[::step]
+        videos.append(dress(m.skeleton, root, rot, fps, mode, seed + k, resolution, name=f))
     a, b = videos
+    if separately is not None:
+        b = b.transformed(separately.placement(b.joint_positions()[:, 0].mean(axis=0)))
     # no palm normal in BVH: the 0 faces touch on the side towards the partner
     d = b.joint_positions()[:, 0].mean(axis=0) - a.joint_positions()[:, 0].mean(axis=0)
     d[2] = 0.0
     d /= np.linalg.norm(d)
-    return a, b, find_hand(a.skeleton), find_hand(b.skeleton), (d, -d)
+    return a, b, find_hand(a.skeleton), find_hand(b.skeleton), (d, -d), warp
+
+
+def _frame_at(t: float, fps: float, n: int, warp: np.ndarray | None) -> int:
+    """The frame showing capture time ``t`` (s): through B's warp if it was replayed."""
+    f = round(t * fps) if warp is None else int(np.argmin(np.abs(warp - t)))
+    return min(max(f, 0), n - 1)
+
+
+def _segments(frames: list[int]) -> tuple[Segment, ...]:
+    return tuple(Segment(x, y) for x, y in itertools.pairwise(frames))
 
 
 def cmu_handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
-                  step: int = 6) -> Scenario:
-    """CMU subjects 18 and 19, take 01: a real handshake captured together, as captured.
+                  step: int = 6, separately: Separately | None = None) -> Scenario:
+    """CMU subjects 18 and 19, take 01: a real handshake captured together.
 
     Played at 120 / ``step`` fps (20 by default).  The phases of table 1's
     handshake row, read off the take (data/cmu/README.md): the hands rise to
     meet until 0.56 s (``C+,+``), shake up and down until 1.68 s (``C0,0`` on
-    three monotonic pieces at 0.9 s and 1.25 s), then drop (``C−,−``).  The same
-    boundaries for both (one clock) and ``N_i`` equal to the segment lengths keep
-    the capture's own timing; the edit only closes the gap the dropped wrist
-    bone leaves (0.23-0.29 m as captured).
+    three monotonic pieces, cut at 0.9 s and 1.25 s), then drop (``C−,−``).
+    As captured (experiment 1): the same boundaries for both (one clock) and
+    ``N_i`` equal to the segment lengths keep the capture's timing; the edit
+    only closes the gap the dropped wrist bone leaves (0.23-0.29 m).  With
+    ``separately`` (experiment 2) B is moved, turned and time-warped first
+    (:class:`Separately`), and ``N_i`` are A's lengths.
     """
-    a, b, ia, ib, lateral = _cmu_pair(("18_01", "19_01"), step, resolution, seed, mode)
-    fps = a.fps
-    bounds = [round(t * fps) for t in (0.56, 0.9, 1.25, 1.68)]
-    edges = [0, *bounds, len(a) - 1]
-    segs = tuple(Segment(x, y) for x, y in itertools.pairwise(edges))
-    n = tuple(s.n_frames for s in segs)
+    a, b, ia, ib, lateral, warp = _cmu_pair(("18_01", "19_01"), step, resolution, seed, mode,
+                                            separately)
+    times = (0.0, 0.56, 0.9, 1.25, 1.68)
+    sa = _segments([_frame_at(t, a.fps, len(a), None) for t in times] + [len(a) - 1])
+    sb = _segments([_frame_at(t, b.fps, len(b), warp) for t in times] + [len(b) - 1])
+    n = tuple(s.n_frames for s in sa)
+    tag = "separately" if separately is not None else "as captured"
     return Scenario("cmu_handshake", a, b, ("C+,+", "C0,0", "C0,0", "C0,0", "C-,-"), n, ia, ib,
-                    n, n, lateral,
-                    "CMU 18/19 take 01: a real handshake captured together, edited into contact.",
-                    segs, segs)
+                    n, tuple(s.n_frames for s in sb), lateral,
+                    f"CMU 18/19 take 01: a real handshake, {tag}, edited into contact.",
+                    sa, sb)
 
 
 def cmu_high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
-                  step: int = 6) -> Scenario:
-    """CMU subjects 20 and 21, take 11: a real high five captured together, as captured.
+                  step: int = 6, separately: Separately | None = None) -> Scenario:
+    """CMU subjects 20 and 21, take 11: a real high five captured together.
 
     One ``C+,+`` segment: both right hands rise from 0.4 s to the slap at
-    1.10 s (about 1.6 m high), the same frames for both; posture editing is
-    skipped, as in the paper's high five.
+    1.10 s (about 1.6 m high), the same frames for both as captured; posture
+    editing is skipped, as in the paper's high five.  ``separately`` as for
+    :func:`cmu_handshake`.
     """
-    a, b, ia, ib, lateral = _cmu_pair(("20_11", "21_11"), step, resolution, seed, mode)
-    fps = a.fps
-    seg = Segment(round(0.4 * fps), round(1.10 * fps))
-    return Scenario("cmu_high_five", a, b, ("C+,+",), (seg.n_frames,), ia, ib,
-                    (seg.n_frames,), (seg.n_frames,), lateral,
-                    "CMU 20/21 take 11: a real high five captured together, edited into contact.",
-                    (seg,), (seg,), skip_posture=True)
+    a, b, ia, ib, lateral, warp = _cmu_pair(("20_11", "21_11"), step, resolution, seed, mode,
+                                            separately)
+    sa = _segments([_frame_at(t, a.fps, len(a), None) for t in (0.4, 1.10)])
+    sb = _segments([_frame_at(t, b.fps, len(b), warp) for t in (0.4, 1.10)])
+    tag = "separately" if separately is not None else "as captured"
+    return Scenario("cmu_high_five", a, b, ("C+,+",), (sa[0].n_frames,), ia, ib,
+                    (sa[0].n_frames,), (sb[0].n_frames,), lateral,
+                    f"CMU 20/21 take 11: a real high five, {tag}, edited into contact.",
+                    sa, sb, skip_posture=True)
 
 
 SCENARIOS = {"handshake": handshake, "high_five": high_five, "push": push, "punch": punch,

@@ -15,6 +15,10 @@ into ``DIR/<experiment>/``:
   ``contact_gap.png`` (the edit against both baselines), ``disc_positions.png``
   and ``edited.gif``.
 
+``mhv reproduce cmu-handshake|cmu-high-five --out DIR [--separately]`` does
+the same on real motion capture (data/cmu, dressed with a procedural body):
+as captured, or with B first moved, turned and time-warped (issue 6).
+
 ``mhv edit A_DIR B_DIR --commands "C0,0;C0,0" --frames 13,11 --out DIR``
 does the same for any two saved videos.  ``mhv info DIR`` summarises a saved
 video.  Every result folder is written to a temporary folder and renamed
@@ -108,7 +112,7 @@ def _summary(tag: str, report: dict) -> None:
 
 
 def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | None, seed: int,
-                   gif: bool) -> dict:
+                   gif: bool, separately: bool = False) -> dict:
     from data_synth import scenarios  # the CLI is the one place mhvlib reaches data_synth
     from mhvlib.editing import EditParams, edit_pair
     from mhvlib.io import atomic_folder
@@ -119,6 +123,11 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     _progress(f"[{key}] {what} (resolution {resolution or 'default'}) ...")
     name = {**EXPERIMENTS, **REAL}[key]
     kwargs = {"seed": seed} if resolution is None else {"seed": seed, "resolution": resolution}
+    if separately:
+        if key not in REAL:
+            raise MHVError("--separately applies to the real takes (cmu-handshake, "
+                           "cmu-high-five): the synthetic ones are captured separately already")
+        kwargs["separately"] = scenarios.Separately(seed=seed)
     sc = scenarios.SCENARIOS[name](**kwargs)
     t_capture = time.perf_counter() - t0
     skip = name in SKIP_POSTURE or sc.skip_posture
@@ -139,10 +148,11 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
         for tag, v, seg in (("a", sc.a, sc.segment_frames_a), ("b", sc.b, sc.segment_frames_b))
     }
     report["seed"], report["resolution"] = seed, resolution
-    with atomic_folder(out / key, overwrite=overwrite) as tmp:
+    folder = out / (f"{key}-separately" if separately else key)
+    with atomic_folder(folder, overwrite=overwrite) as tmp:
         _write_outputs(tmp, result, report, key, gif)
     _summary(key, report)
-    _progress(f"[{key}] done in {time.perf_counter() - t0:.1f} s -> {out / key}")
+    _progress(f"[{key}] done in {time.perf_counter() - t0:.1f} s -> {folder}")
     return report
 
 
@@ -150,10 +160,12 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     keys = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
     out = Path(args.out)
     for key in keys:
-        if (out / key).exists() and not args.overwrite:
-            raise MHVError(f"{out / key} exists; pass --overwrite to replace it")
+        folder = out / (f"{key}-separately" if args.separately else key)
+        if folder.exists() and not args.overwrite:
+            raise MHVError(f"{folder} exists; pass --overwrite to replace it")
     for key in keys:
-        _reproduce_one(key, out, args.overwrite, args.resolution, args.seed, not args.no_gif)
+        _reproduce_one(key, out, args.overwrite, args.resolution, args.seed, not args.no_gif,
+                       args.separately)
     return 0
 
 
@@ -228,6 +240,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="marching-cubes cells per stature (default: 150; 60 for CMU takes)")
     r.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     r.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
+    r.add_argument("--separately", action="store_true",
+                   help="real takes: move, turn and time-warp B first (issue 6, experiment 2)")
     r.set_defaults(func=_cmd_reproduce)
     e = sub.add_parser("edit", help="edit two saved videos into contact (METHOD.md §5)")
     e.add_argument("a", help="folder of video A (moved by position editing)")

@@ -196,14 +196,17 @@ def test_the_hand_is_found_by_name_in_common_skeletons():
         find_hand(Skeleton(("a", "b"), np.array([-1, 0]), np.zeros((2, 3))))
 
 
+@pytest.mark.parametrize("separately", [False, True])
 @pytest.mark.parametrize(("name", "contact_s"), [("cmu_handshake", 1.03), ("cmu_high_five", 1.10)])
-def test_real_takes_edited_into_contact_as_captured(name, contact_s):
-    """Experiment 1 of issue 6: gap <= 1 cm on every contact frame, at the capture's time."""
+def test_real_takes_edited_into_contact(name, contact_s, separately):
+    """Issue 6: experiment 1 (as captured) and 2 (B moved, turned, time-warped first):
+    gap <= 1 cm on every contact frame, contact at the capture's time."""
     from data_synth import scenarios
     from mhvlib.editing import EditParams, edit_pair
     from mhvlib.metrics import contact_gaps
 
-    sc = scenarios.SCENARIOS[name](resolution=45)
+    sep = scenarios.Separately(seed=1) if separately else None
+    sc = scenarios.SCENARIOS[name](resolution=45, separately=sep)
     r = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
                   sc.lateral, sc.segments_a, sc.segments_b,
                   params=EditParams(skip_posture=sc.skip_posture))

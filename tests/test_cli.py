@@ -96,3 +96,15 @@ def test_an_interrupted_edit_leaves_nothing_and_keeps_the_old_result(tmp_path, c
     assert (out / "report.json").read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "b", "out"]
     capsys.readouterr()
+
+
+def test_reproduce_a_real_take_separately(tmp_path, capsys):
+    args = ["reproduce", "cmu-high-five", "--out", str(tmp_path), "--resolution", "35",
+            "--no-gif", "--separately"]
+    assert main(args) == 0
+    report = json.loads((tmp_path / "cmu-high-five-separately" / "report.json").read_text())
+    assert report["after"]["max_contact_gap_mm"] <= 10
+    assert "separately" in report["description"]
+    capsys.readouterr()
+    assert main(["reproduce", "handshake", "--out", str(tmp_path), "--separately"]) == 2
+    assert "real takes" in capsys.readouterr().err
