@@ -216,3 +216,62 @@ def test_real_takes_edited_into_contact(name, contact_s, separately):
     # the closest approach of the capture is a contact frame (within 2 frames)
     frame = contact_s * sc.a.fps - sc.segments_a[0].start
     assert np.min(np.abs(r.contact_frames - frame)) <= 2
+
+
+def test_a_captured_mesh_sequence_with_bvh_poses(tmp_path):
+    import trimesh
+
+    from data_synth.dress import dress
+    from mhvlib.interest import find_hand
+    from mhvlib.io import read_mesh_sequence, write_ply
+
+    m = read_bvh(CMU / "18_01.bvh", drop_tpose=True)
+    frames = slice(60, 63)
+    v = dress(m.skeleton, m.root_positions[frames], m.rotations[frames], m.fps, resolution=40)
+    folder = tmp_path / "capture"
+    folder.mkdir()
+    for i, f in enumerate(v.frames):  # a mixed folder: PLY and OBJ, weights for one only
+        if i == 1:
+            trimesh.Trimesh(f.vertices, f.faces, process=False).export(folder / "f1.obj")
+        else:
+            write_ply(folder / f"f{i}.ply", f.vertices, f.faces)
+    np.save(folder / "f0.weights.npy", v.frames[0].weights)
+    sub = m.__class__(m.skeleton, m.root_positions[frames], m.rotations[frames], m.fps, m.scale,
+                      m.channels)
+    seq = read_mesh_sequence(folder, sub)
+    assert len(seq) == 3 and seq.fps == pytest.approx(120, abs=0.01)
+    np.testing.assert_array_equal(seq.frames[0].weights, v.frames[0].weights)
+    np.testing.assert_allclose(seq.frames[1].vertices, v.frames[1].vertices, atol=1e-6)
+    hand = find_hand(seq.skeleton)
+    for k, f in enumerate(seq.frames):  # computed weights find the same hand
+        ours = hand.vertex_mask(f, seq.skeleton)
+        theirs = hand.vertex_mask(v.frames[k], v.skeleton)
+        assert (ours == theirs).mean() > 0.97
+    np.savez(tmp_path / "poses.npz", root_translations=sub.root_positions[:2],
+             rotations=sub.rotations[:2])
+    with pytest.raises(FormatError, match="3 frames but the poses 2"):
+        read_mesh_sequence(folder, tmp_path / "poses.npz", skeleton=m.skeleton)
+    with pytest.raises(ParameterError, match="skeleton"):
+        read_mesh_sequence(folder, tmp_path / "poses.npz")
+    (folder / "f2.ply").write_bytes(b"ply\nformat garbage\n")
+    with pytest.raises(FormatError):
+        read_mesh_sequence(folder, sub)
+
+
+def test_fuzzed_obj_frames_raise_only_format_errors(tmp_path):
+    import trimesh
+    from test_fuzz import _mutations
+
+    from mhvlib.io import read_mesh
+
+    box = trimesh.creation.box()
+    data = trimesh.exchange.obj.export_obj(box).encode()
+    path = tmp_path / "f.obj"
+    rng = np.random.default_rng(9)
+    for _, blob in _mutations(data, rng, 300):
+        path.write_bytes(blob)
+        try:
+            V, F = read_mesh(path)
+            assert V.shape[1] == 3 and F.shape[1] == 3
+        except MHVError:
+            pass

@@ -1,16 +1,20 @@
-"""Reading and writing 3D videos (the folder format of docs/format.md, PLY meshes, BVH)."""
+"""Reading and writing 3D videos: the folder format (docs/format.md), PLY, BVH, mesh sequences."""
 
 from mhvlib.io.atomic import atomic_folder, write_bytes_atomic, write_text_atomic
 from mhvlib.io.bvh import BVHMotion, read_bvh, write_bvh
 from mhvlib.io.folder import FORMAT_VERSION, load_video, save_video
 from mhvlib.io.ply import read_ply, write_ply
+from mhvlib.io.sequence import bone_weights, read_mesh, read_mesh_sequence
 
 __all__ = [
     "FORMAT_VERSION",
     "BVHMotion",
     "atomic_folder",
+    "bone_weights",
     "load_video",
     "read_bvh",
+    "read_mesh",
+    "read_mesh_sequence",
     "read_ply",
     "save_video",
     "write_bvh",

@@ -1,0 +1,157 @@
+"""Captured mesh sequences: a folder of OBJ/PLY frames plus a skeleton and poses.
+
+Real 3D video arrives as one mesh per frame, each with its own topology, and a
+skeleton fitted to it (from motion capture, or a fitting tool).  This module
+turns such a folder into a :class:`~mhvlib.video.Video3D`:
+
+* frames: every ``*.obj`` / ``*.ply`` file of the folder, in name order (read by
+  trimesh without merging or reordering vertices);
+* poses: a :class:`~mhvlib.io.bvh.BVHMotion` (its skeleton too), or an ``.npz``
+  with ``root_translations (F, 3)`` and ``rotations (F, J, 3)`` plus a
+  :class:`~mhvlib.skeleton.Skeleton`;
+* skinning weights: ``<stem>.weights.npy`` ``(n, J)`` beside a frame when the
+  capture has them, otherwise computed from the distance of each vertex to
+  each bone of that frame's posed skeleton (:func:`bone_weights`), which is
+  what the method needs: the interest volume and the skinning of nearby
+  frames, not production-quality weights.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from mhvlib.errors import FormatError, MHVError, ParameterError
+from mhvlib.io.bvh import BVHMotion
+from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.video import Frame, Video3D
+
+__all__ = ["bone_weights", "read_mesh", "read_mesh_sequence"]
+
+EXTENSIONS = (".obj", ".ply")
+
+
+def read_mesh(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices ``(n, 3)`` and triangles ``(m, 3)`` of an OBJ or PLY file (polygons split).
+
+    Raises
+    ------
+    FormatError
+        The file is missing, not a mesh, or has no triangles.
+    """
+    import trimesh
+
+    path = Path(path)
+    if not path.is_file():
+        raise FormatError(f"{path} does not exist")
+    try:
+        mesh = trimesh.load(path, force="mesh", process=False, maintain_order=True)
+        V = np.asarray(mesh.vertices, dtype=np.float64)
+        F = np.asarray(mesh.faces, dtype=np.int64)
+    except MHVError:
+        raise
+    except Exception as exc:  # trimesh raises many kinds for damaged files
+        raise FormatError(f"{path} is not a readable mesh ({type(exc).__name__}: {exc})"
+                          ) from None
+    if V.ndim != 2 or V.shape[1:] != (3,) or F.ndim != 2 or F.shape[1:] != (3,) or not len(F):
+        raise FormatError(f"{path} has no triangles")
+    return V, F
+
+
+def bone_weights(skeleton: Skeleton, pose: Pose, vertices: np.ndarray, falloff: float = 0.02,
+                 max_influences: int = 4) -> np.ndarray:
+    """Skinning weights from each vertex's distance to each bone of the posed skeleton.
+
+    Bone ``j`` is the segment from joint ``j`` to each of its children (a
+    point for a leaf); ``w_j ∝ exp(-(d_j - d_min) / falloff)``, the
+    ``max_influences`` largest kept, rows normalised.
+
+    Returns
+    -------
+    W : (n, J) float64
+    """
+    V = np.asarray(vertices, dtype=np.float64)
+    P = skeleton.fk_pose(pose)[:, :3, 3]
+    J = skeleton.n_joints
+    D = np.full((len(V), J), np.inf)
+    for j in range(J):
+        kids = skeleton.children(j)
+        ends = [P[k] for k in kids] or [P[j]]
+        for e in ends:
+            a, ba = P[j], e - P[j]
+            h = np.clip((V - a) @ ba / max(float(ba @ ba), 1e-18), 0.0, 1.0)
+            D[:, j] = np.minimum(D[:, j], np.linalg.norm(V - a - h[:, None] * ba, axis=1))
+    W = np.exp(-(D - D.min(axis=1, keepdims=True)) / float(falloff))
+    if max_influences < J:
+        cut = np.partition(W, J - max_influences, axis=1)[:, J - max_influences][:, None]
+        W = np.where(W >= cut, W, 0.0)
+    return W / W.sum(axis=1, keepdims=True)
+
+
+def read_mesh_sequence(folder: str | os.PathLike, poses: BVHMotion | str | os.PathLike,
+                       skeleton: Skeleton | None = None, fps: float | None = None,
+                       name: str | None = None) -> Video3D:
+    """A captured mesh sequence as a :class:`~mhvlib.video.Video3D`.
+
+    Parameters
+    ----------
+    folder : path
+        One ``.obj`` or ``.ply`` per frame (name order), optionally
+        ``<stem>.weights.npy`` beside each.
+    poses : BVHMotion or path to .npz
+        One pose per frame (``root_translations``, ``rotations`` in the npz).
+    skeleton : Skeleton, optional
+        Required with an npz (a BVHMotion carries its own).
+    fps : float, optional
+        Default: the BVH's, else 30.
+    name : str, optional
+        Default: the folder's name.
+
+    Raises
+    ------
+    FormatError
+        A frame or the poses cannot be read, or their counts differ.
+    ParameterError
+        An npz is given without a skeleton.
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise FormatError(f"{folder} is not a folder")
+    files = sorted(p for p in folder.iterdir() if p.suffix.lower() in EXTENSIONS)
+    if not files:
+        raise FormatError(f"{folder} holds no .obj or .ply frame")
+    if isinstance(poses, BVHMotion):
+        sk, t, r = poses.skeleton, poses.root_positions, poses.rotations
+        rate = poses.fps if fps is None else fps
+    else:
+        if skeleton is None:
+            raise ParameterError("poses from an .npz need the skeleton they belong to")
+        sk = skeleton
+        try:
+            with np.load(Path(poses), allow_pickle=False) as z:
+                t, r = np.asarray(z["root_translations"]), np.asarray(z["rotations"])
+        except FileNotFoundError:
+            raise FormatError(f"{poses} does not exist") from None
+        except (OSError, ValueError, KeyError, EOFError) as exc:
+            raise FormatError(f"{poses} is not a poses .npz with root_translations and "
+                              f"rotations ({type(exc).__name__}: {exc})") from None
+        rate = 30.0 if fps is None else fps
+    if len(t) != len(files) or len(r) != len(files):
+        raise FormatError(f"{folder} has {len(files)} frames but the poses {len(r)}; give one "
+                          "pose per frame")
+    frames = []
+    for i, path in enumerate(files):
+        V, F = read_mesh(path)
+        try:
+            pose = Pose(t[i], r[i])
+            wpath = path.with_suffix(".weights.npy")
+            W = np.load(wpath, allow_pickle=False) if wpath.is_file() else bone_weights(
+                sk, pose, V)
+            frames.append(Frame(V, F, W, pose))
+        except (OSError, ValueError) as exc:
+            raise FormatError(f"{path}: its weights cannot be read ({exc})") from None
+        except MHVError as exc:
+            raise FormatError(f"frame {i} ({path}): {exc}") from None
+    return Video3D(tuple(frames), sk, rate, folder.name if name is None else name)
