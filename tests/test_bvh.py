@@ -170,6 +170,11 @@ def test_a_bvh_dressed_as_a_3d_video():
     near = np.linalg.norm(v.frames[0].vertices[mask] - P[v.skeleton.index("RightHand")],
                           axis=1)
     assert np.median(near) < 0.2
+    # template mode: one mesh skinned to every pose (one topology)
+    t = dress(m.skeleton, m.root_positions[frames], m.rotations[frames], m.fps, mode="template",
+              resolution=40)
+    assert len(set(t.vertex_counts().tolist())) == 1
+    assert np.array_equal(t.frames[0].faces, t.frames[3].faces)
 
 
 def test_the_hand_is_found_by_name_in_common_skeletons():
