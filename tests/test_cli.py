@@ -10,7 +10,7 @@ OUTPUTS = ["bones_a.png", "bones_b.png", "comparison_strip.png", "contact_gap.pn
 
 
 def test_reproduce_writes_videos_figures_and_report(tmp_path, capsys):
-    assert main(["reproduce", "high-five", "--out", str(tmp_path), "--resolution", "35"]) == 0
+    assert main(["reproduce", "high-five", "--out", str(tmp_path), "--resolution", "45"]) == 0
     out = tmp_path / "high-five"
     assert sorted(p.name for p in out.iterdir()) == OUTPUTS
     report = json.loads((out / "report.json").read_text())

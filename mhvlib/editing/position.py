@@ -240,14 +240,14 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
                   rotate: str = "facing", max_iter: int = 100) -> PositionResult:
     """Position editing (METHOD.md §5.1): the planar motion of A that brings the faces together.
 
-    ICP of A's contact-face points onto B's, started from
-    :func:`facing_transform`.  **Decision** (``rotate="facing"``, the
-    default): the rotation about z is the facing rotation and ICP fits the
-    x, y translation.  Full planar ICP (``rotate="icp"``) turns A until its
-    face *coincides in shape* with B's, i.e. until A faces the same way as
-    B: on the high five it turned A by 171° onto B's body.  Two faces that
-    touch are mirror images across the contact, not copies, so the facing
-    is decided by where the bodies stand and ICP by where the faces are.
+    ICP of A's contact-face points onto B's, started from :func:`facing_transform`, then the
+    x, y shift that puts the touching discs' contact points on each other (heights are posture
+    editing's). **Decision** (``rotate="facing"``, the default): the rotation about z is the
+    facing rotation and ICP fits the x, y translation.  Full planar ICP (``rotate="icp"``)
+    turns A until its face *coincides in shape* with B's, i.e. until A faces the same way as
+    B: on the high five it turned A by 171° onto B's body.  Two faces that touch are mirror
+    images across the contact, not copies, so the facing is decided by where the bodies stand
+    and ICP by where the faces are.
 
     Parameters
     ----------
@@ -282,7 +282,13 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
         icp = planar_icp(Pa, Pb, max_iter=max_iter, init=T0)
     else:
         icp = planar_icp_translation(Pa, Pb, max_iter=max_iter, init=T0)
-    T = icp.transform
+    T = np.array(icp.transform)
+    # finish on the contact points themselves: the x, y shift that puts the touching discs'
+    # contact points on each other (ICP matched whole face patches, whose centres need not
+    # be where they touch; at coarse resolution that left 5 cm, more than a straight arm
+    # can reach when posture editing is skipped)
+    pa = ca.points[ka] @ T[:3, :3].T + T[:3, 3]
+    T[:2, 3] += (cb.points[kb].mean(axis=0) - pa.mean(axis=0))[:2]
     disc = -1 if Command(fa, fb).contact_frames(2)[0] == 1 else 0
     before = float(np.linalg.norm(ca.points[disc] - cb.points[disc]))
     after = float(np.linalg.norm(ca.points[disc] @ T[:3, :3].T + T[:3, 3] - cb.points[disc]))
