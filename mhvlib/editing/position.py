@@ -105,22 +105,29 @@ def planar_icp(source: np.ndarray, target: np.ndarray, max_iter: int = 100, tol:
     init : (4, 4) float, optional
         Starting planar transform; default: identity.
     """
+    return _icp(source, target, max_iter, tol, init, rotate=True)
+
+
+def _icp(source: np.ndarray, target: np.ndarray, max_iter: int, tol: float,
+         init: np.ndarray | None, rotate: bool) -> PlanarICPResult:
     P0 = float_array(source, (None, 3), "source")
     Q = float_array(target, (None, 3), "target")
     if len(P0) == 0 or len(Q) == 0:
-        raise ParameterError("planar_icp needs non-empty source and target point sets")
+        raise ParameterError("planar ICP needs non-empty source and target point sets")
     if max_iter < 1:
         raise ParameterError(f"max_iter must be at least 1, got {max_iter}")
     tree = cKDTree(Q)
-    T = np.eye(4) if init is None else float_array(init, (4, 4), "init")
+    T = np.eye(4) if init is None else np.array(float_array(init, (4, 4), "init"))
     P = P0 @ T[:3, :3].T + T[:3, 3]
     d, idx = tree.query(P, workers=-1)
     history = [float(np.sqrt(np.mean(d**2)))]
     converged = False
     for _ in range(max_iter):
-        angle, t = planar_procrustes(P, Q[idx])
-        step = Rt_to_T(rotation_z(angle), np.array([t[0], t[1], 0.0]))
-        T = step @ T
+        if rotate:
+            angle, t = planar_procrustes(P, Q[idx])
+            T = Rt_to_T(rotation_z(angle), np.array([t[0], t[1], 0.0])) @ T
+        else:
+            T[:2, 3] += (Q[idx] - P)[:, :2].mean(axis=0)
         P = P0 @ T[:3, :3].T + T[:3, 3]
         d, idx = tree.query(P, workers=-1)
         history.append(float(np.sqrt(np.mean(d**2))))
@@ -299,23 +306,4 @@ def planar_icp_translation(source: np.ndarray, target: np.ndarray, max_iter: int
                            tol: float = 1e-9, init: np.ndarray | None = None
                            ) -> PlanarICPResult:
     """:func:`planar_icp` with the rotation held at ``init``'s: x, y translation only."""
-    P0 = float_array(source, (None, 3), "source")
-    Q = float_array(target, (None, 3), "target")
-    if len(P0) == 0 or len(Q) == 0:
-        raise ParameterError("planar ICP needs non-empty source and target point sets")
-    tree = cKDTree(Q)
-    T = np.eye(4) if init is None else np.array(float_array(init, (4, 4), "init"))
-    P = P0 @ T[:3, :3].T + T[:3, 3]
-    d, idx = tree.query(P, workers=-1)
-    history = [float(np.sqrt(np.mean(d**2)))]
-    converged = False
-    for _ in range(max_iter):
-        T[:2, 3] += (Q[idx] - P)[:, :2].mean(axis=0)
-        P = P0 @ T[:3, :3].T + T[:3, 3]
-        d, idx = tree.query(P, workers=-1)
-        history.append(float(np.sqrt(np.mean(d**2))))
-        if history[-2] - history[-1] < tol:
-            converged = True
-            break
-    angle = float(np.arctan2(T[1, 0], T[0, 0]))
-    return PlanarICPResult(T, angle, T[:2, 3].copy(), history[-1], np.array(history), converged)
+    return _icp(source, target, max_iter, tol, init, rotate=False)
