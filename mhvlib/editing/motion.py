@@ -53,6 +53,7 @@ __all__ = [
     "disc_range",
     "optimise_discs",
     "resample",
+    "with_delta",
 ]
 
 
@@ -264,7 +265,8 @@ class DiscPose:
     iterations: int
 
 
-def _with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
+def with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
+    """``pose`` with a change of ``l_sub`` (root translation, rotations) added."""
     return Pose(pose.root_translation + delta[0], pose.rotations + delta[1])
 
 
@@ -299,8 +301,8 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
         False when the caller solves the last disc itself.
     """
     main = np.asarray(main, dtype=np.int64)
-    d_st = start.rotations[main] - _with_delta(originals[0], sub_delta).rotations[main]
-    d_en = end.rotations[main] - _with_delta(originals[-1], sub_delta).rotations[main]
+    d_st = start.rotations[main] - with_delta(originals[0], sub_delta).rotations[main]
+    d_en = end.rotations[main] - with_delta(originals[-1], sub_delta).rotations[main]
     out = []
     n = len(s)
     for k in range(n):
@@ -313,7 +315,7 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
         elif k == n - 1 and with_end:
             init, j = end, track.n_discs - 1
         else:
-            base = _with_delta(originals[j], sub_delta)
+            base = with_delta(originals[j], sub_delta)
             rot = np.array(base.rotations)
             rot[main] += (1 - s[k]) * d_st + s[k] * d_en
             init = base.replace(rotations=skeleton.clip(rot))

@@ -23,6 +23,7 @@ from mhvlib.editing.motion import (
     contact_targets,
     disc_poses,
     optimise_discs,
+    with_delta,
 )
 from mhvlib.editing.position import PositionResult, edit_position
 from mhvlib.editing.posture import (
@@ -277,10 +278,6 @@ def _parse_commands(commands: Sequence[str | Command] | str) -> tuple[Command, .
     return cmds
 
 
-def _with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
-    return Pose(pose.root_translation + delta[0], pose.rotations + delta[1])
-
-
 def _surface(gen: SurfaceSources, track: ContactTrack, skeleton, main, dp: DiscPose,
              target: np.ndarray, params: EditParams) -> tuple[SurfaceFrame, float]:
     """The mesh of one disc; if another source than IK's is used, re-aim its contact point."""
@@ -382,6 +379,7 @@ class Editor:
         self.main_a = interest_a.main_indices(a.skeleton)
         self.main_b = interest_b.main_indices(b.skeleton)
         self._cache: dict = {}
+        self._mhv_reported = False
         self.ran: list[str] = []
 
     @property
@@ -404,8 +402,7 @@ class Editor:
             i = key[1] if key[0] == "posture" else key[1][1]
             return i == segment
 
-        self._cache = {k: v for k, v in self._cache.items() if not (isinstance(k, tuple)
-                                                                    and hit(k))}
+        self._cache = {k: v for k, v in self._cache.items() if not hit(k)}
 
     # ------------------------------------------------------------------ stages
     def _cached(self, key: tuple, name: str, make: Callable[[], object]) -> object:
@@ -463,9 +460,9 @@ class Editor:
         else:
             st_a, st_b = prev.last[0][0].frame.pose, prev.last[1][0].frame.pose
             delta_a, delta_b = prev.deltas
-        side_a = make_side(ska, st_a, _with_delta(poses_a[-1], delta_a), ta, self.main_a,
+        side_a = make_side(ska, st_a, with_delta(poses_a[-1], delta_a), ta, self.main_a,
                            p.posture, first and cmd.uses_start, cmd.uses_end, first)
-        side_b = make_side(skb, st_b, _with_delta(poses_b[-1], delta_b), tb, self.main_b,
+        side_b = make_side(skb, st_b, with_delta(poses_b[-1], delta_b), tb, self.main_b,
                            p.posture, first and cmd.uses_start, cmd.uses_end, first)
         self._say(f"segment {i + 1} ({cmd}): posture editing"
                   + (" skipped" if p.skip_posture else " (conjugate gradients)"))
@@ -592,8 +589,8 @@ class Editor:
                                  "per segment")
         for i, (sa, sb, n) in enumerate(zip(self.segments_a, self.segments_b, ns)):
             check_disc_count(n, sa.n_frames, sb.n_frames, i)
-        rt = {"mhv": self.mhv_seconds if "built" not in self._cache else 0.0}
-        self._cache["built"] = True
+        rt = {"mhv": 0.0 if self._mhv_reported else self.mhv_seconds}  # the first edit pays it
+        self._mhv_reported = True
         pos, A, _, t_pos = self._position(cmds[0], p)
         rt["position"] = t_pos if "position" in self.ran else 0.0
         rt["posture"] = rt["motion"] = rt["surface"] = 0.0
