@@ -257,22 +257,29 @@ def bench_edit(quick: bool, repeat: int) -> float:
     return per_frame
 
 
+def _cycles(sc, cycles: int):
+    """``cycles`` handshake takes end to end, with their segment boundaries and commands."""
+    from mhvlib.video import concatenate
+
+    a = concatenate([sc.a] * cycles, shared_boundary=True)
+    b = concatenate([sc.b] * cycles, shared_boundary=True)
+    ba = [k * (len(sc.a) - 1) + x for k in range(cycles) for x in (0, 11)][1:]
+    bb = [k * (len(sc.b) - 1) + x for k in range(cycles) for x in (0, 15)][1:]
+    return a, b, ba, bb, list(sc.commands) * cycles, list(sc.n_frames) * cycles
+
+
 def bench_frames(quick: bool) -> None:
     """Scaling in frames: a take of k handshake cycles (2 segments each), edited whole."""
     from data_synth import scenarios
     from mhvlib.editing import edit_pair
-    from mhvlib.video import concatenate
 
     sc = scenarios.handshake(seed=0, resolution=45.0)
     times = {}
     for cycles in ((1, 2) if quick else (1, 4, 12)):
-        a = concatenate([sc.a] * cycles, shared_boundary=True)
-        b = concatenate([sc.b] * cycles, shared_boundary=True)
-        ba = [k * (len(sc.a) - 1) + x for k in range(cycles) for x in (0, 11)][1:]
-        bb = [k * (len(sc.b) - 1) + x for k in range(cycles) for x in (0, 15)][1:]
+        a, b, ba, bb, cmds, ns = _cycles(sc, cycles)
         t0 = time.perf_counter()
-        r = edit_pair(a, b, list(sc.commands) * cycles, list(sc.n_frames) * cycles,
-                      sc.interest_a, sc.interest_b, segments_a=ba, segments_b=bb)
+        r = edit_pair(a, b, cmds, ns, sc.interest_a, sc.interest_b, segments_a=ba,
+                      segments_b=bb)
         times[len(r.a)] = time.perf_counter() - t0
         row(f"edit_pair, {len(a)}+{len(b)} input frames -> {len(r.a)}", times[len(r.a)])
     ns = sorted(times)
@@ -286,17 +293,11 @@ def bench_long(frames: int = 1000) -> None:
     """A take of ``frames`` frames per performer (handshake cycles), edited whole: memory."""
     from data_synth import scenarios
     from mhvlib.editing import edit_pair
-    from mhvlib.video import concatenate
 
     sc = scenarios.handshake(seed=0, resolution=45.0)
-    cycles = int(np.ceil((frames - 1) / (len(sc.a) - 1)))
-    a = concatenate([sc.a] * cycles, shared_boundary=True)
-    b = concatenate([sc.b] * cycles, shared_boundary=True)
-    ba = [k * (len(sc.a) - 1) + x for k in range(cycles) for x in (0, 11)][1:]
-    bb = [k * (len(sc.b) - 1) + x for k in range(cycles) for x in (0, 15)][1:]
+    a, b, ba, bb, cmds, ns = _cycles(sc, int(np.ceil((frames - 1) / (len(sc.a) - 1))))
     t0 = time.perf_counter()
-    r = edit_pair(a, b, list(sc.commands) * cycles, list(sc.n_frames) * cycles, sc.interest_a,
-                  sc.interest_b, segments_a=ba, segments_b=bb)
+    r = edit_pair(a, b, cmds, ns, sc.interest_a, sc.interest_b, segments_a=ba, segments_b=bb)
     row(f"long take: {len(a)}+{len(b)} frames -> {len(r.a)}", time.perf_counter() - t0, None,
         "fits in memory", True, f"peak memory {peak_memory_mb():.0f} MB, max gap "
         f"{r.contact_gap.max() * 1000:.2f} mm")

@@ -107,11 +107,10 @@ def test_damaged_metadata_fields(tmp_path, high_five_low):
                               "parents": [0] * len(meta["skeleton"]["parents"])}},
         {**meta, "units": "mm"}, {**meta, "format_version": 99}, [], "video", None,
     ]
-    for k, m in enumerate(variants):
+    for m in variants:
         (src / "video.json").write_text(json.dumps(m))
         with pytest.raises(MHVError):
             load_video(src)
-        del k
 
 
 def test_npz_with_wrong_arrays(tmp_path, high_five_low):

@@ -468,10 +468,9 @@ class Editor:
                   + (" skipped" if p.skip_posture else " (conjugate gradients)"))
         post = skip_posture(side_a, side_b) if p.skip_posture else edit_posture(
             side_a, side_b, cmd, p.posture)
-        if first:
+        if first:  # the l_sub change of segment 1 holds for every later segment
             delta_a = (np.array(post.sub_delta_a[0]), np.array(post.sub_delta_a[1]))
             delta_b = (np.array(post.sub_delta_b[0]), np.array(post.sub_delta_b[1]))
-        if first:
             starts = (attached_point(ska, post.start_a, ta.bones[0], ta.local[0]),
                       attached_point(skb, post.start_b, tb.bones[0], tb.local[0]))
         else:  # the previous segment's last output

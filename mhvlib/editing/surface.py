@@ -18,7 +18,7 @@ for the next nearest.
   does not grow with the mesh resolution (``0.02`` = edges changed by 2 % of
   their length on average).  The paper's plain sum is reported too.
 * When every source frame is over the threshold the least distorted one is
-  used and the frame is flagged (:attr:`SurfaceResult.over_threshold`): the
+  used and the frame is flagged (:attr:`SurfaceFrame.over_threshold`): the
   limit of METHOD.md §7 ("surface never observed").
 """
 
@@ -35,48 +35,10 @@ from mhvlib.skinning import edges, relative_transforms, skin
 from mhvlib.transforms import T_inv
 from mhvlib.video import Frame
 
-__all__ = [
-    "SurfaceFrame",
-    "SurfaceResult",
-    "SurfaceSources",
-    "collect",
-    "generate_surface",
-    "region_joints",
-]
+__all__ = ["SurfaceFrame", "SurfaceSources", "region_joints"]
 
 DEFAULT_THRESHOLD = 0.02
 """Default distortion threshold (mean relative edge-length change in the deformed region)."""
-
-
-@dataclass(frozen=True, eq=False)
-class SurfaceResult:
-    """Outcome of :func:`generate_surface`.
-
-    Attributes
-    ----------
-    frames : tuple of Frame
-        One mesh per new pose.
-    sources : (N,) int64
-        Index (into the given source frames) of the frame each mesh came from.
-    distortion : (N,) float64
-        Relative edge distortion of each output frame.
-    distortion_sum : (N,) float64
-        The paper's sum of edge-length changes, metres.
-    rejected : tuple of tuple of int
-        Per output frame, the sources rejected before the one used.
-    over_threshold : (N,) bool
-        No source stayed under the threshold; the least distorted was used.
-    points : (N, 3) float64 or None
-        The sources' given points (e.g. contact points) carried along by the skinning.
-    """
-
-    frames: tuple[Frame, ...]
-    sources: np.ndarray
-    distortion: np.ndarray
-    distortion_sum: np.ndarray
-    rejected: tuple[tuple[int, ...], ...]
-    over_threshold: np.ndarray
-    points: np.ndarray | None = None
 
 
 def region_joints(skeleton: Skeleton, main: np.ndarray) -> np.ndarray:
@@ -196,21 +158,3 @@ class SurfaceSources:
         return SurfaceFrame(Frame(V, f.faces, f.weights, pose), i, rel, total,
                             tuple(t[2] for t in tried if t[2] != i), not ok,
                             self.carried_point(i, pose))
-
-
-def generate_surface(skeleton: Skeleton, sources: Sequence[Frame], poses: Sequence[Pose],
-                     point: int, main: np.ndarray, threshold: float = DEFAULT_THRESHOLD,
-                     points: np.ndarray | None = None) -> SurfaceResult:
-    """Deform the nearest captured frame to every new pose (see :class:`SurfaceSources`)."""
-    gen = SurfaceSources(skeleton, sources, point, main, threshold, points)
-    return collect([gen.deform(p) for p in poses])
-
-
-def collect(frames: Sequence[SurfaceFrame]) -> SurfaceResult:
-    """A :class:`SurfaceResult` from generated frames."""
-    pts = [f.point for f in frames]
-    return SurfaceResult(
-        tuple(f.frame for f in frames), np.array([f.source for f in frames], dtype=np.int64),
-        np.array([f.distortion for f in frames]), np.array([f.distortion_sum for f in frames]),
-        tuple(f.rejected for f in frames), np.array([f.over_threshold for f in frames]),
-        None if any(p is None for p in pts) else np.array(pts))
