@@ -212,7 +212,7 @@ def bench_edit(quick: bool, repeat: int) -> float:
     sc = scenarios.handshake(seed=0, resolution=res)
 
     def run():
-        return edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b)
+        return edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1])
 
     r = run()
     t_edit = median_time(run, max(1, repeat // 2), warmup=0)
@@ -223,8 +223,8 @@ def bench_edit(quick: bool, repeat: int) -> float:
     per_frame = t_edit / len(r.a)
 
     # 5 interactive update: N_2 changes -> motion + surface of segment 2
-    ed = Editor(sc.a, sc.b, sc.interest_a, sc.interest_b)
-    ed.edit(sc.commands, sc.n_frames)
+    ed = Editor.from_videos(sc.videos, sc.interests)
+    ed.edit(sc.commands, sc.disc_counts)
     lo, hi = ed.disc_ranges()[1]
     values = [n for n in range(lo, hi + 1)]
     k = [0]
@@ -232,7 +232,7 @@ def bench_edit(quick: bool, repeat: int) -> float:
     def update():
         k[0] += 1
         ed.forget(("motion", "surface"), segment=1)  # so that it really re-runs
-        ed.edit(sc.commands, (sc.n_frames[0], values[k[0] % len(values)]))
+        ed.edit(sc.commands, (sc.disc_counts[0], values[k[0] % len(values)]))
         assert ed.ran == ["motion 2", "surface 2"], ed.ran
 
     t_upd = median_time(update, repeat)
@@ -246,7 +246,7 @@ def bench_edit(quick: bool, repeat: int) -> float:
             a, b = _subdivided(sc.a, level), _subdivided(sc.b, level)
             nv = int(np.mean(a.vertex_counts()))
             times[nv] = median_time(lambda a=a, b=b: edit_pair(
-                a, b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b), 1, warmup=0)
+                a, b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1]), 1, warmup=0)
             row(f"edit_pair handshake, {nv // 1000}k vertices per frame", times[nv],
                 times[nv] / t_edit)
         nvs = sorted(times)
@@ -265,7 +265,7 @@ def _cycles(sc, cycles: int):
     b = concatenate([sc.b] * cycles, shared_boundary=True)
     ba = [k * (len(sc.a) - 1) + x for k in range(cycles) for x in (0, 11)][1:]
     bb = [k * (len(sc.b) - 1) + x for k in range(cycles) for x in (0, 15)][1:]
-    return a, b, ba, bb, list(sc.commands) * cycles, list(sc.n_frames) * cycles
+    return a, b, ba, bb, list(sc.commands) * cycles, list(sc.disc_counts) * cycles
 
 
 def bench_frames(quick: bool) -> None:
@@ -278,7 +278,7 @@ def bench_frames(quick: bool) -> None:
     for cycles in ((1, 2) if quick else (1, 4, 12)):
         a, b, ba, bb, cmds, ns = _cycles(sc, cycles)
         t0 = time.perf_counter()
-        r = edit_pair(a, b, cmds, ns, sc.interest_a, sc.interest_b, segments_a=ba,
+        r = edit_pair(a, b, cmds, ns, sc.interests[0], sc.interests[1], segments_a=ba,
                       segments_b=bb)
         times[len(r.a)] = time.perf_counter() - t0
         row(f"edit_pair, {len(a)}+{len(b)} input frames -> {len(r.a)}", times[len(r.a)])
@@ -297,7 +297,7 @@ def bench_long(frames: int = 1000) -> None:
     sc = scenarios.handshake(seed=0, resolution=45.0)
     a, b, ba, bb, cmds, ns = _cycles(sc, int(np.ceil((frames - 1) / (len(sc.a) - 1))))
     t0 = time.perf_counter()
-    r = edit_pair(a, b, cmds, ns, sc.interest_a, sc.interest_b, segments_a=ba, segments_b=bb)
+    r = edit_pair(a, b, cmds, ns, sc.interests[0], sc.interests[1], segments_a=ba, segments_b=bb)
     row(f"long take: {len(a)}+{len(b)} frames -> {len(r.a)}", time.perf_counter() - t0, None,
         "fits in memory", True, f"peak memory {peak_memory_mb():.0f} MB, max gap "
         f"{r.contact_gap.max() * 1000:.2f} mm")

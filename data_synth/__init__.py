@@ -1,7 +1,7 @@
 """Procedurally generated performers and their 3D videos (test and tutorial data).
 
 ``data_synth.scenarios.handshake()`` and ``high_five()`` are the paper's two
-experiments (METHOD.md §6); ``push``, ``punch`` and ``dap`` cover the other
+experiments (docs/method.md §6); ``push``, ``punch`` and ``dap`` cover the other
 commands of table 1.  Everything is seeded: same seed, same data.
 """
 

@@ -2,7 +2,7 @@
 
 A motion is a list of key poses joined by motion segments.  Segment ``k``
 runs from key ``k`` to key ``k + 1`` over ``n_k`` frames, and consecutive
-segments share their boundary frame (METHOD.md §3), so a motion of segments
+segments share their boundary frame (docs/method.md §3), so a motion of segments
 ``(12, 11)`` has 22 frames.  Within a segment every joint's rotation vector
 is interpolated by ``s = ease(t, bias)``: a smoothstep (zero speed at both
 keys, so the motion is monotonic and reverses only at keys) whose ``bias``

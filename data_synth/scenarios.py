@@ -1,4 +1,4 @@
-"""The paper's experiments (METHOD.md §6) and table 1's other actions, as data.
+"""The paper's experiments (docs/method.md §6) and table 1's other actions, as data.
 
 Each scenario captures two performers *separately* (each in its own take,
 with its own placement, facing and timing), as the paper's studio did, and
@@ -38,40 +38,46 @@ class Scenario:
     Attributes
     ----------
     name : str
-    a, b : Video3D
+    videos : (Video3D, Video3D)
+        A and B (also :attr:`a`, :attr:`b`).
     commands : tuple of str
-        One editing command per segment pair (METHOD.md §4), e.g. ``("C0,0", "C0,0")``.
-    n_frames : tuple of int
-        The chosen common disc count ``N_i`` per segment (METHOD.md §5.3).
-    interest_a, interest_b : Interest
-    segment_frames_a, segment_frames_b : tuple of int
-        How many frames each motion segment was generated with (for checking
-        automatic segmentation; the library never reads them).
+        One editing command per segment pair (docs/method.md §4), e.g. ``("C0,0", "C0,0")``.
+    disc_counts : tuple of int
+        The chosen common disc count ``N_i`` per segment (docs/method.md §5.3).
+    interests : (Interest, Interest)
+    segment_frames : (tuple of int, tuple of int)
+        Per performer, how many frames each motion segment was generated with
+        (for checking automatic segmentation; the library never reads them).
     lateral : str, (3,) array or a pair of them
         Lateral direction of a ``0`` contact face: ``"palm"`` (the palm normal),
         or vectors (e.g. towards the partner, for skeletons without a palm).
     description : str
-    segments_a, segments_b : sequence of Segment, optional
-        The motion segments to edit (default: automatic segmentation); real
-        takes give them because their phases are known (data/cmu/README.md).
+    segments : (sequence of Segment or None, ...), default: (None, None)
+        Per performer, the motion segments to edit (None: automatic
+        segmentation); real takes give them because their phases are known
+        (data/cmu/README.md).
     skip_posture : bool
         Posture editing is skipped for this experiment (the paper's high five).
     """
 
     name: str
-    a: Video3D
-    b: Video3D
+    videos: tuple[Video3D, Video3D]
     commands: tuple[str, ...]
-    n_frames: tuple[int, ...]
-    interest_a: Interest
-    interest_b: Interest
-    segment_frames_a: tuple[int, ...]
-    segment_frames_b: tuple[int, ...]
+    disc_counts: tuple[int, ...]
+    interests: tuple[Interest, Interest]
+    segment_frames: tuple[tuple[int, ...], tuple[int, ...]]
     lateral: object = "palm"
     description: str = ""
-    segments_a: tuple | None = None
-    segments_b: tuple | None = None
+    segments: tuple = (None, None)
     skip_posture: bool = False
+
+    @property
+    def a(self) -> Video3D:
+        return self.videos[0]
+
+    @property
+    def b(self) -> Video3D:
+        return self.videos[1]
 
 
 def handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
@@ -92,8 +98,8 @@ def handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 15
                            biases=(1.35, 1.0))
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(1.05, -0.25, 195.0), seed + 1, resolution, name="B")
-    return Scenario("handshake", a, b, ("C0,0", "C0,0"), (13, 11), pa.hand("r"), pb.hand("r"),
-                    ma.segment_frames, mb.segment_frames, "palm",
+    return Scenario("handshake", (a, b), ("C0,0", "C0,0"), (13, 11),
+                    (pa.hand("r"), pb.hand("r")), (ma.segment_frames, mb.segment_frames), "palm",
                     "Handshake (paper §3.1): 180 cm and 110 cm performers shake hands, C0,0.")
 
 
@@ -111,8 +117,8 @@ def high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 15
     mb = motions.high_five(pb.skeleton, (13,), start=(25, 125), end=(118, 12), bias=1.3)
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(1.1, 0.2, 170.0), seed + 1, resolution, name="B")
-    return Scenario("high_five", a, b, ("C+,+",), (8,), pa.hand("r"), pb.hand("r"),
-                    ma.segment_frames, mb.segment_frames, "palm",
+    return Scenario("high_five", (a, b), ("C+,+",), (8,), (pa.hand("r"), pb.hand("r")),
+                    (ma.segment_frames, mb.segment_frames), "palm",
                     "High five (paper §3.2): 168 cm and 170 cm performers, C+,+.")
 
 
@@ -125,8 +131,8 @@ def push(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
     mb = motions.yield_back(pb.skeleton, (11,), bias=1.2)
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(1.0, 0.15, 185.0), seed + 1, resolution, name="B")
-    return Scenario("push", a, b, ("C+,-",), (10,), pa.hand("r"), pb.hand("r"),
-                    ma.segment_frames, mb.segment_frames, "palm",
+    return Scenario("push", (a, b), ("C+,-",), (10,), (pa.hand("r"), pb.hand("r")),
+                    (ma.segment_frames, mb.segment_frames), "palm",
                     "Push: A's leading face meets B's trailing face, C+,−.")
 
 
@@ -152,8 +158,8 @@ def punch(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
         straight=motions.RIGHT_ARM)
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(0.95, 0.1, 190.0), seed + 1, resolution, name="B")
-    return Scenario("punch", a, b, ("C+,0", "C0,-"), (7, 6), pa.hand("r"), pb.hand("r"),
-                    ma.segment_frames, mb.segment_frames, "palm",
+    return Scenario("punch", (a, b), ("C+,0", "C0,-"), (7, 6), (pa.hand("r"), pb.hand("r")),
+                    (ma.segment_frames, mb.segment_frames), "palm",
                     "Punch: A's leading face hits the side of B's forearm (C+,0), then C0,−.")
 
 
@@ -166,8 +172,8 @@ def dap(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
     mb = motions.dap(pb.skeleton, (9, 6), biases=(1.3, 0.8))
     a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
     b = record(pb, mb, fps, mode, placement(1.0, -0.1, 175.0), seed + 1, resolution, name="B")
-    return Scenario("dap", a, b, ("C+,+", "C-,-"), (8, 6), pa.hand("r"), pb.hand("r"),
-                    ma.segment_frames, mb.segment_frames, "palm",
+    return Scenario("dap", (a, b), ("C+,+", "C-,-"), (8, 6), (pa.hand("r"), pb.hand("r")),
+                    (ma.segment_frames, mb.segment_frames), "palm",
                     "Dap (fist bump): C+,+ as the fists meet, C−,− as they part.")
 
 
@@ -284,10 +290,10 @@ def cmu_handshake(seed: int = 0, mode: str = "captured-like", resolution: float 
     sb = _segments([_frame_at(t, b.fps, len(b), warp) for t in times] + [len(b) - 1])
     n = tuple(s.n_frames for s in sa)
     tag = "separately" if separately is not None else "as captured"
-    return Scenario("cmu_handshake", a, b, ("C+,+", "C0,0", "C0,0", "C0,0", "C-,-"), n, ia, ib,
-                    n, tuple(s.n_frames for s in sb), lateral,
+    return Scenario("cmu_handshake", (a, b), ("C+,+", "C0,0", "C0,0", "C0,0", "C-,-"), n,
+                    (ia, ib), (n, tuple(s.n_frames for s in sb)), lateral,
                     f"CMU 18/19 take 01: a real handshake, {tag}, edited into contact.",
-                    sa, sb)
+                    (sa, sb))
 
 
 def cmu_high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
@@ -304,10 +310,10 @@ def cmu_high_five(seed: int = 0, mode: str = "captured-like", resolution: float 
     sa = _segments([_frame_at(t, a.fps, len(a), None) for t in (0.4, 1.10)])
     sb = _segments([_frame_at(t, b.fps, len(b), warp) for t in (0.4, 1.10)])
     tag = "separately" if separately is not None else "as captured"
-    return Scenario("cmu_high_five", a, b, ("C+,+",), (sa[0].n_frames,), ia, ib,
-                    (sa[0].n_frames,), (sb[0].n_frames,), lateral,
+    return Scenario("cmu_high_five", (a, b), ("C+,+",), (sa[0].n_frames,), (ia, ib),
+                    ((sa[0].n_frames,), (sb[0].n_frames,)), lateral,
                     f"CMU 20/21 take 11: a real high five, {tag}, edited into contact.",
-                    sa, sb, skip_posture=True)
+                    (sa, sb), skip_posture=True)
 
 
 SCENARIOS = {"handshake": handshake, "high_five": high_five, "push": push, "punch": punch,

@@ -1,6 +1,6 @@
 """mhvlib: editing two separately captured 3D videos into contact with Motion History Volumes.
 
-The specification is METHOD.md (shared with the project); section numbers in
+The specification is docs/method.md (shared with the project); section numbers in
 docstrings refer to it.  ``import mhvlib`` needs only numpy and scipy (and
 libigl where a function says so); views live in :mod:`mhvlib.viz`.
 """

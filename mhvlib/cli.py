@@ -1,7 +1,7 @@
 """The ``mhv`` command.
 
 ``mhv reproduce handshake|high-five|all --out DIR`` runs, per experiment of
-METHOD.md §6, the whole edit on the built-in synthetic performers and writes
+docs/method.md §6, the whole edit on the built-in synthetic performers and writes
 into ``DIR/<experiment>/``:
 
 * ``input_a/``, ``input_b/`` and ``edited_a/``, ``edited_b/``: the videos
@@ -45,7 +45,7 @@ EXPERIMENTS = {"handshake": "handshake", "high-five": "high_five"}
 REAL = {"cmu-handshake": "cmu_handshake", "cmu-high-five": "cmu_high_five"}
 """Real motion capture (data/cmu), not part of ``all``, which is the paper's experiments."""
 SKIP_POSTURE = {"high_five"}
-"""The paper skipped posture editing for the high five (METHOD.md §6)."""
+"""The paper skipped posture editing for the high five (docs/method.md §6)."""
 
 
 def _progress(msg: str) -> None:
@@ -70,7 +70,7 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
         save_image,
     )
 
-    a, b = result.original_a, result.original_b
+    a, b = result.originals[0], result.originals[1]
     _progress(f"[{tag}] saving videos A ({len(a)} frames), B ({len(b)} frames) and the edited "
               f"pair ({len(result.a)} frames)")
     save_video(a, tmp / "input_a")
@@ -78,7 +78,7 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
     save_video(result.a, tmp / "edited_a")
     save_video(result.b, tmp / "edited_b")
     _progress(f"[{tag}] rendering strips and plots")
-    hl_in = [interest_masks(a, result.interest_a), interest_masks(b, result.interest_b)]
+    hl_in = [interest_masks(a, result.interests[0]), interest_masks(b, result.interests[1])]
     save_image(frame_strip([a, b], n=6, highlight=hl_in), tmp / "simultaneous_strip.png")
     save_image(comparison_strip(result, n=6), tmp / "comparison_strip.png")
     for key, v in (("a", a), ("b", b)):
@@ -97,8 +97,8 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
     if gif:
         _progress(f"[{tag}] rendering edited.gif ({len(result.a)} frames)")
         save_gif([result.a, result.b], tmp / "edited.gif",
-                 highlight=[interest_masks(result.a, result.interest_a),
-                            interest_masks(result.b, result.interest_b)])
+                 highlight=[interest_masks(result.a, result.interests[0]),
+                            interest_masks(result.b, result.interests[1])])
     write_text_atomic(tmp / "report.json", json.dumps(report, indent=2))
 
 
@@ -131,8 +131,8 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     sc = scenarios.SCENARIOS[name](**kwargs)
     t_capture = time.perf_counter() - t0
     skip = name in SKIP_POSTURE or sc.skip_posture
-    result = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
-                       sc.lateral, sc.segments_a, sc.segments_b,
+    result = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
+                       sc.lateral, sc.segments[0], sc.segments[1],
                        params=EditParams(skip_posture=skip),
                        progress=lambda m: _progress(f"[{key}] {m}"))
     _progress(f"[{key}] measuring the edit and both baselines")
@@ -145,7 +145,7 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
         tag: {"frames": len(v), "segment_frames": list(seg), "fps": v.fps,
               "height_m": round(float(np.ptp(v.frames[0].vertices[:, 2])), 4),
               "vertices_per_frame": [int(n) for n in v.vertex_counts()]}
-        for tag, v, seg in (("a", sc.a, sc.segment_frames_a), ("b", sc.b, sc.segment_frames_b))
+        for tag, v, seg in (("a", sc.a, sc.segment_frames[0]), ("b", sc.b, sc.segment_frames[1]))
     }
     report["seed"], report["resolution"] = seed, resolution
     folder = out / (f"{key}-separately" if separately else key)
@@ -231,7 +231,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mhv", description=__doc__.split("\n\n")[0])
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = p.add_subparsers(dest="command", required=True)
-    r = sub.add_parser("reproduce", help="reproduce the paper's experiments (METHOD.md §6)")
+    r = sub.add_parser("reproduce", help="reproduce the paper's experiments (docs/method.md §6)")
     r.add_argument("experiment", choices=[*EXPERIMENTS, "all", *REAL],
                    help="the paper's experiments (all = both), or real motion capture")
     r.add_argument("--out", required=True, help="output folder")
@@ -243,7 +243,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--separately", action="store_true",
                    help="real takes: move, turn and time-warp B first (issue 6, experiment 2)")
     r.set_defaults(func=_cmd_reproduce)
-    e = sub.add_parser("edit", help="edit two saved videos into contact (METHOD.md §5)")
+    e = sub.add_parser("edit", help="edit two saved videos into contact (docs/method.md §5)")
     e.add_argument("a", help="folder of video A (moved by position editing)")
     e.add_argument("b", help="folder of video B")
     e.add_argument("--commands", required=True,

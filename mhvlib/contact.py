@@ -1,4 +1,4 @@
-"""Face labels, editing commands and table 1 of the paper (METHOD.md §4).
+"""Face labels, editing commands and table 1 of the paper (docs/method.md §4).
 
 A command ``C_{a,b}`` names the face of A's MHV and the face of B's MHV that
 touch: ``+`` the leading face (contact at the segment's **end** frame), ``−``
@@ -12,42 +12,15 @@ contacts with A and B's roles swapped and are accepted too.
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mhvlib.errors import ParameterError
+from mhvlib.mhv import MHV, Face
 
-if TYPE_CHECKING:
-    from mhvlib.mhv import MHV
-
-__all__ = ["TABLE1", "Command", "Face", "Kind", "Suggestion", "suggest_command"]
-
-MINUS_SIGN = "\u2212"
-
-
-class Face(enum.Enum):
-    """A face of an MHV envelope (figure 7)."""
-
-    PLUS = "+"
-    MINUS = MINUS_SIGN
-    ZERO = "0"
-
-    @classmethod
-    def parse(cls, text: str | Face) -> Face:
-        """``"+"``, ``"−"`` (or ASCII ``"-"``) or ``"0"``."""
-        if isinstance(text, Face):
-            return text
-        t = str(text).strip().replace("-", MINUS_SIGN)
-        for f in cls:
-            if f.value == t:
-                return f
-        raise ParameterError(f"unknown face {text!r}; a face is '+', '-' (or '−') or '0'")
-
-    def __str__(self) -> str:
-        return self.value
-
+__all__ = ["TABLE1", "Command", "Face", "Kind", "Suggestion", "parse_commands", "suggest_command"]
 
 class Kind(enum.Enum):
     CONTINUOUS = "continuous"
@@ -90,29 +63,67 @@ class Command:
     def is_continuous(self) -> bool:
         return self.kind is Kind.CONTINUOUS
 
-    def contact_frames(self, n_frames: int) -> np.ndarray:
-        """Frame indices (within a segment of ``n_frames``) that must be in contact.
+    def contact_frames(self, length: int) -> np.ndarray:
+        """Frame indices (within a segment of ``length`` frames) that must be in contact.
 
         Continuous: every frame.  Instantaneous: the end frame if either face
-        is ``+``, else the start frame (METHOD.md §4 Decision).
+        is ``+``, else the start frame (docs/method.md §4, Decision).
         """
-        if int(n_frames) < 2:
-            raise ParameterError(f"a segment has at least 2 frames, got {n_frames}")
+        if int(length) < 2:
+            raise ParameterError(f"a segment has at least 2 frames, got {length}")
         if self.is_continuous:
-            return np.arange(int(n_frames))
-        if Face.PLUS in (self.a, self.b):
-            return np.array([int(n_frames) - 1])
+            return np.arange(int(length))
+        if self.uses_end:
+            return np.array([int(length) - 1])
         return np.array([0])
+
+    def touching_disc(self, length: int) -> int:
+        """The disc (within ``length``) where an instantaneous contact happens.
+
+        ``length − 1`` (the end) when a face is ``+``, ``0`` (the start) when a
+        face is ``−``.  Continuous contact touches on every disc: the first
+        contact disc, ``0``, is returned.
+        """
+        return int(self.contact_frames(length)[0])
+
+    @property
+    def contact_reference(self) -> str | int:
+        """Which disc's point is the segment's contact point on the body.
+
+        ``"median"`` for continuous contact (the same part of the hand touches
+        throughout: the median of every disc's point), ``-1`` for contact at
+        the end frame, ``0`` at the start (the touching frame's point).  See
+        :func:`mhvlib.editing.track.contact_track`.
+        """
+        if self.is_continuous:
+            return "median"
+        return -1 if self.uses_end else 0
 
     @property
     def uses_start(self) -> bool:
-        """The start pose is constrained (posture editing, eq. 7-12)."""
+        """The start frame is in contact, so its pose is constrained (eq. 7-12)."""
         return self.is_continuous or Face.MINUS in (self.a, self.b)
 
     @property
     def uses_end(self) -> bool:
-        """The end pose is constrained."""
+        """The end frame is in contact, so its pose is constrained (eq. 7-12)."""
         return self.is_continuous or Face.PLUS in (self.a, self.b)
+
+
+def parse_commands(commands: Sequence[str | Command] | str) -> tuple[Command, ...]:
+    """One command per segment from a list or from one string.
+
+    Examples
+    --------
+    >>> [str(c) for c in parse_commands("C0,0; C+,-")]
+    ['C0,0', 'C+,−']
+    """
+    if isinstance(commands, str):
+        commands = [c for c in commands.replace(";", " ").split() if c]
+    cmds = tuple(Command.parse(c) for c in commands)
+    if not cmds:
+        raise ParameterError("give one editing command per segment, e.g. ['C0,0', 'C0,0']")
+    return cmds
 
 
 @dataclass(frozen=True)
@@ -138,7 +149,7 @@ TABLE1: tuple[Table1Row, ...] = (
     Table1Row(Command.parse("C+,0"), "A's leading face hits B's side", ("punch",)),
     Table1Row(Command.parse("C0,-"), "A's side against B's trailing face", ("after the punch",)),
 )
-"""Table 1 of the paper as read in METHOD.md §4."""
+"""Table 1 of the paper as read in docs/method.md §4."""
 
 
 @dataclass(frozen=True)

@@ -1,9 +1,9 @@
-"""Inverse kinematics with joint limits (METHOD.md §2, §5.3 c).
+"""Inverse kinematics with joint limits (docs/method.md §2, §5.3 c).
 
 Damped least squares on the analytic positional Jacobian of
 :meth:`mhvlib.skeleton.Skeleton.jacobian`, projected onto the joint limits
 after every step (joints at a limit stop contributing in that direction).
-IK depends on its start (METHOD.md §5.3 c), so the caller passes the start
+IK depends on its start (docs/method.md §5.3 c), so the caller passes the start
 pose; an unreachable target ends at the closest pose found, with the
 residual reported rather than an exception.
 """

@@ -1,17 +1,16 @@
-"""The interest volume and its interest point (METHOD.md §3, footnote 1 of the paper).
+"""The interest volume and its interest point (docs/method.md §3, footnote 1 of the paper).
 
 The interest volume is the moving body part of interest, e.g. the right hand
 and forearm: the vertices whose skinning weight on the interest bones is at
 least a half.  Its interest point ``p_int`` is the most distal skeleton node
 inside it: the deepest joint among the interest bones and their children
-(for hand + forearm, the hand's end site).  ``l_main`` (METHOD.md §5.2) are
+(for hand + forearm, the hand's end site).  ``l_main`` (docs/method.md §5.2) are
 the joints that drive the volume: the interest bones and their ancestors up
 to the first branching joint (for the arm: shoulder, elbow, wrist).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -130,11 +129,6 @@ class Interest:
         return R @ np.asarray(self.palm_normal)
 
 
-def right_hand(palm_normal: Sequence[float] = (0.0, 1.0, 0.0)) -> Interest:
-    """The right hand and forearm of a :mod:`data_synth` performer."""
-    return Interest(("r_elbow", "r_wrist"), palm_bone="r_wrist", palm_normal=tuple(palm_normal))
-
-
 _FOREARM = ("forearm", "lowerarm", "elbow", "lower_arm", "fore_arm")
 _HAND = ("hand", "wrist")
 _NOT_HAND = ("index", "finger", "thumb", "middle", "ring", "pinky", "_end")
@@ -186,8 +180,7 @@ def find_hand(skeleton: Skeleton, side: str = "right") -> Interest:
         raise SkeletonError(
             f"no {side} forearm and hand joints recognised among: {', '.join(names)}; "
             "build the Interest from the bone names yourself")
-    below = [j for j in range(skeleton.n_joints)
-             if hand in set(skeleton.ancestors(j).tolist()) and j != hand]
+    below = skeleton.descendants(hand).tolist()
     # l_main: the arm down to the hand joint, not the fingers (IK should not curl them)
     main = Interest((names[fore], names[hand])).main_indices(skeleton)
     return Interest(tuple(names[j] for j in [fore, hand, *below]),

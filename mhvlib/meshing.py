@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Grid", "contour", "weld"]
+__all__ = ["Grid", "contour", "submesh", "weld"]
 
 
 class Grid:
@@ -80,3 +80,34 @@ def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10) -> tuple[np.ndarray, 
     V, F = V[used], remap[F]
     volume = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
     return (V, F) if volume >= 0 else (V, F[:, ::-1].copy())
+
+
+def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The part of a mesh on the vertices ``mask`` selects.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    mask : (n,) bool
+
+    Returns
+    -------
+    vertices : (k, 3) float64
+        The selected vertices, in their order.
+    faces : (p, 3) int64
+        The faces whose three vertices are selected, re-indexed into them.
+
+    Examples
+    --------
+    >>> V = np.eye(4, 3)
+    >>> submesh(V, np.array([[0, 1, 2], [1, 2, 3]]), np.array([False, True, True, True]))[1]
+    array([[0, 1, 2]])
+    """
+    mask = np.asarray(mask, dtype=bool)
+    faces = np.asarray(faces, dtype=np.int64)
+    keep = mask[faces].all(axis=1)
+    remap = -np.ones(len(mask), dtype=np.int64)
+    remap[mask] = np.arange(int(mask.sum()))
+    return np.asarray(vertices)[mask], remap[faces[keep]]

@@ -1,4 +1,4 @@
-"""What the paper's figures show, as numbers (METHOD.md §6).
+"""What the paper's figures show, as numbers (docs/method.md §6).
 
 For a pair of played videos (the edited result, or a baseline made of the
 original frames) and the frames that must touch:
@@ -13,7 +13,7 @@ original frames) and the frames that must touch:
   second-difference (kinematics) error of eq. 16, the edge-length
   distortion, whether the joint limits hold, the runtime per stage.
 
-The two baselines of METHOD.md §6 are the originals as captured (A not
+The two baselines of docs/method.md §6 are the originals as captured (A not
 moved): **simultaneous** playback (frame ``k`` of each, the shorter holding
 its last frame) and **duration-matched** playback (each original stretched
 uniformly to the output's length).
@@ -25,10 +25,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mhvlib.editing.pipeline import EditResult
+from mhvlib.editing.result import EditResult
+from mhvlib.editing.scene import laterals
 from mhvlib.editing.track import contact_track
 from mhvlib.errors import ParameterError
 from mhvlib.interest import Interest
+from mhvlib.meshing import submesh
 from mhvlib.transforms import r_to_R
 from mhvlib.video import Frame, Video3D
 
@@ -37,10 +39,13 @@ __all__ = [
     "baseline_frames",
     "contact_gaps",
     "edit_report",
+    "interpolated_original",
+    "joint_change_deg",
     "original_contact_points",
     "pair_metrics",
     "penetration_depth",
     "played_frames",
+    "rotation_angles_deg",
     "surface_gap",
 ]
 
@@ -78,8 +83,8 @@ def baseline_frames(result: EditResult, mode: str) -> tuple[np.ndarray, np.ndarr
     its last segment's end; the whole take unless segments said otherwise).
     """
     out = []
-    for segs in (result.input_segments_a, result.input_segments_b):
-        start, stop = segs[0].start, segs[-1].stop
+    for _, part in result.end_parts():
+        start, stop = part.segments[0].start, part.segments[-1].stop
         out.append(start + played_frames(stop - start + 1, result.n_output_frames, mode))
     return out[0], out[1]
 
@@ -104,19 +109,12 @@ def penetration_depth(a: Frame, b: Frame, margin: float = 0.01) -> float:
     return max(depth, 0.0)
 
 
-def _submesh(frame: Frame, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    keep = mask[frame.faces].all(axis=1)
-    remap = -np.ones(frame.n_vertices, dtype=np.int64)
-    remap[mask] = np.arange(int(mask.sum()))
-    return frame.vertices[mask], remap[frame.faces[keep]]
-
-
 def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray) -> float:
     """Closest distance between two interest volumes' surfaces, metres (0 when touching)."""
     import igl
 
-    Va, Fa = _submesh(a, mask_a)
-    Vb, Fb = _submesh(b, mask_b)
+    Va, Fa = submesh(a.vertices, a.faces, mask_a)
+    Vb, Fb = submesh(b.vertices, b.faces, mask_b)
     if len(Fa) == 0 or len(Fb) == 0:
         return float("nan")
     d1, _, _ = igl.point_mesh_squared_distance(Va, Vb, Fb)
@@ -184,59 +182,104 @@ def pair_metrics(frames_a: list[Frame], frames_b: list[Frame], points_a: np.ndar
     return PairMetrics(cf, gap, np.array(sg), np.array(pen))
 
 
-def original_contact_points(result: EditResult, lateral: object = "palm"
+def original_contact_points(result: EditResult, lateral: object | None = None
                             ) -> tuple[np.ndarray, np.ndarray]:
     """Contact point of every original frame of A and B (as captured), ``(F_A, 3), (F_B, 3)``.
 
     Each frame takes the contact face of its segment's command (a boundary
     frame: of the earlier segment), with the same contact-point rule as the
     edit (the pair's contact normal turned back into each capture's frame).
+
+    Parameters
+    ----------
+    result : EditResult
+    lateral : "palm", (3,) array, or a pair of them, optional
+        Default: the laterals the edit used.
     """
-    lat = lateral if isinstance(lateral, tuple) and len(lateral) == 2 else (lateral, lateral)
+    ends = result.end_parts()
+    lat = (tuple(part.lateral for _, part in ends) if lateral is None
+           else laterals(lateral, len(ends)))
     out = []
-    for c, (src, mhvs, segs) in enumerate(
-            ((result.original_a, result.mhvs_a, result.input_segments_a),
-             (result.original_b, result.mhvs_b, result.input_segments_b))):
+    for c, (perf, part) in enumerate(ends):
+        src = result.performers[perf].video
         pts = np.zeros((len(src), 3))
-        for i in reversed(range(len(segs))):  # earlier segments overwrite shared boundaries
+        for i in reversed(range(len(part.segments))):  # earlier segments overwrite boundaries
             cmd = result.commands[i]
-            ref = "median" if cmd.is_continuous else (-1 if cmd.contact_frames(2)[0] else 0)
-            seg = segs[i]
+            seg = part.segments[i]
             n = result.segment_edits[i].normal
             n = result.position.transform[:3, :3].T @ n if c == 0 else -n  # as captured
-            tr = contact_track(src.skeleton, [src.frames[f].pose for f in seg.frames], mhvs[i],
-                               cmd.a if c == 0 else cmd.b, lat[c], ref, n)
+            tr = contact_track(src.skeleton, [src.frames[f].pose for f in seg.frames],
+                               part.mhvs[i], (cmd.a, cmd.b)[c], lat[c], cmd.contact_reference, n)
             pts[seg.start:seg.stop + 1] = tr.points
         out.append(pts)
     return out[0], out[1]
 
 
-def _joint_change_deg(result: EditResult) -> float:
+def rotation_angles_deg(reference: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """Angle of the relative rotation between two sets of rotation vectors, degrees.
+
+    Parameters
+    ----------
+    reference, rotations : (..., 3) float
+        Rotation vectors (broadcast against each other).
+
+    Returns
+    -------
+    angles : (...) float64
+        ``angle(R_ref^T R)`` in ``[0, 180]``.
+
+    Examples
+    --------
+    >>> float(rotation_angles_deg(np.zeros(3), np.array([0.0, 0.0, np.pi / 6])).round(9))
+    30.0
+    """
+    rel = np.swapaxes(r_to_R(np.asarray(reference, float)), -1, -2) @ r_to_R(
+        np.asarray(rotations, float))
+    cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
+    return np.degrees(np.arccos(cos))
+
+
+def interpolated_original(rotations: np.ndarray, s_old: np.ndarray, s_new: np.ndarray
+                          ) -> np.ndarray:
+    """An original's joint rotations at new disc positions, linearly between its discs.
+
+    Parameters
+    ----------
+    rotations : (N_c, J, 3) float
+        The original segment's rotation vectors per disc.
+    s_old : (N_c,) float
+        Its normalised disc positions (non-decreasing).
+    s_new : (N,) float
+
+    Returns
+    -------
+    (N, J, 3) float64
+    """
+    j = np.clip(np.searchsorted(s_old, s_new, side="right") - 1, 0, len(s_old) - 2)
+    span = np.maximum(s_old[j + 1] - s_old[j], 1e-12)
+    w = np.clip((s_new - s_old[j]) / span, 0.0, 1.0)[:, None, None]
+    return (1 - w) * rotations[j] + w * rotations[j + 1]
+
+
+def joint_change_deg(result: EditResult) -> float:
     """Largest joint-angle change from the original at the same place along the axis, degrees.
 
     Output frame ``k`` of a segment sits at disc position ``s(k)``; the
     original's pose there is interpolated between its two discs around
-    ``s(k)`` (rotation vectors, linearly), so a retimed but otherwise
+    ``s(k)`` (:func:`interpolated_original`), so a retimed but otherwise
     unchanged motion measures 0.  Every joint but the root (which position
-    editing turns) counts.
+    editing turns) counts (:func:`rotation_angles_deg`).
     """
     worst = 0.0
-    for c, (video, source, segs) in enumerate(
-            ((result.a, result.placed_a, result.input_segments_a),
-             (result.b, result.original_b, result.input_segments_b))):
+    for c, (perf, part) in enumerate(result.end_parts()):
+        video, source = result.videos[perf], result.placed[perf]
         start = 0
-        for e, seg in zip(result.segment_edits, segs):
-            s_new = (e.discs_a if c == 0 else e.discs_b).s
-            s_old = e.tracks[c].s
+        for e, seg in zip(result.segment_edits, part.segments):
+            s_new = e.ends[c].discs.s
             rot = source.rotations[seg.start:seg.stop + 1]
-            j = np.clip(np.searchsorted(s_old, s_new, side="right") - 1, 0, len(s_old) - 2)
-            span = np.maximum(s_old[j + 1] - s_old[j], 1e-12)
-            w = np.clip((s_new - s_old[j]) / span, 0.0, 1.0)[:, None, None]
-            ref = (1 - w) * rot[j] + w * rot[j + 1]
+            ref = interpolated_original(rot, e.ends[c].track.s, s_new)
             out = video.rotations[start:start + len(s_new)]
-            rel = np.swapaxes(r_to_R(ref[:, 1:]), -1, -2) @ r_to_R(out[:, 1:])
-            cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
-            worst = max(worst, float(np.degrees(np.arccos(cos)).max()))
+            worst = max(worst, float(rotation_angles_deg(ref[:, 1:], out[:, 1:]).max()))
             start += len(s_new) - 1
     return worst
 
@@ -251,7 +294,7 @@ def _second_difference_error(result: EditResult) -> float:
     """RMS of eq. 16's term: new minus original accelerations per unit time, at correspondences."""
     errs = []
     for e in result.segment_edits:
-        for disc, track in ((e.discs_a, e.tracks[0]), (e.discs_b, e.tracks[1])):
+        for disc, track in ((end.discs, end.track) for end in e.ends):
             n = len(disc.s)
             if n < 3 or track.n_discs < 3:
                 continue
@@ -262,7 +305,7 @@ def _second_difference_error(result: EditResult) -> float:
     return float(np.sqrt(np.mean(np.concatenate(errs) ** 2))) if errs else 0.0
 
 
-def edit_report(result: EditResult, lateral: object = "palm") -> dict:
+def edit_report(result: EditResult, lateral: object | None = None) -> dict:
     """Every measure of an edit and of both baselines, as a JSON-ready dict.
 
     Keys: ``commands``, ``frames_per_segment``, ``total_frames``, ``after``,
@@ -270,37 +313,37 @@ def edit_report(result: EditResult, lateral: object = "palm") -> dict:
     contact frame, ``max_contact_gap_mm``, ``surface_gap_mm``,
     ``max_penetration_mm`` ...), ``max_edge_distortion``,
     ``max_joint_change_deg``, ``joint_limits_hold``, ``second_difference_error``,
-    per-stage details and ``runtime_s``.
+    per-stage details and ``runtime_s``.  ``lateral``: default, the edit's.
     """
-    ia, ib = result.interest_a, result.interest_b
+    ia, ib = result.interests
+    ea, eb = result.edited
+    oa, ob = result.originals
     n_out = result.n_output_frames
     cf = result.contact_frames
-    after = pair_metrics(list(result.a.frames), list(result.b.frames), result.points_a,
-                         result.points_b, cf, ia, ib, result.a, result.b)
+    after = pair_metrics(list(ea.frames), list(eb.frames), result.points[0], result.points[1],
+                         cf, ia, ib, ea, eb)
     cpa, cpb = original_contact_points(result, lateral)
     out = {
         "commands": [str(c) for c in result.commands],
-        "frames_per_segment": list(result.n_frames),
+        "frames_per_segment": list(result.disc_counts),
         "total_frames": n_out,
         "contact_frames": cf.tolist(),
         "after": after.as_dict(),
     }
     for mode in PLAYBACK:
         fa, fb = baseline_frames(result, mode)
-        m = pair_metrics([result.original_a.frames[f] for f in fa],
-                         [result.original_b.frames[f] for f in fb], cpa[fa], cpb[fb], cf, ia, ib,
-                         result.original_a, result.original_b)
+        m = pair_metrics([oa.frames[f] for f in fa], [ob.frames[f] for f in fb], cpa[fa],
+                         cpb[fb], cf, ia, ib, oa, ob)
         out[mode] = {**m.as_dict(), "played_a": fa.tolist(), "played_b": fb.tolist()}
-    dist = np.concatenate([np.r_[e.distortion_a, e.distortion_b] for e in result.segment_edits])
-    over = int(sum(int(e.over_threshold_a.sum() + e.over_threshold_b.sum())
-                   for e in result.segment_edits))
+    dist = np.concatenate([x.distortion for e in result.segment_edits for x in e.ends])
+    over = int(sum(int(x.over_threshold.sum()) for e in result.segment_edits for x in e.ends))
     pos = result.position
     out.update({
         "max_edge_distortion": round(float(dist.max()), 5),
         "distortion_threshold": result.params.distortion_threshold,
         "frames_over_threshold": over,
-        "max_joint_change_deg": round(_joint_change_deg(result), 3),
-        "joint_limits_hold": _limits_hold(result.a) and _limits_hold(result.b),
+        "max_joint_change_deg": round(joint_change_deg(result), 3),
+        "joint_limits_hold": all(_limits_hold(v) for v in result.videos),
         "second_difference_error": round(_second_difference_error(result), 5),
         "position": {
             "angle_deg": round(float(np.degrees(pos.icp.angle)), 3),
@@ -313,8 +356,8 @@ def edit_report(result: EditResult, lateral: object = "palm") -> dict:
         "segments": [
             {
                 "command": str(e.command),
-                "n_frames": e.n_frames,
-                "original_frames": [e.n_a, e.n_b],
+                "disc_count": e.disc_count,
+                "original_frames": list(e.original_disc_counts),
                 "posture": {
                     "skipped": e.posture.skipped,
                     "iterations": e.posture.iterations,
@@ -324,14 +367,11 @@ def edit_report(result: EditResult, lateral: object = "palm") -> dict:
                     "gap_end_mm": [round(e.posture.gap_end_before * 1e3, 3),
                                    round(e.posture.gap_end * 1e3, 3)],
                 },
-                "discs_a": e.discs_a.s.round(4).tolist(),
-                "discs_b": e.discs_b.s.round(4).tolist(),
-                "max_ik_residual_mm": round(float(max(e.ik_residual_a.max(),
-                                                      e.ik_residual_b.max()) * 1e3), 6),
-                "source_frames_a": e.sources_a.tolist(),
-                "source_frames_b": e.sources_b.tolist(),
-                "rejected_frames_a": [list(r) for r in e.rejected_a],
-                "rejected_frames_b": [list(r) for r in e.rejected_b],
+                "discs": [x.discs.s.round(4).tolist() for x in e.ends],
+                "max_ik_residual_mm": round(float(max(x.ik_residual.max() for x in e.ends)
+                                                  * 1e3), 6),
+                "source_frames": [x.sources.tolist() for x in e.ends],
+                "rejected_frames": [[list(r) for r in x.rejected] for x in e.ends],
             }
             for e in result.segment_edits
         ],
@@ -340,7 +380,7 @@ def edit_report(result: EditResult, lateral: object = "palm") -> dict:
     return out
 
 
-def contact_gaps(result: EditResult, lateral: object = "palm") -> dict[str, np.ndarray]:
+def contact_gaps(result: EditResult, lateral: object | None = None) -> dict[str, np.ndarray]:
     """Contact gap per contact frame for the edit and both baselines, metres (fast).
 
     The contact points only (no surface queries): what an interactive view

@@ -1,9 +1,9 @@
-"""The Motion History Volume of one motion segment (METHOD.md §3, figures 5-7).
+"""The Motion History Volume of one motion segment (docs/method.md §3, figures 5-7).
 
 An :class:`MHV` holds, for the frames of one segment,
 
 * the **axis**: the least-squares line through the interest point
-  trajectory, oriented from the first frame to the last (METHOD.md §3
+  trajectory, oriented from the first frame to the last (docs/method.md §3
   Decision); ``origin`` is the projection of the first interest point on it,
   ``length`` the axis extent from the first to the last disc;
 * the **discs**: per frame, the axis parameter ``t`` of ``p_int`` (and
@@ -14,30 +14,32 @@ An :class:`MHV` holds, for the frames of one segment,
   (:func:`envelope`), its **faces** ``+``, ``−``, ``0`` (:func:`face_labels`)
   and the per-disc **contact points** (:func:`contact_points`) are computed.
 
-The three operations of METHOD.md §3 are :meth:`MHV.transformed` (rigid),
+The three operations of docs/method.md §3 are :meth:`MHV.transformed` (rigid),
 :meth:`MHV.scaled` (along the axis, keeping the ratios of disc spacing) and
 :meth:`MHV.split` (at a disc).
 """
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from mhvlib._checks import float_array, frozen
-from mhvlib.contact import Face
 from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.interest import Interest
-from mhvlib.meshing import Grid, contour
+from mhvlib.meshing import Grid, contour, submesh
 from mhvlib.segmentation import Segment, line_fit
 from mhvlib.video import Video3D
 
 __all__ = [
     "MHV",
+    "MINUS_SIGN",
     "ContactPoints",
     "Envelope",
+    "Face",
     "build_mhv",
     "build_mhvs",
     "contact_points",
@@ -46,6 +48,36 @@ __all__ = [
     "face_labels",
     "towards",
 ]
+
+MINUS_SIGN = "\u2212"
+
+
+class Face(enum.Enum):
+    """A face of an MHV envelope (docs/method.md §3, figure 7).
+
+    ``+`` the leading face (where the envelope meets the disc at the axis end),
+    ``−`` the trailing face (the disc at the axis start), ``0`` the side faces
+    parallel to the axis.
+    """
+
+    PLUS = "+"
+    MINUS = MINUS_SIGN
+    ZERO = "0"
+
+    @classmethod
+    def parse(cls, text: str | Face) -> Face:
+        """``"+"``, ``"−"`` (or ASCII ``"-"``) or ``"0"``."""
+        if isinstance(text, Face):
+            return text
+        t = str(text).strip().replace("-", MINUS_SIGN)
+        for f in cls:
+            if f.value == t:
+                return f
+        raise ParameterError(f"unknown face {text!r}; a face is '+', '-' (or '−') or '0'")
+
+    def __str__(self) -> str:
+        return self.value
+
 
 MIN_AXIS_LENGTH = 1e-3
 """Metres; a segment whose interest point moves less has no defined axis."""
@@ -230,11 +262,9 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
     for i in seg.frames:
         f = video.frames[i]
         mask = interest.vertex_mask(f, sk, i)
-        remap = -np.ones(f.n_vertices, dtype=np.int64)
-        remap[mask] = np.arange(int(mask.sum()))
-        keep = mask[f.faces].all(axis=1)
-        volumes.append(frozen(np.array(f.vertices[mask])))
-        faces.append(frozen(remap[f.faces[keep]]))
+        V, F = submesh(f.vertices, f.faces, mask)
+        volumes.append(frozen(np.array(V)))
+        faces.append(frozen(F))
         bones.append(frozen(np.argmax(f.weights[mask], axis=1)))
     palm = palm_bone = None
     if interest.palm_bone is not None and interest.palm_normal is not None:
@@ -273,16 +303,13 @@ def disc_outline(points2d: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- contact points
 @dataclass(frozen=True, eq=False)
 class ContactPoints:
-    """One contact point per disc on a chosen face (METHOD.md §3, figure 6).
+    """One contact point per disc on a chosen face (docs/method.md §3, figure 6).
 
     Attributes
     ----------
     face : Face
     points : (N, 3) float64
         World contact points ``v_c``.
-    offsets : (N, 3) float64
-        ``v_c - p_int`` per disc: turns an edited contact point back into an
-        interest point target (METHOD.md §5.3 c).
     params : (N,) float64
         Axis parameter of each contact point, metres from the MHV origin.
     directions : (N, 3) float64
@@ -292,7 +319,6 @@ class ContactPoints:
 
     face: Face
     points: np.ndarray
-    offsets: np.ndarray
     params: np.ndarray
     directions: np.ndarray
 
@@ -391,14 +417,14 @@ def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         c = (w @ V) / w.sum()
         pts[k] = c + (top - c @ e) * e
     params = (pts - mhv.origin) @ mhv.direction
-    return ContactPoints(face, frozen(pts), frozen(pts - mhv.interest_points), frozen(params),
+    return ContactPoints(face, frozen(pts), frozen(params),
                          frozen(dirs))
 
 
 # --------------------------------------------------------------------------- envelope
 @dataclass(frozen=True, eq=False)
 class Envelope:
-    """The closed surface that encloses all discs (METHOD.md §3).
+    """The closed surface that encloses all discs (docs/method.md §3).
 
     Attributes
     ----------
@@ -503,7 +529,7 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
 
 def face_labels(mhv: MHV, vertices: np.ndarray, faces: np.ndarray, face_angle: float = 60.0
                 ) -> np.ndarray:
-    """Label envelope vertices ``+``, ``−`` or ``0`` (METHOD.md §3, figure 7).
+    """Label envelope vertices ``+``, ``−`` or ``0`` (docs/method.md §3, figure 7).
 
     A vertex whose outward normal is within ``face_angle`` degrees of the axis
     direction and which lies in the front half of the axis is on the ``+``

@@ -1,4 +1,4 @@
-"""Motion segments: the interest point moves along a near-straight line (METHOD.md §3).
+"""Motion segments: the interest point moves along a near-straight line (docs/method.md §3).
 
 Consecutive segments share their boundary frame, so segments of ``n_1`` and
 ``n_2`` frames cover ``n_1 + n_2 - 1`` frames.

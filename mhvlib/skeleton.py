@@ -1,4 +1,4 @@
-"""Skeletons, poses, forward kinematics and positional Jacobians (METHOD.md §2).
+"""Skeletons, poses, forward kinematics and positional Jacobians (docs/method.md §2).
 
 A skeleton is a tree of joints in topological order (``parents[j] < j``, the
 root has parent ``-1``).  Joint ``j`` has a rest offset from its parent, and a
@@ -31,7 +31,7 @@ __all__ = ["Pose", "Skeleton"]
 
 @dataclass(frozen=True, eq=False)
 class Pose:
-    """One pose ``l = (T0, theta_0 .. theta_Na)`` (METHOD.md §2).
+    """One pose ``l = (T0, theta_0 .. theta_Na)`` (docs/method.md §2).
 
     Attributes
     ----------
@@ -168,6 +168,15 @@ class Skeleton:
             chain.append(j)
             j = int(self.parents[j])
         return np.array(chain, dtype=np.int64)
+
+    def descendants(self, joint: str | int) -> np.ndarray:
+        """Every joint below ``joint`` (not the joint itself), ascending, ``(k,) int64``."""
+        j = self.index(joint)
+        below = np.zeros(self.n_joints, dtype=bool)
+        for k in range(j + 1, self.n_joints):  # topological order: parents come first
+            p = int(self.parents[k])
+            below[k] = p == j or (p >= 0 and below[p])
+        return np.flatnonzero(below)
 
     def depth(self) -> np.ndarray:
         """Number of ancestors of every joint, ``(J,) int64``."""

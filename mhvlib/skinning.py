@@ -1,4 +1,4 @@
-"""Linear blend skinning between two poses, and edge-length distortion (METHOD.md §5.4).
+"""Linear blend skinning between two poses, and edge-length distortion (docs/method.md §5.4).
 
 Surface generation deforms a *captured* frame's mesh from its own pose to a
 new pose: every vertex moves with the blend of its bones' relative motions
@@ -23,7 +23,9 @@ from mhvlib.transforms import T_inv
 __all__ = [
     "edge_distortion",
     "edge_length_change",
+    "edge_lengths",
     "edges",
+    "length_distortion",
     "relative_edge_distortion",
     "relative_transforms",
     "skin",
@@ -103,6 +105,41 @@ def edges(faces: np.ndarray) -> np.ndarray:
     return np.stack([key // n, key % n], axis=1)
 
 
+def edge_lengths(vertices: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Length of every edge, ``(E,) float64``, for ``vertices (n, 3)`` and ``edges (E, 2)``."""
+    V = np.asarray(vertices, dtype=np.float64)
+    e = np.asarray(edges, dtype=np.int64)
+    return np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1)
+
+
+def length_distortion(before: np.ndarray, after: np.ndarray) -> tuple[float, float]:
+    """The surface rule's distortion from edge lengths before and after (docs/method.md §5.4).
+
+    Parameters
+    ----------
+    before, after : (E,) float
+        Lengths of the same edges in the source mesh and the deformed one.
+
+    Returns
+    -------
+    ratio : float
+        ``Σ_e |l'_e − l_e| / Σ_e l_e``: the paper's sum made resolution-free
+        (``0.02`` = edges changed by 2 % of their length on average); 0 for no edges.
+    total : float
+        The paper's sum ``Σ_e |l'_e − l_e|``, metres.
+
+    Examples
+    --------
+    >>> [round(x, 9) for x in length_distortion(np.array([1.0, 1.0]), np.array([1.1, 0.9]))]
+    [0.1, 0.2]
+    """
+    l0 = np.asarray(before, dtype=np.float64)
+    change = np.abs(np.asarray(after, dtype=np.float64) - l0)
+    total = float(change.sum())
+    ratio = float(change.sum() / l0.sum()) if len(l0) and l0.sum() > 0 else 0.0
+    return ratio, total
+
+
 def edge_length_change(before: np.ndarray, after: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Absolute change of every edge length between two meshes of one topology.
 
@@ -120,13 +157,14 @@ def edge_length_change(before: np.ndarray, after: np.ndarray, faces: np.ndarray)
     e = edges(faces)
     if len(e) and (e.min() < 0 or e.max() >= len(V0)):
         raise GeometryError(f"faces index vertices outside [0, {len(V0)})")
-    l0 = np.linalg.norm(V0[e[:, 0]] - V0[e[:, 1]], axis=1)
-    l1 = np.linalg.norm(V1[e[:, 0]] - V1[e[:, 1]], axis=1)
-    return np.abs(l1 - l0)
+    return np.abs(edge_lengths(V1, e) - edge_lengths(V0, e))
 
 
 def edge_distortion(before: np.ndarray, after: np.ndarray, faces: np.ndarray) -> float:
-    """The paper's distortion: the sum over edges of the change of edge length, metres."""
+    """The paper's distortion: the sum over edges of the change of edge length, metres.
+
+    ``Σ_e |l'_e − l_e|`` over the edges of ``faces`` (docs/method.md §5.4).
+    """
     return float(edge_length_change(before, after, faces).sum())
 
 

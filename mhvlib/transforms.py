@@ -23,6 +23,7 @@ __all__ = [
     "R_to_r",
     "Rt_to_T",
     "T_apply",
+    "T_apply_inverse",
     "T_inv",
     "left_jacobian",
     "r_to_R",
@@ -117,6 +118,17 @@ def T_apply(T: np.ndarray, points: np.ndarray) -> np.ndarray:
     T = np.asarray(T, dtype=np.float64)
     points = np.asarray(points, dtype=np.float64)
     return points @ T[:3, :3].T + T[:3, 3]
+
+
+def T_apply_inverse(T: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """A world point in the frame of ``T`` (e.g. a joint's world transform), ``(3,)``.
+
+    Parameters
+    ----------
+    T : (4, 4) float
+    point : (3,) float
+    """
+    return (T_inv(T) @ np.append(np.asarray(point, dtype=np.float64), 1.0))[:3]
 
 
 def rotation_z(angle: float) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""3D video: a sequence of captured meshes with a fitted skeleton (METHOD.md §2).
+"""3D video: a sequence of captured meshes with a fitted skeleton (docs/method.md §2).
 
 In real 3D video every frame is reconstructed on its own, so every
 :class:`Frame` carries its own vertices, faces and skinning weights; nothing
@@ -231,7 +231,7 @@ def concatenate(videos: Iterable[Video3D], shared_boundary: bool = False,
     videos : iterable of Video3D
     shared_boundary : bool, default: False
         Consecutive pieces share their boundary frame (motion segments do,
-        METHOD.md §3): drop the first frame of every piece after the first.
+        docs/method.md §3): drop the first frame of every piece after the first.
     name : str, optional
         default: the first video's name.
     """

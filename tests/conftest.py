@@ -47,5 +47,19 @@ def handshake_edit(handshake_low):
     from mhvlib.editing import edit_pair
 
     sc = handshake_low
-    return edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
+    return edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
                      sc.lateral)
+
+
+@pytest.fixture(scope="session")
+def handshake_parts(handshake_low):
+    """Per performer of the low-resolution handshake: (video, interest, segments, MHVs)."""
+    from mhvlib.mhv import build_mhvs
+    from mhvlib.segmentation import segment_video
+
+    sc = handshake_low
+    out = []
+    for v, it in ((sc.a, sc.interests[0]), (sc.b, sc.interests[1])):
+        segs = segment_video(v, it)
+        out.append((v, it, segs, build_mhvs(v, it, segs)))
+    return out

@@ -20,7 +20,7 @@ def test_reproduce_writes_videos_figures_and_report(tmp_path, capsys):
     assert report["after"]["max_contact_gap_mm"] <= 5.0
     assert report["simultaneous"]["max_contact_gap_mm"] >= 50.0
     assert report["duration_matched"]["max_contact_gap_mm"] >= 50.0
-    assert report["segments"][0]["posture"]["skipped"]  # as in the paper (METHOD.md §6)
+    assert report["segments"][0]["posture"]["skipped"]  # as in the paper (docs/method.md §6)
     for key in ("position", "posture", "motion", "surface", "total"):
         assert report["runtime_s"][key] >= 0
     assert (out / "comparison_strip.png").stat().st_size > 10_000

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from mhv_fixtures import INTEREST, line, moving_hand
+from helpers import INTEREST, line, moving_hand
 
 from mhvlib.contact import TABLE1, Command, Face, Kind, suggest_command
 from mhvlib.errors import ParameterError
@@ -66,8 +66,8 @@ def test_suggest_command_on_synthetic_examples(text):
 @pytest.mark.parametrize("name", ["handshake", "high_five"])
 def test_suggest_command_recovers_the_scenarios(name, handshake_low, high_five_low):
     sc = {"handshake": handshake_low, "high_five": high_five_low}[name]
-    ma = build_mhvs(sc.a, sc.interest_a, segment_video(sc.a, sc.interest_a))
-    mb = build_mhvs(sc.b, sc.interest_b, segment_video(sc.b, sc.interest_b))
+    ma = build_mhvs(sc.a, sc.interests[0], segment_video(sc.a, sc.interests[0]))
+    mb = build_mhvs(sc.b, sc.interests[1], segment_video(sc.b, sc.interests[1]))
     got = [str(suggest_command(a, b).command) for a, b in zip(ma, mb)]
     assert got == [str(Command.parse(c)) for c in sc.commands]
 
@@ -77,8 +77,8 @@ def test_suggest_command_recovers_the_other_scenarios(name):
     from data_synth import scenarios
 
     sc = scenarios.SCENARIOS[name](resolution=30)
-    ma = build_mhvs(sc.a, sc.interest_a, segment_video(sc.a, sc.interest_a))
-    mb = build_mhvs(sc.b, sc.interest_b, segment_video(sc.b, sc.interest_b))
+    ma = build_mhvs(sc.a, sc.interests[0], segment_video(sc.a, sc.interests[0]))
+    mb = build_mhvs(sc.b, sc.interests[1], segment_video(sc.b, sc.interests[1]))
     got = [str(suggest_command(a, b).command) for a, b in zip(ma, mb)]
     assert got == [str(Command.parse(c)) for c in sc.commands]
 

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from mhv_fixtures import INTEREST, line, moving_hand
+from helpers import INTEREST, line, moving_hand
 
 from mhvlib.contact import Face
 from mhvlib.errors import GeometryError, MHVError, VideoError
@@ -82,7 +82,6 @@ def test_contact_points_on_each_face(mhv):
     np.testing.assert_allclose(minus.points[:, 2], PATH[:, 2] - 0.01, atol=1e-9)
     np.testing.assert_allclose(side.points[:, 1], 0.02, atol=1e-9)
     np.testing.assert_allclose(side.points[:, 0], PATH[:, 0] + 0.05, atol=1e-9)  # palm centre
-    np.testing.assert_allclose(plus.offsets, plus.points - mhv.interest_points)
     with pytest.raises(MHVError, match="lateral"):
         contact_points(mhv, "0")
     with pytest.raises(MHVError, match="parallel"):
@@ -128,7 +127,7 @@ def test_envelope_of_a_scenario_segment(handshake_low):
     from mhvlib.segmentation import segment_video
 
     sc = handshake_low
-    mhv = build_mhvs(sc.a, sc.interest_a, segment_video(sc.a, sc.interest_a))[0]
+    mhv = build_mhvs(sc.a, sc.interests[0], segment_video(sc.a, sc.interests[0]))[0]
     env = envelope(mhv)
     assert trimesh.Trimesh(env.vertices, env.faces, process=False).is_watertight
     w = igl.fast_winding_number(env.vertices, env.faces, np.concatenate(mhv.volumes))

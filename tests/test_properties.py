@@ -75,7 +75,7 @@ def test_icp_result_moves_with_the_scene(angle, tx, ty, g_angle, gx, gy):
 @pytest.fixture(scope="module")
 def editor(handshake_low):
     sc = handshake_low
-    return Editor(sc.a, sc.b, sc.interest_a, sc.interest_b, sc.lateral)
+    return Editor.from_videos(sc.videos, sc.interests, sc.lateral)
 
 
 @SLOW
@@ -93,8 +93,8 @@ def test_any_allowed_n_gives_the_right_frames_and_closes_the_gap(editor, handsha
 def test_edit_of_a_moved_scene_is_the_moved_edit(handshake_low, handshake_edit):
     sc = handshake_low
     G = Rt_to_T(rotation_z(2.1), np.array([-1.3, 0.7, 0.0]))
-    moved = Editor(sc.a.transformed(G), sc.b.transformed(G), sc.interest_a, sc.interest_b,
-                   sc.lateral).edit(sc.commands, sc.n_frames)
+    moved = Editor.from_videos([sc.a.transformed(G), sc.b.transformed(G)], sc.interests,
+                   sc.lateral).edit(sc.commands, sc.disc_counts)
     for k in (0, 12, 22):
         for m, ref in ((moved.a, handshake_edit.a), (moved.b, handshake_edit.b)):
             np.testing.assert_allclose(m.frames[k].vertices,
@@ -107,7 +107,7 @@ def test_inputs_are_never_modified(handshake_low):
     sc = handshake_low
     before = [(f.vertices.copy(), f.weights.copy(), f.pose.rotations.copy())
               for f in (*sc.a.frames, *sc.b.frames)]
-    Editor(sc.a, sc.b, sc.interest_a, sc.interest_b).edit(sc.commands, (14, 12))
+    Editor.from_videos(sc.videos, sc.interests).edit(sc.commands, (14, 12))
     for (V, W, R), f in zip(before, (*sc.a.frames, *sc.b.frames)):
         assert np.array_equal(V, f.vertices) and np.array_equal(W, f.weights)
         assert np.array_equal(R, f.pose.rotations)
@@ -121,7 +121,7 @@ def test_same_seed_gives_byte_identical_folders(tmp_path):
     folders = []
     for run in range(2):
         sc = scenarios.high_five(seed=3, resolution=35)
-        r = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b)
+        r = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1])
         for tag, v in (("in", sc.a), ("out", r.a), ("out_b", r.b)):
             save_video(v, tmp_path / f"{run}" / tag)
         folders.append(tmp_path / f"{run}")
@@ -145,15 +145,15 @@ def test_edit_is_unchanged_by_a_uniform_time_shift(handshake_low, handshake_edit
     a = sc.a.with_frames([*sc.a.frames[-k_a:], *sc.a.frames])  # any frames: they are not used
     b = sc.b.with_frames([*sc.b.frames[-k_b:], *sc.b.frames])
     ref = handshake_edit
-    segs_a = [Segment(s.start + k_a, s.stop + k_a) for s in ref.input_segments_a]
-    segs_b = [Segment(s.start + k_b, s.stop + k_b) for s in ref.input_segments_b]
-    shifted = Editor(a, b, sc.interest_a, sc.interest_b, sc.lateral, segs_a, segs_b).edit(
-        sc.commands, sc.n_frames)
+    segs_a = [Segment(s.start + k_a, s.stop + k_a) for s in ref.input_segments[0]]
+    segs_b = [Segment(s.start + k_b, s.stop + k_b) for s in ref.input_segments[1]]
+    shifted = Editor.from_videos([a, b], sc.interests, sc.lateral, [segs_a, segs_b]).edit(
+        sc.commands, sc.disc_counts)
     assert len(shifted.a) == len(ref.a)
     for k in range(len(ref.a)):
         np.testing.assert_allclose(shifted.a.frames[k].vertices, ref.a.frames[k].vertices,
                                    atol=1e-9)
         np.testing.assert_allclose(shifted.b.frames[k].vertices, ref.b.frames[k].vertices,
                                    atol=1e-9)
-    src = np.concatenate([e.sources_a for e in shifted.segment_edits])
+    src = np.concatenate([e.ends[0].sources for e in shifted.segment_edits])
     assert src.min() >= k_a  # the padding frames never serve as a source

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from mhv_fixtures import INTEREST, line, moving_hand
+from helpers import INTEREST, line, moving_hand
 
 from mhvlib.errors import MHVError, ParameterError, VideoError
 from mhvlib.segmentation import (
@@ -44,8 +44,8 @@ def test_tiny_wiggles_are_merged():
 
 def test_scenarios_come_out_as_the_paper_segments(handshake_low, high_five_low):
     for sc in (handshake_low, high_five_low):
-        for v, it, want in ((sc.a, sc.interest_a, sc.segment_frames_a),
-                            (sc.b, sc.interest_b, sc.segment_frames_b)):
+        for v, it, want in ((sc.a, sc.interests[0], sc.segment_frames[0]),
+                            (sc.b, sc.interests[1], sc.segment_frames[1])):
             assert tuple(s.n_frames for s in segment_video(v, it)) == want
 
 

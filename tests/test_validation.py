@@ -17,7 +17,7 @@ from mhvlib.video import Frame, Video3D
 
 def test_bad_requests_to_the_editor(handshake_low):
     sc = handshake_low
-    a, b, ia, ib = sc.a, sc.b, sc.interest_a, sc.interest_b
+    a, b, ia, ib = sc.a, sc.b, sc.interests[0], sc.interests[1]
     cases = [
         (ParameterError, "unknown", lambda: edit_pair(a, b, ["C0,0", "Cq,0"], [13, 11], ia, ib)),
         (ParameterError, "disc counts", lambda: edit_pair(a, b, sc.commands, [13], ia, ib)),
@@ -26,10 +26,11 @@ def test_bad_requests_to_the_editor(handshake_low):
         (ParameterError, "motion segments",
          lambda: edit_pair(a, b, ["C0,0"] * 3, [13, 11, 5], ia, ib)),
         (ParameterError, "segments",
-         lambda: edit_pair(a, b, sc.commands, sc.n_frames, ia, ib, segments_a=[5, 11])),
+         lambda: edit_pair(a, b, sc.commands, sc.disc_counts, ia, ib, segments_a=[5, 11])),
         (SkeletonError, "no joint named",
-         lambda: edit_pair(a, b, sc.commands, sc.n_frames, Interest(("r_paw",)), ib)),
-        (VideoError, "fps", lambda: Editor(a, Video3D(b.frames, b.skeleton, 25.0), ia, ib)),
+         lambda: edit_pair(a, b, sc.commands, sc.disc_counts, Interest(("r_paw",)), ib)),
+        (VideoError, "fps",
+         lambda: Editor.from_videos([a, Video3D(b.frames, b.skeleton, 25.0)], [ia, ib])),
         (ParameterError, "lambdas", lambda: EditParams(posture=PostureWeights(lambdas=(1, 1)))),
         (ParameterError, "rotate", lambda: EditParams(rotate="spin")),
         (ParameterError, "distortion_threshold", lambda: EditParams(distortion_threshold=-1)),
@@ -46,10 +47,10 @@ def test_videos_the_editor_cannot_use(handshake_low):
     sc = handshake_low
     one = sc.a[:1]
     with pytest.raises(VideoError, match="1 frame"):
-        edit_pair(one, sc.b, ["C0,0"], [2], sc.interest_a, sc.interest_b)
+        edit_pair(one, sc.b, ["C0,0"], [2], sc.interests[0], sc.interests[1])
     still = sc.a.with_frames([sc.a.frames[0]] * 6)
     with pytest.raises(VideoError, match="no motion"):
-        edit_pair(still, sc.b, ["C0,0"], [6], sc.interest_a, sc.interest_b, segments_b=[])
+        edit_pair(still, sc.b, ["C0,0"], [6], sc.interests[0], sc.interests[1], segments_b=[])
     # an interest volume that is empty in a frame
     f = sc.a.frames[3]
     W = np.zeros_like(f.weights)
@@ -57,7 +58,7 @@ def test_videos_the_editor_cannot_use(handshake_low):
     broken = sc.a.with_frames([*sc.a.frames[:3], Frame(f.vertices, f.faces, W, f.pose),
                                *sc.a.frames[4:]])
     with pytest.raises(GeometryError, match="empty in frame 3"):
-        edit_pair(broken, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
+        edit_pair(broken, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
                   segments_a=[11])
 
 

@@ -1,4 +1,4 @@
-"""Motion editing: new discs along the axis, then poses by IK (METHOD.md §5.3, eq. 14-19).
+"""Motion editing: new discs along the axis, then poses by IK (docs/method.md §5.3, eq. 14-19).
 
 Three steps per segment:
 
@@ -12,7 +12,7 @@ Three steps per segment:
    ``Σ_k Σ_c w_c [ (s(k) − s^c(m_c(k)))² + λ (a(k) − a^c(m_c(k)))² ]``
 
    with ``m_c(k)`` the original disc nearest ``s(k)`` on the normalised axis
-   (**Decision** of METHOD.md §5.3: correspondence on the normalised axis,
+   (**Decision** of docs/method.md §5.3: correspondence on the normalised axis,
    recomputed until it no longer changes) and ``a = (N − 1)² Δ²s`` the
    second difference per unit of normalised time (``a^c`` with the
    original's ``N_c``).  Instantaneous contact (eq. 17-19) is the same with
@@ -46,13 +46,19 @@ from mhvlib.ik import solve_ik
 from mhvlib.skeleton import Pose, Skeleton
 
 __all__ = [
+    "DiscPose",
     "DiscResult",
     "check_disc_count",
+    "check_disc_counts",
     "contact_targets",
+    "disc_energy",
+    "disc_energy_system",
     "disc_poses",
     "disc_range",
+    "nearest_discs",
     "optimise_discs",
     "resample",
+    "solve_disc",
     "with_delta",
 ]
 
@@ -63,18 +69,47 @@ def disc_range(n_a: int, n_b: int) -> tuple[int, int]:
 
 
 def check_disc_count(n: int, n_a: int, n_b: int, segment: int | None = None) -> int:
-    """``n`` as an int, or a :class:`ParameterError` naming the allowed range."""
+    """``n`` as an int, or a :class:`ParameterError` that says what is wrong.
+
+    A disc count ``N_i`` is a whole number in ``[min(N^A, N^B), max(N^A, N^B)]``
+    (docs/method.md §5.3); ``13.0`` is accepted as 13, ``13.7`` is refused.
+    """
     lo, hi = disc_range(n_a, n_b)
+    where = "" if segment is None else f" of segment {segment + 1}"
+    if isinstance(n, bool):
+        raise ParameterError(f"disc counts N_i are integers; the N{where} is {n!r}")
     try:
         k = int(n)
-    except (TypeError, ValueError):
-        raise ParameterError(f"a disc count must be an integer, got {n!r}") from None
-    if k != n or not lo <= k <= hi:
-        where = "" if segment is None else f" of segment {segment + 1}"
+        whole = float(n) == k
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"disc counts N_i are integers (whole numbers of frames); "
+                             f"the N{where} is {n!r}") from None
+    if not whole:
+        raise ParameterError(f"disc counts N_i are integers (whole numbers of frames); the "
+                             f"N{where} is {n!r}: choose a whole N in [{lo}, {hi}]")
+    if not lo <= k <= hi:
         raise ParameterError(
             f"N = {n!r}{where} is outside [{lo}, {hi}] (the originals have {n_a} and {n_b} "
-            f"discs); choose N between them (METHOD.md §5.3)")
+            f"discs); choose N between them (docs/method.md §5.3)")
     return k
+
+
+def check_disc_counts(disc_counts: Sequence[int], ranges: Sequence[tuple[int, int]]
+                      ) -> tuple[int, ...]:
+    """Every segment's ``N_i`` checked against its originals' disc counts ``(N^A_i, N^B_i)``.
+
+    Returns the checked counts, as ints; raises :class:`ParameterError` for a
+    count that is not a whole number, is outside its range, or when there is
+    not one count per segment.
+    """
+    if isinstance(disc_counts, (str, bytes)) or not hasattr(disc_counts, "__len__"):
+        raise ParameterError(f"disc counts must be a sequence of whole numbers, one per "
+                             f"segment, got {disc_counts!r}")
+    if len(disc_counts) != len(ranges):
+        raise ParameterError(f"{len(ranges)} segments but {len(disc_counts)} disc counts; give "
+                             "one N_i per segment")
+    return tuple(check_disc_count(n, na, nb, i)
+                 for i, (n, (na, nb)) in enumerate(zip(disc_counts, ranges)))
 
 
 def resample(s: np.ndarray, n: int) -> np.ndarray:
@@ -94,12 +129,16 @@ class DiscResult:
     initial : (N,) float64
         The starting guess (the originals replayed with N discs, averaged).
     objective : float
+        :func:`disc_energy` at ``s`` for ``correspondence`` (the order penalty excluded).
     rounds : int
         Correspondence updates.
     iterations : int
         CG iterations over all rounds.
     correspondence : tuple of (N,) int64
         Per original, the nearest original disc of each new disc.
+    settled : bool
+        The correspondence no longer changed (False: ``max_rounds`` ended an
+        oscillation between two correspondences, and ``s`` is the last solve's).
     """
 
     s: np.ndarray
@@ -108,6 +147,7 @@ class DiscResult:
     rounds: int
     iterations: int
     correspondence: tuple[np.ndarray, ...]
+    settled: bool = True
 
 
 def _second_difference(n: int) -> np.ndarray:
@@ -117,10 +157,119 @@ def _second_difference(n: int) -> np.ndarray:
     return D
 
 
+def nearest_discs(s: np.ndarray, original: np.ndarray) -> np.ndarray:
+    """``m(k)``: the original disc nearest each new disc on the normalised axis, ``(N,) int64``.
+
+    The correspondence of eq. 14-19 (docs/method.md §5.3, Decision).
+    """
+    s, o = np.asarray(s, dtype=np.float64), np.asarray(original, dtype=np.float64)
+    return np.argmin(np.abs(s[:, None] - o[None, :]), axis=1)
+
+
+def disc_energy_system(n: int, originals: Sequence[np.ndarray],
+                       correspondence: Sequence[np.ndarray], lam: float = 0.01,
+                       weights: Sequence[float] | None = None, active: np.ndarray | None = None,
+                       order_penalty: float = 1e4) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 14-16 (two originals) or 17-19 (one) as a least-squares system ``‖A x − r‖²``.
+
+    Over the interior discs ``x = s[1:N−1]`` (``s[0] = 0`` and ``s[N−1] = 1``
+    are fixed), for fixed correspondences ``m_c``:
+
+    ``E = Σ_c w_c [ Σ_k (s(k) − s^c(m_c(k)))² + λ Σ_k (a(k) − a^c(m_c(k) − 1))² ]
+    + μ Σ_{k ∈ active} (s(k+1) − s(k))²``
+
+    with ``a = (N − 1)² Δ²s`` the acceleration per unit of normalised time
+    (``a^c`` with the original's own ``N_c``), and ``μ`` the order penalty on
+    the gaps held open (``active``).  :func:`disc_energy` evaluates it,
+    :func:`optimise_discs` minimises it.
+
+    Parameters
+    ----------
+    n : int
+        ``N_i`` (at least 3).
+    originals : sequence of (N_c,) float
+    correspondence : sequence of (N,) int
+        ``m_c`` per original (:func:`nearest_discs`).
+    lam : float, default: 0.01
+    weights : sequence of float, optional
+        ``w_c``; default: all 1.
+    active : (N − 1,) bool, optional
+        The gaps held open by the order penalty; default: none.
+    order_penalty : float, default: 1e4
+
+    Returns
+    -------
+    A : (rows, N − 2) float64
+    r : (rows,) float64
+    """
+    orig = [np.asarray(o, dtype=np.float64) for o in originals]
+    w = np.ones(len(orig)) if weights is None else np.asarray(weights, dtype=np.float64)
+    D = _second_difference(n) * (n - 1) ** 2  # accelerations per unit normalised time
+    d2 = [np.diff(o, 2) * (len(o) - 1) ** 2 for o in orig]
+    Di, d_end = D[:, 1:-1], D[:, -1]  # s[0] = 0 and s[-1] = 1 are fixed
+    eye = np.eye(n - 2)
+    rows, rhs = [], []
+    for wc, o, dd, mc in zip(w, orig, d2, correspondence):
+        rows.append(np.sqrt(wc) * eye)
+        rhs.append(np.sqrt(wc) * o[mc[1:-1]])
+        if len(dd) and lam > 0:
+            j = np.clip(mc[1:-1] - 1, 0, len(dd) - 1)
+            rows.append(np.sqrt(wc * lam) * Di)
+            rhs.append(np.sqrt(wc * lam) * (dd[j] - d_end))
+    if active is not None and np.any(active):
+        G = np.diff(np.eye(n), axis=0)  # consecutive gaps s[k+1] - s[k]
+        rows.append(np.sqrt(order_penalty) * G[:, 1:-1][active])
+        rhs.append(-np.sqrt(order_penalty) * G[:, -1][active])
+    return np.concatenate(rows), np.concatenate(rhs)
+
+
+def disc_energy(s: np.ndarray, originals: Sequence[np.ndarray], lam: float = 0.01,
+                weights: Sequence[float] | None = None,
+                correspondence: Sequence[np.ndarray] | None = None
+                ) -> tuple[float, np.ndarray]:
+    """The motion-editing energy of eq. 14-16 / 17-19 at disc positions ``s``, and its gradient.
+
+    Parameters
+    ----------
+    s : (N,) float
+        Disc positions on the normalised axis, ``s[0] = 0``, ``s[-1] = 1``.
+    originals, lam, weights
+        As :func:`disc_energy_system`.
+    correspondence : sequence of (N,) int, optional
+        Default: :func:`nearest_discs` of ``s``.
+
+    Returns
+    -------
+    E : float
+    gradient : (N − 2,) float64
+        With respect to the interior discs ``s[1:-1]``.
+
+    Examples
+    --------
+    >>> s = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+    >>> round(disc_energy(s, [s])[0], 12)
+    0.0
+    """
+    s = np.asarray(s, dtype=np.float64)
+    if len(s) < 3:
+        return 0.0, np.zeros(0)
+    m = [nearest_discs(s, o) for o in originals] if correspondence is None else correspondence
+    A, r = disc_energy_system(len(s), originals, m, lam, weights)
+    res = A @ s[1:-1] - r
+    return float(res @ res), 2.0 * (A.T @ res)
+
+
 def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
                    weights: Sequence[float] | None = None, max_rounds: int = 10,
                    order_penalty: float = 1e4) -> DiscResult:
-    """New disc positions for ``n`` discs (eq. 14-16 with two originals, 17-19 with one).
+    """New disc positions for ``n`` discs: the minimum of :func:`disc_energy`.
+
+    With the correspondences fixed the energy is a quadratic
+    (:func:`disc_energy_system`), minimised exactly by the linear conjugate
+    gradient method on its normal equations; the correspondences are then
+    recomputed (:func:`nearest_discs`) until they no longer change, and gaps
+    that would let one disc overtake another are held open by the order
+    penalty.
 
     Parameters
     ----------
@@ -158,31 +307,13 @@ def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
     if n == 2:
         return DiscResult(init, init.copy(), 0.0, 0, 0, tuple(np.array([0, len(o) - 1])
                                                               for o in orig))
-    D = _second_difference(n) * (n - 1) ** 2  # accelerations per unit normalised time
-    d2 = [np.diff(o, 2) * (len(o) - 1) ** 2 for o in orig]
-    Di, d_end = D[:, 1:-1], D[:, -1]  # s[0] = 0 and s[-1] = 1 are fixed
     G = np.diff(np.eye(n), axis=0)  # consecutive gaps s[k+1] - s[k]
     Gi, g_end = G[:, 1:-1], G[:, -1]
-    eye = np.eye(n - 2)
-
-    def corr(s: np.ndarray) -> list[np.ndarray]:
-        return [np.argmin(np.abs(s[:, None] - o[None, :]), axis=1) for o in orig]
 
     def solve(m: list[np.ndarray], active: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, float,
                                                                                int]:
         """Minimise the quadratic of fixed correspondences and active order constraints."""
-        rows, rhs = [], []
-        for wc, o, dd, mc in zip(w, orig, d2, m):
-            rows.append(np.sqrt(wc) * eye)
-            rhs.append(np.sqrt(wc) * o[mc[1:-1]])
-            if len(dd) and lam > 0:
-                j = np.clip(mc[1:-1] - 1, 0, len(dd) - 1)
-                rows.append(np.sqrt(wc * lam) * Di)
-                rhs.append(np.sqrt(wc * lam) * (dd[j] - d_end))
-        if active.any():
-            rows.append(np.sqrt(order_penalty) * Gi[active])
-            rhs.append(-np.sqrt(order_penalty) * g_end[active])
-        A, r = np.concatenate(rows), np.concatenate(rhs)
+        A, r = disc_energy_system(n, orig, m, lam, w, active, order_penalty)
         steps = [0]
         x, _ = cg(A.T @ A, A.T @ r, x0=x0, rtol=1e-13, maxiter=20 * n,
                   callback=lambda _xk: steps.__setitem__(0, steps[0] + 1))
@@ -190,14 +321,14 @@ def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
         return x, float(res @ res), steps[0]
 
     s = init.copy()
-    m = corr(s)
+    m = [nearest_discs(s, o) for o in orig]
     iterations = rounds = 0
-    value = 0.0
+    settled = False
     for rounds in range(1, max_rounds + 1):  # noqa: B007
         active = np.zeros(n - 1, dtype=bool)
         x = s[1:-1]
         for _ in range(n):  # grow the set of gaps held open until no disc overtakes another
-            x, value, k = solve(m, active, x)
+            x, _value, k = solve(m, active, x)
             iterations += k
             gaps = Gi @ x + g_end
             new = (gaps < 0) & ~active
@@ -205,12 +336,14 @@ def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
                 break
             active |= new
         s = np.concatenate([[0.0], x, [1.0]])
-        m_new = corr(s)
-        if all(np.array_equal(a, b) for a, b in zip(m, m_new)):
+        m_new = [nearest_discs(s, o) for o in orig]
+        settled = all(np.array_equal(a, b) for a, b in zip(m, m_new))
+        if settled:
             break
         m = m_new
     s = np.maximum.accumulate(np.clip(s, 0.0, 1.0))
-    return DiscResult(s, init, value, rounds, iterations, tuple(m))
+    value = disc_energy(s, orig, lam, w, m)[0]  # the energy of the result, without the penalty
+    return DiscResult(s, init, value, rounds, iterations, tuple(m), settled)
 
 
 def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Sequence[np.ndarray],
@@ -270,12 +403,41 @@ def with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
     return Pose(pose.root_translation + delta[0], pose.rotations + delta[1])
 
 
+def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
+               target: np.ndarray, main: np.ndarray, ik_tol: float = 1e-7,
+               ik_iter: int = 200) -> DiscPose:
+    """The pose of one new disc: IK of the contact point of ``disc`` onto ``target``.
+
+    The one place the editors run inverse kinematics (docs/method.md §5.3 c):
+    the point attached to the track's bone at ``disc``
+    (:class:`~mhvlib.editing.track.ContactTrack`) is moved onto ``target`` by
+    the ``l_main`` joints, from ``init``.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    init : Pose
+        Where IK starts (IK depends strongly on its start).
+    track : ContactTrack
+    disc : int
+        The original disc whose attached point is driven.
+    target : (3,) float
+    main : (k,) int
+        ``l_main``.
+    ik_tol, ik_iter : float, int
+        Passed to :func:`mhvlib.ik.solve_ik`.
+    """
+    res = solve_ik(skeleton, init, int(track.bones[disc]), target, main, tol=ik_tol,
+                   max_iter=ik_iter, local_point=track.local[disc])
+    return DiscPose(res.pose, int(disc), res.residual, res.iterations)
+
+
 def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
                main: np.ndarray, start: Pose, end: Pose,
                sub_delta: tuple[np.ndarray, np.ndarray], s: np.ndarray, targets: np.ndarray,
                fixed_start: bool, ik_tol: float = 1e-7, ik_iter: int = 200,
                with_end: bool = True) -> list[DiscPose]:
-    """Poses of the new discs by IK (METHOD.md §5.3 c).
+    """Poses of the new discs by IK (docs/method.md §5.3 c).
 
     Parameters
     ----------
@@ -319,7 +481,5 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
             rot = np.array(base.rotations)
             rot[main] += (1 - s[k]) * d_st + s[k] * d_en
             init = base.replace(rotations=skeleton.clip(rot))
-        res = solve_ik(skeleton, init, int(track.bones[j]), targets[k], main, tol=ik_tol,
-                       max_iter=ik_iter, local_point=track.local[j])
-        out.append(DiscPose(res.pose, j, res.residual, res.iterations))
+        out.append(solve_disc(skeleton, init, track, j, targets[k], main, ik_tol, ik_iter))
     return out

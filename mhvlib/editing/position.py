@@ -1,4 +1,4 @@
-"""Position editing: the planar rigid motion ``T_x,y, R_z`` of METHOD.md §5.1.
+"""Position editing: the planar rigid motion ``T_x,y, R_z`` of docs/method.md §5.1.
 
 ICP restricted to the floor plane: nearest neighbours in 3D (scipy
 ``cKDTree`` on the target), then the closed-form 2D Procrustes solution on
@@ -18,7 +18,7 @@ from mhvlib._checks import float_array
 from mhvlib.contact import Command, Face
 from mhvlib.errors import GeometryError, ParameterError
 from mhvlib.mhv import MHV, contact_points, envelope
-from mhvlib.transforms import Rt_to_T, rotation_z
+from mhvlib.transforms import Rt_to_T, T_apply, rotation_z
 
 __all__ = [
     "PlanarICPResult",
@@ -118,7 +118,7 @@ def _icp(source: np.ndarray, target: np.ndarray, max_iter: int, tol: float,
         raise ParameterError(f"max_iter must be at least 1, got {max_iter}")
     tree = cKDTree(Q)
     T = np.eye(4) if init is None else np.array(float_array(init, (4, 4), "init"))
-    P = P0 @ T[:3, :3].T + T[:3, 3]
+    P = T_apply(T, P0)
     d, idx = tree.query(P, workers=-1)
     history = [float(np.sqrt(np.mean(d**2)))]
     converged = False
@@ -128,7 +128,7 @@ def _icp(source: np.ndarray, target: np.ndarray, max_iter: int, tol: float,
             T = Rt_to_T(rotation_z(angle), np.array([t[0], t[1], 0.0])) @ T
         else:
             T[:2, 3] += (Q[idx] - P)[:, :2].mean(axis=0)
-        P = P0 @ T[:3, :3].T + T[:3, 3]
+        P = T_apply(T, P0)
         d, idx = tree.query(P, workers=-1)
         history.append(float(np.sqrt(np.mean(d**2))))
         if history[-2] - history[-1] < tol:
@@ -150,8 +150,8 @@ class PositionResult:
     initial : (4, 4) float64
         The facing initialisation ICP started from.
     icp : PlanarICPResult
-    points_a, points_b : (n, 3) float64
-        The contact-face point sets aligned (A's before the motion).
+    points : ((n, 3) float64, (m, 3) float64)
+        The contact-face point sets aligned, A's (before the motion) and B's.
     gap_before, gap_after : float
         Distance between the two first contact points before and after, metres.
     """
@@ -159,8 +159,7 @@ class PositionResult:
     transform: np.ndarray
     initial: np.ndarray
     icp: PlanarICPResult
-    points_a: np.ndarray
-    points_b: np.ndarray
+    points: tuple[np.ndarray, np.ndarray]
     gap_before: float
     gap_after: float
 
@@ -179,7 +178,7 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
     opposite directions, so the whole faces would be matched centre to
     centre (A's palm against B's wrist) rather than where they touch.  The
     contact points of the ``discs`` that touch (default: every disc) are
-    appended (METHOD.md §5.1: "contact points included").
+    appended (docs/method.md §5.1: "contact points included").
 
     Returns
     -------
@@ -245,7 +244,7 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
                   lateral_a: str | np.ndarray | None = None,
                   lateral_b: str | np.ndarray | None = None, spacing: float = 0.006,
                   rotate: str = "facing", max_iter: int = 100) -> PositionResult:
-    """Position editing (METHOD.md §5.1): the planar motion of A that brings the faces together.
+    """Position editing (docs/method.md §5.1): the planar motion of A bringing the faces together.
 
     ICP of A's contact-face points onto B's, started from :func:`facing_transform`, then the
     x, y shift that puts the touching discs' contact points on each other (heights are posture
@@ -294,12 +293,12 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
     # contact points on each other (ICP matched whole face patches, whose centres need not
     # be where they touch; at coarse resolution that left 5 cm, more than a straight arm
     # can reach when posture editing is skipped)
-    pa = ca.points[ka] @ T[:3, :3].T + T[:3, 3]
+    pa = T_apply(T, ca.points[ka])
     T[:2, 3] += (cb.points[kb].mean(axis=0) - pa.mean(axis=0))[:2]
-    disc = -1 if Command(fa, fb).contact_frames(2)[0] == 1 else 0
+    disc = -1 if cmd.touching_disc(2) else 0  # the first disc that touches, of each
     before = float(np.linalg.norm(ca.points[disc] - cb.points[disc]))
-    after = float(np.linalg.norm(ca.points[disc] @ T[:3, :3].T + T[:3, 3] - cb.points[disc]))
-    return PositionResult(T, T0, icp, Pa, Pb, before, after)
+    after = float(np.linalg.norm(T_apply(T, ca.points[disc]) - cb.points[disc]))
+    return PositionResult(T, T0, icp, (Pa, Pb), before, after)
 
 
 def planar_icp_translation(source: np.ndarray, target: np.ndarray, max_iter: int = 100,

@@ -1,4 +1,4 @@
-"""Posture editing: the start and end postures of one segment (METHOD.md §5.2, eq. 6-12).
+"""Posture editing: the start and end postures of one segment (docs/method.md §5.2, eq. 6-12).
 
 For each performer ``c`` the pose splits into ``l_main`` (the joints that
 drive the interest volume) and ``l_sub`` (the root translation and the
@@ -38,6 +38,7 @@ posture is fixed to the previous segment's result and only the end is free.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -48,7 +49,19 @@ from mhvlib.editing.track import ContactTrack, attached_point
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 
-__all__ = ["PostureResult", "PostureSide", "PostureWeights", "edit_posture", "torso_joints"]
+__all__ = [
+    "PostureResult",
+    "PostureSide",
+    "PostureWeights",
+    "edit_posture",
+    "limit_penalty",
+    "make_side",
+    "pose_change",
+    "posture_energy",
+    "skip_posture",
+    "smoothed_norm",
+    "torso_joints",
+]
 
 
 @dataclass(frozen=True)
@@ -190,25 +203,6 @@ class PostureSide:
             parts.append(self.end.rotations[self.main].ravel())
         return np.concatenate(parts) if parts else np.zeros(0)
 
-    def change(self, x: np.ndarray, w_sub: float, w_main: float) -> tuple[float, np.ndarray]:
-        """``e_c`` (eq. 6 / 10) and its gradient."""
-        g = np.zeros_like(x)
-        e = 0.0
-        i = 0
-        if self.vary_sub:
-            n = len(self.root_axes) + 3 * len(self.sub)
-            e += w_sub * float(x[:n] @ x[:n])
-            g[:n] = 2 * w_sub * x[:n]
-            i = n
-        k = 3 * len(self.main)
-        for vary, base in ((self.vary_start, self.start), (self.vary_end, self.end)):
-            if vary:
-                d = x[i:i + k] - base.rotations[self.main].ravel()
-                e += w_main * float(d @ d)
-                g[i:i + k] = 2 * w_main * d
-                i += k
-        return e, g
-
     def contact(self, x: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray]:
         """Contact point at the start or end disc and its Jacobian ``(3, n_vars)``."""
         start, end = self.poses(x)
@@ -234,29 +228,154 @@ class PostureSide:
             J[:, i:i + k] = main_cols
         return p, J
 
-    def limits(self, x: np.ndarray, weight: float) -> tuple[float, np.ndarray]:
-        """Squared violation of the joint limits by the varied rotations, and its gradient."""
-        sk = self.skeleton
-        g = np.zeros_like(x)
-        pen = 0.0
-        i = 0
-        blocks = []
-        if self.vary_sub:
-            i = len(self.root_axes)
-            for j in self.sub:  # the torso's change is added to each frame: check the start
-                blocks.append((i, j, self.start.rotations[j]))
+
+# --------------------------------------------------------------------------- the energies
+def pose_change(side: PostureSide, x: np.ndarray, w_sub: float, w_main: float
+                ) -> tuple[float, np.ndarray]:
+    """``e_c`` of eq. 6 (eq. 10 when only one of the start and end is free), and its gradient.
+
+    ``e_c = w_sub ‖Δl_sub‖² + w_main (‖l'_st,main − l_st,main‖² + ‖l'_end,main − l_end,main‖²)``
+
+    Squared norms where the paper writes plain ones (docs/method.md §5.2: the
+    plain norm has no gradient at ``Δl = 0``, where the unchanged pose sits).
+
+    Parameters
+    ----------
+    side : PostureSide
+    x : (side.n_vars,) float
+        The side's variables (:meth:`PostureSide.x0` is the unchanged pose).
+    w_sub, w_main : float
+
+    Returns
+    -------
+    e : float
+    gradient : (side.n_vars,) float64
+    """
+    g = np.zeros_like(x)
+    e = 0.0
+    i = 0
+    if side.vary_sub:
+        n = len(side.root_axes) + 3 * len(side.sub)
+        e += w_sub * float(x[:n] @ x[:n])
+        g[:n] = 2 * w_sub * x[:n]
+        i = n
+    k = 3 * len(side.main)
+    for vary, base in ((side.vary_start, side.start), (side.vary_end, side.end)):
+        if vary:
+            d = x[i:i + k] - base.rotations[side.main].ravel()
+            e += w_main * float(d @ d)
+            g[i:i + k] = 2 * w_main * d
+            i += k
+    return e, g
+
+
+def limit_penalty(side: PostureSide, x: np.ndarray, weight: float) -> tuple[float, np.ndarray]:
+    """Squared violation of the joint limits by the varied rotations, and its gradient.
+
+    ``weight Σ_j ‖max(q_j − upper_j, 0) − max(lower_j − q_j, 0)‖²`` over the
+    free joints (the torso's change is checked on the start pose).
+    """
+    sk = side.skeleton
+    g = np.zeros_like(x)
+    pen = 0.0
+    i = 0
+    blocks = []
+    if side.vary_sub:
+        i = len(side.root_axes)
+        for j in side.sub:  # the torso's change is added to each frame: check the start
+            blocks.append((i, j, side.start.rotations[j]))
+            i += 3
+    for vary in (side.vary_start, side.vary_end):
+        if vary:
+            for j in side.main:
+                blocks.append((i, j, np.zeros(3)))
                 i += 3
-        for vary in (self.vary_start, self.vary_end):
-            if vary:
-                for j in self.main:
-                    blocks.append((i, j, np.zeros(3)))
-                    i += 3
-        for i0, j, base in blocks:
-            q = x[i0:i0 + 3] + base
-            over = np.maximum(q - sk.upper[j], 0.0) - np.maximum(sk.lower[j] - q, 0.0)
-            pen += weight * float(over @ over)
-            g[i0:i0 + 3] += 2 * weight * over
-        return pen, g
+    for i0, j, base in blocks:
+        q = x[i0:i0 + 3] + base
+        over = np.maximum(q - sk.upper[j], 0.0) - np.maximum(sk.lower[j] - q, 0.0)
+        pen += weight * float(over @ over)
+        g[i0:i0 + 3] += 2 * weight * over
+    return pen, g
+
+
+def smoothed_norm(d: np.ndarray, epsilon: float, weight: float = 1.0
+                  ) -> tuple[float, np.ndarray]:
+    """``weight ρ(d)`` with ``ρ(d) = sqrt(‖d‖² + ε²) − ε``, and its gradient in ``d``.
+
+    The contact terms ``λ3 ‖v^A_st − v^B_st‖`` and ``λ4 ‖v^A_end − v^B_end‖`` of
+    eq. 7-9 and 11-12, smoothed at 0 so that the gradient exists where the
+    contact points meet (docs/method.md §5.2).  ``ρ`` grows like the norm, so
+    above moderate weights the minimum is exact contact.
+
+    Examples
+    --------
+    >>> v, g = smoothed_norm(np.array([3.0, 4.0, 0.0]), 1e-9)
+    >>> round(v, 6), g.round(3).tolist()
+    (5.0, [0.6, 0.8, 0.0])
+    """
+    d = np.asarray(d, dtype=np.float64)
+    r = float(np.sqrt(d @ d + epsilon**2))
+    return weight * (r - epsilon), weight * d / r
+
+
+def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command | str,
+                   weights: PostureWeights, epsilon: float | None = None
+                   ) -> tuple[float, np.ndarray]:
+    """The posture objective of eq. 7-9 (continuous) or 11-12 (instantaneous), and its gradient.
+
+    ``E = Σ_c λ_c e_c + Σ_c P_c + λ3 ρ(v^A_st − v^B_st) + λ4 ρ(v^A_end − v^B_end)``
+
+    with ``e_c`` :func:`pose_change`, ``P_c`` :func:`limit_penalty` and ``ρ``
+    :func:`smoothed_norm`; the start term only when the command touches at
+    the start (``C0,0``, ``C+,−``, ``C−,·``), the end term only when it
+    touches at the end.  The contact points ``v_c`` are the sides' tracked
+    points at the first and last disc (:meth:`PostureSide.contact`).
+
+    Parameters
+    ----------
+    x : (Σ n_vars,) float
+        The sides' variables, concatenated in order.
+    sides : sequence of PostureSide
+        The two ends of the contact (A, B).
+    command : Command or str
+    weights : PostureWeights
+        ``lambdas = (λ1, λ2, λ3, λ4)``: one pose weight per side, then the
+        start and end contact weights.
+    epsilon : float, optional
+        Smoothing of ``ρ``; default: ``weights.epsilon``.
+
+    Returns
+    -------
+    E : float
+    gradient : (Σ n_vars,) float64
+    """
+    if len(sides) != 2:
+        raise ParameterError(f"a contact has two ends, got {len(sides)} posture sides")
+    cmd = Command.parse(command)
+    eps = weights.epsilon if epsilon is None else epsilon
+    lam_pose, lam_contact = weights.lambdas[:2], weights.lambdas[2:]
+    cuts = np.cumsum([0] + [s.n_vars for s in sides])
+    xs = [x[cuts[k]:cuts[k + 1]] for k in range(len(sides))]
+    f = 0.0
+    grads = []
+    for side, xc, lam in zip(sides, xs, lam_pose):
+        e, g = pose_change(side, xc, weights.w_sub, weights.w_main)
+        f += lam * e
+        grads.append(lam * g)
+    for k, (side, xc) in enumerate(zip(sides, xs)):
+        p, gp = limit_penalty(side, xc, weights.limit_penalty)
+        f += p
+        grads[k] = grads[k] + gp
+    for use, lam, which in ((cmd.uses_start, lam_contact[0], "start"),
+                            (cmd.uses_end, lam_contact[1], "end")):
+        if not use or lam == 0:
+            continue
+        (va, Ja), (vb, Jb) = (side.contact(xc, which) for side, xc in zip(sides, xs))
+        value, gd = smoothed_norm(va - vb, eps, lam)
+        f += value
+        grads[0] += gd @ Ja
+        grads[1] += -gd @ Jb
+    return f, np.concatenate(grads)
 
 
 @dataclass(frozen=True, eq=False)
@@ -265,11 +384,11 @@ class PostureResult:
 
     Attributes
     ----------
-    start_a, end_a, start_b, end_b : Pose
-        Edited postures (clipped to the joint limits).
-    sub_delta_a, sub_delta_b : tuple of ((3,) float64, (J, 3) float64)
-        The change of ``l_sub`` (root translation, rotations) to apply to
-        every frame of the segment.
+    starts, ends : tuple of Pose
+        Edited start and end postures per side (clipped to the joint limits).
+    sub_deltas : tuple of ((3,) float64, (J, 3) float64)
+        Per side, the change of ``l_sub`` (root translation, rotations) to
+        apply to every frame of the segment.
     gap_start, gap_end : float
         Distance between the contact points at the start and end after editing, metres.
     gap_start_before, gap_end_before : float
@@ -282,12 +401,9 @@ class PostureResult:
         Posture editing was skipped (the postures are the inputs).
     """
 
-    start_a: Pose
-    end_a: Pose
-    start_b: Pose
-    end_b: Pose
-    sub_delta_a: tuple[np.ndarray, np.ndarray]
-    sub_delta_b: tuple[np.ndarray, np.ndarray]
+    starts: tuple[Pose, ...]
+    ends: tuple[Pose, ...]
+    sub_deltas: tuple[tuple[np.ndarray, np.ndarray], ...]
     gap_start: float
     gap_end: float
     gap_start_before: float
@@ -298,8 +414,14 @@ class PostureResult:
     skipped: bool = False
 
 
-def _gaps(a: PostureSide, b: PostureSide, xa: np.ndarray, xb: np.ndarray) -> tuple[float, float]:
-    return tuple(float(np.linalg.norm(a.contact(xa, w)[0] - b.contact(xb, w)[0]))
+def _split(sides: Sequence[PostureSide], x: np.ndarray) -> list[np.ndarray]:
+    cuts = np.cumsum([0] + [s.n_vars for s in sides])
+    return [x[cuts[k]:cuts[k + 1]] for k in range(len(sides))]
+
+
+def _gaps(sides: Sequence[PostureSide], xs: Sequence[np.ndarray]) -> tuple[float, float]:
+    a, b = sides
+    return tuple(float(np.linalg.norm(a.contact(xs[0], w)[0] - b.contact(xs[1], w)[0]))
                  for w in ("start", "end"))
 
 
@@ -327,15 +449,19 @@ def make_side(skeleton: Skeleton, start: Pose, end: Pose, track: ContactTrack,
                        vary_sub)
 
 
-def edit_posture(a: PostureSide, b: PostureSide, command: Command | str,
+def edit_posture(sides: Sequence[PostureSide], command: Command | str,
                  weights: PostureWeights | None = None) -> PostureResult:
-    """Minimise eq. 7-9 (continuous) or eq. 11-12 (instantaneous) by conjugate gradients.
+    """Minimise :func:`posture_energy` (eq. 7-9 or 11-12) by conjugate gradients.
+
+    Two passes (docs/method.md §5.2): the contact norm smoothed over
+    ``max(10 ε, 1 cm)`` first, then over ``ε`` from there.
 
     Parameters
     ----------
-    a, b : PostureSide
-        Built by :func:`make_side`; their ``vary_*`` flags say which
-        postures are free (e.g. the start is fixed after the first segment).
+    sides : sequence of PostureSide
+        The two ends of the contact, built by :func:`make_side`; their
+        ``vary_*`` flags say which postures are free (e.g. the start is fixed
+        after the first segment).
     command : Command or str
     weights : PostureWeights, optional
 
@@ -343,35 +469,17 @@ def edit_posture(a: PostureSide, b: PostureSide, command: Command | str,
     -------
     PostureResult
     """
+    sides = tuple(sides)
     cmd = Command.parse(command)
     w = PostureWeights() if weights is None else weights
-    l1, l2, l3, l4 = w.lambdas
-    use_start, use_end = cmd.uses_start, cmd.uses_end
-    na = a.n_vars
 
     def objective(x: np.ndarray, eps: float = w.epsilon) -> tuple[float, np.ndarray]:
-        xa, xb = x[:na], x[na:]
-        ea, ga = a.change(xa, w.w_sub, w.w_main)
-        eb, gb = b.change(xb, w.w_sub, w.w_main)
-        pa, gpa = a.limits(xa, w.limit_penalty)
-        pb, gpb = b.limits(xb, w.limit_penalty)
-        f = l1 * ea + l2 * eb + pa + pb
-        g = np.concatenate([l1 * ga + gpa, l2 * gb + gpb])
-        for use, lam, which in ((use_start, l3, "start"), (use_end, l4, "end")):
-            if not use or lam == 0:
-                continue
-            va, Ja = a.contact(xa, which)
-            vb, Jb = b.contact(xb, which)
-            d = va - vb
-            r = float(np.sqrt(d @ d + eps**2))
-            f += lam * (r - eps)
-            gd = lam * d / r
-            g[:na] += gd @ Ja
-            g[na:] += -gd @ Jb
-        return f, g
+        return posture_energy(x, sides, cmd, w, eps)
 
-    x0 = np.concatenate([a.x0(), b.x0()])
-    gap0 = _gaps(a, b, x0[:na], x0[na:])
+    x0 = np.concatenate([side.x0() for side in sides])
+    if len(sides) != 2:
+        raise ParameterError(f"a contact has two ends, got {len(sides)} posture sides")
+    gap0 = _gaps(sides, _split(sides, x0))
     history = [objective(x0)[0]]
     if len(x0):
         def record(intermediate_result) -> None:
@@ -387,25 +495,24 @@ def edit_posture(a: PostureSide, b: PostureSide, command: Command | str,
         x, iterations, converged = res.x, int(coarse.nit + res.nit), bool(res.success)
     else:
         x, iterations, converged = x0, 0, True
-    xa, xb = x[:na], x[na:]
-    poses = []
-    for side, xs in ((a, xa), (b, xb)):
-        st, en = side.poses(xs)
+    xs = _split(sides, x)
+    starts, ends = [], []
+    for side, xc in zip(sides, xs):
+        st, en = side.poses(xc)
         sk = side.skeleton
-        poses += [st.replace(rotations=sk.clip(st.rotations)),
-                  en.replace(rotations=sk.clip(en.rotations))]
-    gap = tuple(float(np.linalg.norm(_point(a, poses[k], d) - _point(b, poses[2 + k], d)))
-                for k, d in ((0, 0), (1, -1)))
-    deltas = tuple(side.unpack(xs)[:2] for side, xs in ((a, xa), (b, xb)))
-    return PostureResult(*poses, deltas[0], deltas[1], gap[0], gap[1], gap0[0], gap0[1],
+        starts.append(st.replace(rotations=sk.clip(st.rotations)))
+        ends.append(en.replace(rotations=sk.clip(en.rotations)))
+    gap = (float(np.linalg.norm(_point(sides[0], starts[0], 0) - _point(sides[1], starts[1], 0))),
+           float(np.linalg.norm(_point(sides[0], ends[0], -1) - _point(sides[1], ends[1], -1))))
+    deltas = tuple(side.unpack(xc)[:2] for side, xc in zip(sides, xs))
+    return PostureResult(tuple(starts), tuple(ends), deltas, gap[0], gap[1], gap0[0], gap0[1],
                          np.array(history), iterations, converged)
 
 
-def skip_posture(a: PostureSide, b: PostureSide) -> PostureResult:
+def skip_posture(sides: Sequence[PostureSide]) -> PostureResult:
     """The identity posture edit (the paper skipped posture editing for the high five)."""
-    x = np.concatenate([a.x0(), b.x0()])
-    g = _gaps(a, b, x[:a.n_vars], x[a.n_vars:])
-    zero = (np.zeros(3), np.zeros((a.skeleton.n_joints, 3)))
-    zero_b = (np.zeros(3), np.zeros((b.skeleton.n_joints, 3)))
-    return PostureResult(a.start, a.end, b.start, b.end, zero, zero_b, g[0], g[1], g[0], g[1],
-                         skipped=True)
+    sides = tuple(sides)
+    g = _gaps(sides, [side.x0() for side in sides])
+    zeros = tuple((np.zeros(3), np.zeros((side.skeleton.n_joints, 3))) for side in sides)
+    return PostureResult(tuple(side.start for side in sides), tuple(side.end for side in sides),
+                         zeros, g[0], g[1], g[0], g[1], skipped=True)

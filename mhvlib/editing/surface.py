@@ -1,4 +1,4 @@
-"""Surface generation: a captured mesh for every new pose (METHOD.md §5.4, figure 12).
+"""Surface generation: a captured mesh for every new pose (docs/method.md §5.4, figure 12).
 
 For each new pose the original frame of the segment whose interest point is
 nearest is deformed to the pose by linear blend skinning, which keeps that
@@ -19,7 +19,7 @@ for the next nearest.
   their length on average).  The paper's plain sum is reported too.
 * When every source frame is over the threshold the least distorted one is
   used and the frame is flagged (:attr:`SurfaceFrame.over_threshold`): the
-  limit of METHOD.md §7 ("surface never observed").
+  limit of docs/method.md §7 ("surface never observed").
 """
 
 from __future__ import annotations
@@ -31,8 +31,8 @@ import numpy as np
 
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
-from mhvlib.skinning import edges, relative_transforms, skin
-from mhvlib.transforms import T_inv
+from mhvlib.skinning import edge_lengths, edges, length_distortion, relative_transforms, skin
+from mhvlib.transforms import T_apply_inverse
 from mhvlib.video import Frame
 
 __all__ = ["SurfaceFrame", "SurfaceSources", "region_joints"]
@@ -44,14 +44,12 @@ DEFAULT_THRESHOLD = 0.02
 def region_joints(skeleton: Skeleton, main: np.ndarray) -> np.ndarray:
     """The ``l_main`` joints and every joint they carry, ``(k,) int64``."""
     root = int(np.min(main))
-    out = [j for j in range(skeleton.n_joints) if root in set(skeleton.ancestors(j).tolist())
-           or j == root]
-    return np.array(sorted(out), dtype=np.int64)
+    return np.concatenate([[root], skeleton.descendants(root)]).astype(np.int64)
 
 
 def _local_interest(skeleton: Skeleton, pose: Pose, point: int, carrier: int) -> np.ndarray:
     G = skeleton.fk_pose(pose)
-    return (T_inv(G[carrier]) @ np.append(G[point, :3, 3], 1.0))[:3]
+    return T_apply_inverse(G[carrier], G[point, :3, 3])
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,8 +119,7 @@ class SurfaceSources:
             moving = f.weights[:, self.region].sum(axis=1) > 1e-9
             e = edges(f.faces[moving[f.faces].any(axis=1)])  # the region's faces only
             e = e[moving[e[:, 0]] | moving[e[:, 1]]]
-            length = np.linalg.norm(f.vertices[e[:, 0]] - f.vertices[e[:, 1]], axis=1)
-            self._edges[i] = (e, length)
+            self._edges[i] = (e, edge_lengths(f.vertices, e))
         return self._edges[i]
 
     def carried_point(self, i: int, pose: Pose) -> np.ndarray | None:
@@ -147,9 +144,8 @@ class SurfaceSources:
             f = self.sources[i]
             V = skin(f.vertices, f.weights, relative_transforms(self.skeleton, f.pose, pose))
             e, l0 = self._region_edges(i)
-            change = np.abs(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1) - l0)
-            rel = float(change.sum() / l0.sum()) if len(l0) and l0.sum() > 0 else 0.0
-            tried.append((rel, float(change.sum()), i, V))
+            rel, total = length_distortion(l0, edge_lengths(V, e))
+            tried.append((rel, total, i, V))
             if rel <= self.threshold:
                 break
         ok = tried[-1][0] <= self.threshold

@@ -1,4 +1,4 @@
-"""Contact points tied to the skeleton: ``v_c(l)`` of METHOD.md §5.2.
+"""Contact points tied to the skeleton: ``v_c(l)`` of docs/method.md §5.2.
 
 Posture and motion editing need the contact point of a disc as a function of
 the pose.  A :class:`ContactTrack` gives it for every disc of one performer's
@@ -6,7 +6,7 @@ segment: the point found on the MHV's contact face (:func:`mhvlib.mhv.contact_po
 is attached to the bone that carries the nearest interest-volume vertex, in
 that bone's frame, so ``v_c(l) = G_b(l) q`` moves with the skeleton exactly as
 the mesh near it does.  The track also holds the contact points' positions
-along the axis normalised to ``[0, 1]`` (METHOD.md §5.3).
+along the axis normalised to ``[0, 1]`` (docs/method.md §5.3).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from mhvlib.contact import Face
 from mhvlib.errors import GeometryError, ParameterError
 from mhvlib.mhv import MHV, contact_points
 from mhvlib.skeleton import Pose, Skeleton
-from mhvlib.transforms import T_inv
+from mhvlib.transforms import T_apply_inverse
 
 __all__ = ["ContactTrack", "attached_point", "contact_track", "pair_normal", "reattach"]
 
@@ -168,7 +168,7 @@ def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Fac
     for k, (p, V) in enumerate(zip(cp.points, mhv.volumes)):
         b = int(mhv.volume_bones[k][int(np.argmin(np.sum((V - p) ** 2, axis=1)))])
         bones[k] = b
-        local[k] = (T_inv(G[k, b]) @ np.append(p, 1.0))[:3]
+        local[k] = T_apply_inverse(G[k, b], p)
     if isinstance(reference, str):
         if reference != "median":
             raise ParameterError(f"reference must be 'median' or a disc index, got {reference!r}")
@@ -205,7 +205,7 @@ def _on_surface(mhv: MHV, G: np.ndarray, bone: int, q: np.ndarray
             continue
         _, _, C = igl.point_mesh_squared_distance(points[k][None], V, F)
         points[k] = C[0]
-        local[k] = (T_inv(G[k, bone]) @ np.append(C[0], 1.0))[:3]
+        local[k] = T_apply_inverse(G[k, bone], C[0])
     return points, local
 
 

@@ -17,6 +17,7 @@ from mhvlib.viz.render import (
     frame_strip,
     render_frames,
     save_image,
+    show,
     skeleton_lines,
 )
 
@@ -33,5 +34,6 @@ __all__ = [
     "render_mhv",
     "save_gif",
     "save_image",
+    "show",
     "skeleton_lines",
 ]

@@ -43,14 +43,14 @@ def comparison_strip(result: EditResult, n: int = 6, **kwargs) -> np.ndarray:
     picks = np.unique(np.linspace(0, n_out - 1, max(1, int(n))).round().astype(int))
     fa, fb = baseline_frames(result, "simultaneous")
     top = frame_strip(
-        [result.original_a, result.original_b], [[int(fa[k]), int(fb[k])] for k in picks],
-        highlight=[interest_masks(result.original_a, result.interest_a),
-                   interest_masks(result.original_b, result.interest_b)],
+        [result.originals[0], result.originals[1]], [[int(fa[k]), int(fb[k])] for k in picks],
+        highlight=[interest_masks(result.originals[0], result.interests[0]),
+                   interest_masks(result.originals[1], result.interests[1])],
         labels=[f"as captured, frame {k}" for k in picks], **kwargs)
     bottom = frame_strip(
         [result.a, result.b], [[int(k), int(k)] for k in picks],
-        highlight=[interest_masks(result.a, result.interest_a),
-                   interest_masks(result.b, result.interest_b)],
+        highlight=[interest_masks(result.a, result.interests[0]),
+                   interest_masks(result.b, result.interests[1])],
         labels=[f"edited, frame {k}" for k in picks], **kwargs)
     return np.concatenate([top, bottom], axis=0)
 
@@ -120,11 +120,11 @@ def plot_disc_positions(result: EditResult, segment: int = 0, ax=None):
     else:
         fig = ax.figure
     rows = [("A original", e.tracks[0].s), ("B original", e.tracks[1].s)]
-    if e.discs_a is e.discs_b:
-        rows.append((f"edited (N = {e.n_frames})", e.discs_a.s))
+    if e.ends[0].discs is e.ends[1].discs:
+        rows.append((f"edited (N = {e.disc_count})", e.ends[0].discs.s))
     else:
-        rows += [(f"A edited (N = {e.n_frames})", e.discs_a.s),
-                 (f"B edited (N = {e.n_frames})", e.discs_b.s)]
+        rows += [(f"A edited (N = {e.disc_count})", e.ends[0].discs.s),
+                 (f"B edited (N = {e.disc_count})", e.ends[1].discs.s)]
     for r, (name, s) in enumerate(rows):
         y = len(rows) - 1 - r
         ax.plot([0, 1], [y, y], color="#999999", lw=1, zorder=1)

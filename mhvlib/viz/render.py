@@ -202,6 +202,29 @@ def frame_strip(
     return np.concatenate(pictures, axis=1)
 
 
+def show(image: np.ndarray, title: str | None = None, dpi: float = 110.0) -> None:
+    """Show an RGB image (a render or a strip) at its own size in a notebook or window.
+
+    Parameters
+    ----------
+    image : (h, w, 3) uint8
+    title : str, optional
+    dpi : float, default: 110
+        Pixels per inch of the figure: the image is drawn one pixel per pixel.
+    """
+    import matplotlib.pyplot as plt
+
+    image = np.asarray(image)
+    if image.ndim != 3:
+        raise ParameterError(f"show needs an (h, w, 3) image, got shape {image.shape}")
+    plt.figure(figsize=(image.shape[1] / dpi, image.shape[0] / dpi))
+    plt.imshow(image)
+    plt.axis("off")
+    if title:
+        plt.title(title)
+    plt.show()
+
+
 def save_image(image: np.ndarray, path: str | os.PathLike) -> None:
     """Write an RGB image as PNG, atomically."""
     import matplotlib.image

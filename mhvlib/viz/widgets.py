@@ -17,9 +17,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from mhvlib.contact import TABLE1, Command, Face
-from mhvlib.editing.pipeline import Editor, EditParams, EditResult
+from mhvlib.contact import TABLE1, Command, Face, parse_commands
+from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.posture import PostureWeights
+from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.errors import MHVError, ParameterError
 
 __all__ = ["Controls", "EditorPanel", "PanelState", "apply_controls", "command_text",
@@ -70,10 +71,10 @@ class Controls:
 
     Attributes
     ----------
-    n_frames : tuple of int
+    disc_counts : tuple of int
         ``N_i`` per segment.
-    faces_a, faces_b : tuple of str
-        Contact face per segment (``"+"``, ``"-"``, ``"0"``).
+    faces : (tuple of str, tuple of str)
+        Per contact end (A, B), its contact face per segment (``"+"``, ``"-"``, ``"0"``).
     lambdas : (4,) float
         Posture weights ``λ1..λ4`` (eq. 7-12).
     motion_lambda : float
@@ -81,18 +82,16 @@ class Controls:
     skip_posture : bool
     """
 
-    n_frames: tuple[int, ...]
-    faces_a: tuple[str, ...]
-    faces_b: tuple[str, ...]
+    disc_counts: tuple[int, ...]
+    faces: tuple[tuple[str, ...], tuple[str, ...]]
     lambdas: tuple[float, float, float, float] = PostureWeights().lambdas
     motion_lambda: float = EditParams().motion_lambda
     skip_posture: bool = False
 
     def commands(self) -> tuple[Command, ...]:
-        if not len(self.faces_a) == len(self.faces_b) == len(self.n_frames):
-            raise ParameterError("one face per performer and one N_i per segment")
-        return tuple(Command(Face.parse(a), Face.parse(b))
-                     for a, b in zip(self.faces_a, self.faces_b))
+        if len(self.faces) != 2 or any(len(f) != len(self.disc_counts) for f in self.faces):
+            raise ParameterError("one face per contact end and segment, and one N_i per segment")
+        return tuple(Command(Face.parse(a), Face.parse(b)) for a, b in zip(*self.faces))
 
     def params(self, base: EditParams | None = None) -> EditParams:
         base = EditParams() if base is None else base
@@ -100,16 +99,14 @@ class Controls:
                        motion_lambda=float(self.motion_lambda), skip_posture=self.skip_posture)
 
 
-def controls_for(commands, n_frames, params: EditParams | None = None) -> Controls:
-    """The :class:`Controls` of commands, disc counts and parameters."""
-    from mhvlib.editing.pipeline import _parse_commands
-
-    cmds = _parse_commands(commands)
+def controls_for(commands, disc_counts, params: EditParams | None = None) -> Controls:
+    """The :class:`Controls` of commands, disc counts ``N_i`` and parameters."""
+    cmds = parse_commands(commands)
     p = EditParams() if params is None else params
     ascii_face = {Face.PLUS: "+", Face.MINUS: "-", Face.ZERO: "0"}
-    return Controls(tuple(int(n) for n in n_frames), tuple(ascii_face[c.a] for c in cmds),
-                    tuple(ascii_face[c.b] for c in cmds), p.posture.lambdas, p.motion_lambda,
-                    p.skip_posture)
+    return Controls(tuple(int(n) for n in disc_counts),
+                    (tuple(ascii_face[c.a] for c in cmds), tuple(ascii_face[c.b] for c in cmds)),
+                    p.posture.lambdas, p.motion_lambda, p.skip_posture)
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,13 +147,13 @@ def apply_controls(editor: Editor, controls: Controls, base: EditParams | None =
 
     try:
         cmds = controls.commands()
-        result = editor.edit(cmds, controls.n_frames, controls.params(base))
+        result = editor.edit(cmds, controls.disc_counts, controls.params(base))
     except MHVError as exc:
         return PanelState(controls, None, f"cannot edit: {exc}", tuple(editor.ran), {},
                           str(exc))
-    gaps = contact_gaps(result, editor.lateral)
+    gaps = contact_gaps(result)
     lines = [" ; ".join(f"segment {i + 1}: {c} ({c.kind}), N = {n}"
-                        for i, (c, n) in enumerate(zip(cmds, controls.n_frames))),
+                        for i, (c, n) in enumerate(zip(cmds, controls.disc_counts))),
              f"{len(result.a)} frames (Σ N_i − {len(cmds) - 1} shared); re-ran: "
              f"{', '.join(editor.ran) or 'nothing'} in {result.runtime_s['total'] * 1000:.0f} ms",
              f"max contact gap: edited {gaps['after'].max() * 1000:.2f} mm, simultaneous "
@@ -203,11 +200,10 @@ class EditorPanel:
         ranges = editor.disc_ranges()
         self.sliders = [w.IntSlider(value=n, min=lo, max=hi, description=f"N_{i + 1}",
                                     continuous_update=False)
-                        for i, (n, (lo, hi)) in enumerate(zip(controls.n_frames, ranges))]
-        self.faces_a = [w.Dropdown(options=FACES, value=f, description=f"A face {i + 1}")
-                        for i, f in enumerate(controls.faces_a)]
-        self.faces_b = [w.Dropdown(options=FACES, value=f, description=f"B face {i + 1}")
-                        for i, f in enumerate(controls.faces_b)]
+                        for i, (n, (lo, hi)) in enumerate(zip(controls.disc_counts, ranges))]
+        self.faces = [[w.Dropdown(options=FACES, value=f, description=f"{who} face {i + 1}")
+                       for i, f in enumerate(faces)]
+                      for who, faces in zip("AB", controls.faces)]
         self.lambdas = [w.FloatText(value=v, description=f"λ{k + 1}", layout={"width": "160px"})
                         for k, v in enumerate(controls.lambdas)]
         self.motion_lambda = w.FloatText(value=controls.motion_lambda, description="motion λ",
@@ -222,12 +218,11 @@ class EditorPanel:
         weights = w.Accordion(children=[w.VBox([w.HBox(self.lambdas),
                                                 w.HBox([self.motion_lambda, self.skip])])])
         weights.set_title(0, "weights (posture λ1-λ4, motion λ)")
-        per_segment = [w.HBox([s, fa, fb])
-                       for s, fa, fb in zip(self.sliders, self.faces_a, self.faces_b)]
+        per_segment = [w.HBox([s, *f]) for s, *f in zip(self.sliders, *self.faces)]
         self.widget = w.VBox([*per_segment, weights, self.text,
                               w.HBox([w.VBox([self.frame, self.view]),
                                       w.VBox([self.gap_plot, self.disc_plot])])])
-        for c in (*self.sliders, *self.faces_a, *self.faces_b, *self.lambdas,
+        for c in (*self.sliders, *(d for f in self.faces for d in f), *self.lambdas,
                   self.motion_lambda, self.skip):
             c.observe(self._changed, names="value")
         self.frame.observe(self._draw_frame, names="value")
@@ -236,7 +231,7 @@ class EditorPanel:
     def controls(self) -> Controls:
         """The controls as the widgets show them now."""
         return Controls(tuple(s.value for s in self.sliders),
-                        tuple(d.value for d in self.faces_a), tuple(d.value for d in self.faces_b),
+                        tuple(tuple(d.value for d in f) for f in self.faces),
                         tuple(float(x.value) for x in self.lambdas),
                         float(self.motion_lambda.value), bool(self.skip.value))
 
@@ -295,7 +290,7 @@ class EditorPanel:
         if getattr(self, "_bounds_key", None) != key:
             self._bounds_key = key
             self._scene_bounds = _bounds([r.a, r.b], [list(range(len(r.a)))] * 2)
-            self._masks = [interest_masks(r.a, r.interest_a), interest_masks(r.b, r.interest_b)]
+            self._masks = [interest_masks(r.a, r.interests[0]), interest_masks(r.b, r.interests[1])]
         img = render_frames([r.a, r.b], [k, k], highlight=[m[k] for m in self._masks],
                             bounds=self._scene_bounds, size=self.size, title=f"frame {k}")
         import matplotlib.image

@@ -9,45 +9,45 @@ from mhvlib.viz.widgets import Controls, EditorPanel, apply_controls, controls_f
 @pytest.fixture(scope="module")
 def editor(handshake_low):
     sc = handshake_low
-    return Editor(sc.a, sc.b, sc.interest_a, sc.interest_b, sc.lateral)
+    return Editor.from_videos(sc.videos, sc.interests, sc.lateral)
 
 
 def test_apply_controls_through_every_control(editor, handshake_low):
-    c = controls_for(handshake_low.commands, handshake_low.n_frames)
-    assert c == Controls((13, 11), ("0", "0"), ("0", "0"))
+    c = controls_for(handshake_low.commands, handshake_low.disc_counts)
+    assert c == Controls((13, 11), (("0", "0"), ("0", "0")))
     st = apply_controls(editor, c)
     assert len(st.result.a) == 13 + 11 - 1 and "C0,0 (continuous)" in st.text
     assert st.gaps["after"].max() < 0.005 and st.gaps["simultaneous"].max() > 0.05
     # N_2: only segment 2's motion and surface re-run
-    st = apply_controls(editor, Controls((13, 12), ("0", "0"), ("0", "0")))
+    st = apply_controls(editor, Controls((13, 12), (("0", "0"), ("0", "0"))))
     assert st.ran == ("motion 2", "surface 2") and len(st.result.a) == 13 + 12 - 1
     # N_1
-    st = apply_controls(editor, Controls((15, 12), ("0", "0"), ("0", "0")))
+    st = apply_controls(editor, Controls((15, 12), (("0", "0"), ("0", "0"))))
     assert st.ran == ("motion 1", "surface 1") and len(st.result.a) == 15 + 12 - 1
     # a face of segment 2: posture, motion and surface of segment 2
-    st = apply_controls(editor, Controls((15, 12), ("0", "+"), ("0", "-")))
+    st = apply_controls(editor, Controls((15, 12), (("0", "+"), ("0", "-"))))
     assert st.ran == ("posture 2", "motion 2", "surface 2")  # A presses B's hand down: C+,−
     assert "C+,− (continuous)" in st.text and len(st.result.a) == 15 + 12 - 1
     assert st.gaps["after"].max() < 0.005
     # weights
-    st = apply_controls(editor, Controls((15, 12), ("0", "0"), ("0", "0"), motion_lambda=0.1))
+    st = apply_controls(editor, Controls((15, 12), (("0", "0"), ("0", "0")), motion_lambda=0.1))
     assert set(st.ran) == {"motion 1", "surface 1", "motion 2", "surface 2"}
-    st = apply_controls(editor, Controls((15, 12), ("0", "0"), ("0", "0"),
+    st = apply_controls(editor, Controls((15, 12), (("0", "0"), ("0", "0")),
                                          lambdas=(1.0, 2.0, 10.0, 10.0)))
     assert "posture 1" in st.ran and "position" not in st.ran
-    st = apply_controls(editor, Controls((15, 12), ("0", "0"), ("0", "0"), skip_posture=True))
+    st = apply_controls(editor, Controls((15, 12), (("0", "0"), ("0", "0")), skip_posture=True))
     assert "posture 1" in st.ran
     # choices that cannot be edited are reported, not raised
-    st = apply_controls(editor, Controls((20, 12), ("0", "0"), ("0", "0")))
+    st = apply_controls(editor, Controls((20, 12), (("0", "0"), ("0", "0"))))
     assert st.result is None and "[12, 16]" in st.error
-    st = apply_controls(editor, Controls((15, 12), ("0", "-"), ("0", "-")))  # both tops face up
+    st = apply_controls(editor, Controls((15, 12), (("0", "-"), ("0", "-"))))  # both tops face up
     assert st.result is None and "point the same way" in st.error
 
 
 def test_panel_widgets_update_in_place(handshake_low):
     sc = handshake_low
-    editor = Editor(sc.a, sc.b, sc.interest_a, sc.interest_b, sc.lateral)  # a fresh cache
-    panel = EditorPanel(editor, controls_for(handshake_low.commands, handshake_low.n_frames),
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)  # a fresh cache
+    panel = EditorPanel(editor, controls_for(handshake_low.commands, handshake_low.disc_counts),
                         size=(160, 140))
     assert panel.frame.max == 22 and len(panel.view.value) > 1000
     assert len(panel.gap_plot.value) > 1000 and len(panel.disc_plot.value) > 1000
@@ -56,9 +56,9 @@ def test_panel_widgets_update_in_place(handshake_low):
     assert panel.state.ran == ("motion 2", "surface 2") and panel.frame.max == 23
     panel.frame.value = 20
     assert panel.view.value != before
-    panel.faces_a[1].value = "+"
+    panel.faces[0][1].value = "+"
     assert "C+,0 (instantaneous)" in panel.text.value  # A's moving hand meets B's palm
-    panel.faces_b[1].value = "-"
+    panel.faces[1][1].value = "-"
     assert "C+,− (continuous)" in panel.text.value
     panel.lambdas[0].value = 2.0
     assert "posture 1" in panel.state.ran

@@ -1,5 +1,5 @@
 import numpy as np
-from mhv_fixtures import INTEREST, line, moving_hand
+from helpers import INTEREST, line, moving_hand
 
 from mhvlib.mhv import build_mhv, contact_points, envelope
 from mhvlib.viz import frame_strip, plot_disc_spacing, render_frames, render_mhv

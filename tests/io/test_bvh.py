@@ -8,7 +8,7 @@ import pytest
 from mhvlib.errors import FormatError, MHVError, ParameterError
 from mhvlib.io import read_bvh, write_bvh
 
-CMU = Path(__file__).resolve().parents[1] / "data" / "cmu"
+CMU = Path(__file__).resolve().parents[2] / "data" / "cmu"
 
 SMALL = """HIERARCHY
 ROOT hips
@@ -212,14 +212,14 @@ def test_real_takes_edited_into_contact(name, contact_s, separately):
 
     sep = scenarios.Separately(seed=1) if separately else None
     sc = scenarios.SCENARIOS[name](resolution=45, separately=sep)
-    r = edit_pair(sc.a, sc.b, sc.commands, sc.n_frames, sc.interest_a, sc.interest_b,
-                  sc.lateral, sc.segments_a, sc.segments_b,
+    r = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
+                  sc.lateral, sc.segments[0], sc.segments[1],
                   params=EditParams(skip_posture=sc.skip_posture))
     gaps = contact_gaps(r, sc.lateral)
     assert gaps["after"].max() <= 0.01
     assert gaps["simultaneous"].min() >= 0.05  # as captured, the hands never touch
     # the closest approach of the capture is a contact frame (within 2 frames)
-    frame = contact_s * sc.a.fps - sc.segments_a[0].start
+    frame = contact_s * sc.a.fps - sc.segments[0][0].start
     assert np.min(np.abs(r.contact_frames - frame)) <= 2
 
 

@@ -34,14 +34,14 @@ def test_meshes_are_closed_and_outward():
 def test_handshake_frame_counts(handshake_low):
     s = handshake_low
     assert (len(s.a), len(s.b)) == (12 + 11 - 1, 16 + 12 - 1)
-    assert s.segment_frames_a == (12, 11) and s.segment_frames_b == (16, 12)
-    assert s.commands == ("C0,0", "C0,0") and s.n_frames == (13, 11)
+    assert s.segment_frames[0] == (12, 11) and s.segment_frames[1] == (16, 12)
+    assert s.commands == ("C0,0", "C0,0") and s.disc_counts == (13, 11)
 
 
 def test_high_five_frame_counts(high_five_low):
     s = high_five_low
     assert (len(s.a), len(s.b)) == (8, 13)
-    assert s.commands == ("C+,+",) and s.n_frames == (8,)
+    assert s.commands == ("C+,+",) and s.disc_counts == (8,)
 
 
 def test_captured_like_frames_have_their_own_topology(high_five_low):
@@ -77,7 +77,7 @@ def test_weights_follow_bones(high_five_low):
 
 
 def test_palm_faces_the_midline_in_the_handshake(handshake_low):
-    v, it = handshake_low.a, handshake_low.interest_a
+    v, it = handshake_low.a, handshake_low.interests[0]
     palm = it.palm_direction(v.skeleton, v.transforms())
     assert np.all(palm[:, 1] > 0.8)  # A faces +x; its right palm faces +y (towards B's hand)
 
@@ -95,8 +95,8 @@ def test_the_two_performers_stand_apart_and_out_of_step(handshake_low):
 @pytest.mark.parametrize("name", ["push", "punch", "dap"])
 def test_other_scenarios_build(name):
     s = scenarios.SCENARIOS[name](resolution=30)
-    assert len(s.a) == sum(s.segment_frames_a) - len(s.segment_frames_a) + 1
-    assert len(s.segment_frames_a) == len(s.segment_frames_b) == len(s.commands)
+    assert len(s.a) == sum(s.segment_frames[0]) - len(s.segment_frames[0]) + 1
+    assert len(s.segment_frames[0]) == len(s.segment_frames[1]) == len(s.commands)
 
 
 def test_bad_parameters():

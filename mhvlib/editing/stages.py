@@ -1,0 +1,242 @@
+"""The stages of the edit of one segment, as functions (docs/method.md §5, figure 8).
+
+Each takes what it depends on and returns a small frozen record; the
+:class:`~mhvlib.editing.pipeline.Editor` calls them and caches their results
+under keys of exactly those dependencies.  Every list in them has one entry
+per contact end (the first end is A, the performer position editing moves).
+
+* :func:`place`: position editing (§5.1) and the placed videos and MHVs;
+* :func:`posture_stage`: contact tracks, posture editing (§5.2), the edited
+  start and end contact points, the surface sources;
+* :func:`boundary_stage`: the segment's last disc (IK and mesh), which does
+  not depend on ``N_i``;
+* :func:`motion_stage`: disc positions and the other discs' IK (§5.3);
+* :func:`surface_stage`: a mesh for every disc (§5.4).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib.contact import Command
+from mhvlib.editing.motion import (
+    DiscPose,
+    DiscResult,
+    contact_targets,
+    disc_poses,
+    optimise_discs,
+    solve_disc,
+    with_delta,
+)
+from mhvlib.editing.position import PositionResult, edit_position
+from mhvlib.editing.posture import PostureResult, edit_posture, make_side, skip_posture
+from mhvlib.editing.result import EditParams
+from mhvlib.editing.scene import Part, Performer
+from mhvlib.editing.surface import SurfaceFrame, SurfaceSources
+from mhvlib.editing.track import ContactTrack, attached_point, contact_track, pair_normal, reattach
+from mhvlib.mhv import MHV
+from mhvlib.skeleton import Pose
+from mhvlib.video import Video3D
+
+__all__ = [
+    "End",
+    "Placement",
+    "PostureStage",
+    "Stage",
+    "boundary_stage",
+    "motion_stage",
+    "place",
+    "posture_stage",
+    "surface_stage",
+]
+
+Say = Callable[[str], None]
+
+
+@dataclass(frozen=True, eq=False)
+class End:
+    """One contact end, resolved: its performer's index, the performer and the part."""
+
+    performer: int
+    who: Performer
+    part: Part
+
+
+@dataclass(frozen=True, eq=False)
+class Placement:
+    result: PositionResult
+    videos: tuple[Video3D, ...]  # per performer, placed
+    mhvs: tuple[tuple[MHV, ...], ...]  # per end, placed
+    seconds: float
+
+
+@dataclass(frozen=True, eq=False)
+class PostureStage:
+    """Segment i after posture editing: what motion editing of any N_i starts from."""
+
+    tracks: tuple[ContactTrack, ...]
+    normal: np.ndarray
+    posture: PostureResult
+    deltas: tuple[tuple[np.ndarray, np.ndarray], ...]
+    starts: tuple[np.ndarray, ...]
+    ends: tuple[np.ndarray, ...]
+    gens: tuple[SurfaceSources, ...]
+    originals: tuple[list[Pose], ...]
+    first: bool
+    seconds: float
+
+
+@dataclass(frozen=True, eq=False)
+class Stage:
+    """Motion (discs, targets, poses) or surface (frames, residuals) of one segment, per end."""
+
+    discs: tuple[DiscResult, ...] = ()
+    targets: tuple[np.ndarray, ...] = ()
+    poses: tuple[list[DiscPose], ...] = ()
+    frames: tuple[list[SurfaceFrame], ...] = ()
+    residuals: tuple[np.ndarray, ...] = ()
+    seconds: float = 0.0
+
+
+def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p: EditParams,
+          say: Say) -> Placement:
+    """Position editing on the first segments (§5.1): the first end's performer is moved."""
+    t = time.perf_counter()
+    say("position editing (facing, then planar ICP)")
+    e0, e1 = ends
+    pos = edit_position(e0.part.mhvs[0], e1.part.mhvs[0], cmd.a, cmd.b, e0.part.lateral,
+                        e1.part.lateral, p.envelope_spacing, p.rotate)
+    videos = tuple(w.video.transformed(pos.transform) if k == e0.performer else w.video
+                   for k, w in enumerate(performers))
+    mhvs = tuple(tuple(m.transformed(pos.transform) for m in e.part.mhvs)
+                 if e.performer == e0.performer else e.part.mhvs for e in ends)
+    return Placement(pos, videos, mhvs, time.perf_counter() - t)
+
+
+def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Sequence[Command],
+                  prev: PostureStage | None, last: Stage | None, p: EditParams,
+                  say: Say) -> PostureStage:
+    """Segment ``i``'s contact tracks, posture editing (§5.2) and edited contact points.
+
+    ``prev`` and ``last`` are segment ``i − 1``'s posture stage and last disc
+    (None for the first segment): a later segment starts where it ended.
+    """
+    t = time.perf_counter()
+    cmd, faces = cmds[i], (cmds[i].a, cmds[i].b)
+    n = pair_normal(placement.mhvs[0][i], placement.mhvs[1][i], cmd.a, cmd.b,
+                    ends[0].part.lateral, ends[1].part.lateral)
+    tracks, originals, sides, gens = [], [], [], []
+    for k, (end, normal) in enumerate(zip(ends, (n, -n))):
+        sk, seg, mhv = end.who.video.skeleton, end.part.segments[i], placement.mhvs[k][i]
+        frames = [placement.videos[end.performer].frames[f] for f in seg.frames]
+        poses = [f.pose for f in frames]
+        tr = contact_track(sk, poses, mhv, faces[k], end.part.lateral, cmd.contact_reference,
+                           normal)
+        if prev is not None and (cmds[i - 1].a, cmds[i - 1].b)[k] is faces[k]:
+            old = prev.tracks[k]  # the same part keeps touching: the same point of it
+            tr = reattach(tr, sk, poses, mhv, old.bones[0], old.local[-1])
+        if prev is None:
+            start, delta = poses[0], (np.zeros(3), np.zeros((sk.n_joints, 3)))
+        else:
+            start, delta = last.frames[k][0].frame.pose, prev.deltas[k]
+        sides.append(make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
+                               p.posture, prev is None and cmd.uses_start, cmd.uses_end,
+                               prev is None))
+        gens.append(SurfaceSources(sk, frames, end.part.interest.point_index(sk), end.part.main,
+                                   p.distortion_threshold, tr.points))
+        tracks.append(tr)
+        originals.append(poses)
+    say(f"segment {i + 1} ({cmd}): posture editing"
+        + (" skipped" if p.skip_posture else " (conjugate gradients)"))
+    post = skip_posture(sides) if p.skip_posture else edit_posture(sides, cmd, p.posture)
+    if prev is None:  # the l_sub change of segment 1 holds for every later segment
+        deltas = tuple((np.array(d[0]), np.array(d[1])) for d in post.sub_deltas)
+        starts = [attached_point(s.skeleton, pose, s.track.bones[0], s.track.local[0])
+                  for s, pose in zip(sides, post.starts)]
+    else:  # the previous segment's last output
+        deltas, starts = prev.deltas, [f[0].point for f in last.frames]
+    stops = [attached_point(s.skeleton, pose, s.track.bones[-1], s.track.local[-1])
+             for s, pose in zip(sides, post.ends)]
+    if cmd.uses_end:  # the end frame touches: both points meet half way
+        meet = 0.5 * (stops[0] + stops[1])
+        stops = [meet, meet.copy()]
+    if prev is None and cmd.uses_start:
+        meet = 0.5 * (starts[0] + starts[1])
+        starts = [meet, meet.copy()]
+    return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
+                        tuple(gens), tuple(originals), prev is None, time.perf_counter() - t)
+
+
+def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarray,
+              p: EditParams) -> tuple[SurfaceFrame, float]:
+    """The mesh of one disc of end ``k``, and the IK residual of its contact point.
+
+    If surface generation takes another source frame than the one IK started
+    from (distortion), the contact point of that frame is aimed again.
+    """
+    sf = st.gens[k].deform(dp.pose, first=dp.source)
+    if sf.source == dp.source:
+        return sf, dp.residual
+    dp = solve_disc(end.who.video.skeleton, dp.pose, st.tracks[k], sf.source, target,
+                    end.part.main, p.ik_tol, p.ik_iter)
+    return st.gens[k].deform(dp.pose, first=sf.source), dp.residual
+
+
+def boundary_stage(ends: Sequence[End], st: PostureStage, p: EditParams) -> Stage:
+    """The segment's last disc per end (IK from the edited end posture, then its mesh)."""
+    t = time.perf_counter()
+    frames = []
+    for k, end in enumerate(ends):
+        tr = st.tracks[k]
+        dp = solve_disc(end.who.video.skeleton, st.posture.ends[k], tr, tr.n_discs - 1,
+                        st.ends[k], end.part.main, p.ik_tol, p.ik_iter)
+        frames.append(disc_mesh(end, k, st, dp, st.ends[k], p))
+    return Stage(frames=tuple(frames), seconds=time.perf_counter() - t)
+
+
+def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n: int,
+                 p: EditParams, say: Say) -> Stage:
+    """Disc positions for ``N_i = n`` (eq. 14-19) and every disc's pose but the last (§5.3)."""
+    t = time.perf_counter()
+    tracks = st.tracks
+    say(f"segment {i + 1}: motion editing, N = {n} "
+        f"(originals {', '.join(str(tr.n_discs) for tr in tracks)})")
+    if cmd.is_continuous:  # one set of discs for both: they move together
+        d = optimise_discs(n, [tr.s for tr in tracks], p.motion_lambda, p.motion_weights)
+        discs = (d,) * len(tracks)
+        targets = contact_targets(tracks, d.s, st.starts, st.ends, True)
+    else:  # each on its own: only N_i ties them (eq. 17-19)
+        discs = tuple(optimise_discs(n, [tr.s], p.motion_lambda) for tr in tracks)
+        targets = [contact_targets([tr], d.s, [s0], [s1], False)[0]
+                   for tr, d, s0, s1 in zip(tracks, discs, st.starts, st.ends)]
+    poses = tuple(
+        disc_poses(end.who.video.skeleton, st.originals[k], tracks[k], end.part.main,
+                   st.posture.starts[k], st.posture.ends[k], st.deltas[k], discs[k].s[:-1],
+                   targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False)
+        for k, end in enumerate(ends))
+    return Stage(discs, tuple(targets), poses, seconds=time.perf_counter() - t)
+
+
+def surface_stage(i: int, ends: Sequence[End], st: PostureStage, mo: Stage,
+                  before: Stage | None, last: Stage, p: EditParams, say: Say) -> Stage:
+    """A mesh for every disc of segment ``i`` (§5.4), per end.
+
+    ``before`` is the previous segment's last disc (its mesh is this
+    segment's first frame), ``last`` this segment's.
+    """
+    t = time.perf_counter()
+    say(f"segment {i + 1}: surface generation ({len(mo.poses[0]) + 1} frames each)")
+    frames, residuals = [], []
+    for k, end in enumerate(ends):
+        out = [before.frames[k] if j == 0 and before is not None  # the shared frame
+               else disc_mesh(end, k, st, dp, tg, p)
+               for j, (dp, tg) in enumerate(zip(mo.poses[k], mo.targets[k][:-1]))]
+        out.append(last.frames[k])
+        frames.append([o[0] for o in out])
+        residuals.append(np.array([o[1] for o in out]))
+    return Stage(frames=tuple(frames), residuals=tuple(residuals),
+                 seconds=time.perf_counter() - t)

@@ -1,0 +1,78 @@
+"""Every measure of mhvlib.metrics against an answer known by construction."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from mhvlib.metrics import (
+    interpolated_original,
+    penetration_depth,
+    played_frames,
+    rotation_angles_deg,
+    surface_gap,
+)
+from mhvlib.skeleton import Pose
+from mhvlib.transforms import R_to_r, r_to_R
+from mhvlib.video import Frame
+
+
+def _frame(mesh: trimesh.Trimesh) -> Frame:
+    n = len(mesh.vertices)
+    return Frame(np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64),
+                 np.ones((n, 1)), Pose(np.zeros(3), np.zeros((1, 3))))
+
+
+def _box(lo, hi) -> Frame:
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    return _frame(trimesh.creation.box(bounds=np.stack([lo, hi])))
+
+
+def test_two_boxes_overlapping_by_one_centimetre_penetrate_ten_millimetres():
+    a = _box((0.0, 0.0, 0.0), (0.2, 0.2, 0.2))
+    b = _box((0.19, -0.05, -0.05), (0.39, 0.25, 0.25))  # A's +x face is 1 cm inside B
+    assert penetration_depth(a, b) == pytest.approx(0.010, abs=1e-9)
+    assert penetration_depth(b, a) == pytest.approx(0.010, abs=1e-9)
+
+
+def test_boxes_apart_do_not_penetrate():
+    a = _box((0.0, 0.0, 0.0), (0.2, 0.2, 0.2))
+    b = _box((0.25, 0.0, 0.0), (0.45, 0.2, 0.2))
+    assert penetration_depth(a, b) == 0.0
+
+
+def test_two_spheres_three_centimetres_apart_have_a_surface_gap_of_thirty_millimetres():
+    s = trimesh.creation.icosphere(subdivisions=3, radius=0.05)
+    v = s.vertices[0] / np.linalg.norm(s.vertices[0])  # a vertex; -v is one too (symmetric)
+    a = _frame(s)
+    b = _frame(trimesh.Trimesh(s.vertices + v * (0.1 + 0.03), s.faces, process=False))
+    mask_a, mask_b = np.ones(a.n_vertices, bool), np.ones(b.n_vertices, bool)
+    assert surface_gap(a, b, mask_a, mask_b) == pytest.approx(0.030, abs=1e-9)
+    # touching or overlapping: 0
+    c = _frame(trimesh.Trimesh(s.vertices + v * 0.09, s.faces, process=False))
+    assert surface_gap(a, c, mask_a, np.ones(c.n_vertices, bool)) == 0.0
+
+
+def test_a_known_rotation_is_a_joint_change_of_that_angle():
+    rng = np.random.default_rng(4)
+    ref = rng.normal(size=(5, 7, 3))
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    turned = R_to_r(r_to_R(ref) @ r_to_R(np.radians(30.0) * axis))
+    np.testing.assert_allclose(rotation_angles_deg(ref, turned), 30.0, atol=1e-9)
+    np.testing.assert_allclose(rotation_angles_deg(ref, ref), 0.0, atol=1e-5)
+
+
+def test_an_original_replayed_at_its_own_discs_is_itself():
+    rng = np.random.default_rng(5)
+    rot = rng.normal(size=(6, 4, 3))
+    s = np.array([0.0, 0.1, 0.3, 0.6, 0.8, 1.0])
+    np.testing.assert_allclose(interpolated_original(rot, s, s), rot, atol=1e-12)
+    half = interpolated_original(rot, s, np.array([0.2]))  # half-way between discs 1 and 2
+    np.testing.assert_allclose(half[0], 0.5 * (rot[1] + rot[2]), atol=1e-12)
+
+
+def test_baselines_play_the_frames_they_say():
+    assert played_frames(4, 4, "simultaneous").tolist() == [0, 1, 2, 3]
+    assert played_frames(5, 3, "duration_matched").tolist() == [0, 2, 4]
+    with pytest.raises(Exception, match="playback mode"):
+        played_frames(3, 3, "sideways")
