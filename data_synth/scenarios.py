@@ -241,7 +241,8 @@ def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, m
 
     videos, warp = [], None
     for k, f in enumerate(files):
-        m = read_bvh(CMU / f"{f}.bvh", drop_tpose=True)  # frame 0 is a T-pose
+        # frame 0 is a T-pose; unit and up axis as data/cmu/README.md states them
+        m = read_bvh(CMU / f"{f}.bvh", scale="cmu", up="y", drop_tpose=True)
         fps = m.fps / step
         if k == 1 and separately is not None:
             warp = separately.source_times((m.n_frames - 1) / m.fps, fps)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 __all__ = [
     "FormatError",
+    "MHVWarning",
     "GeometryError",
     "MHVError",
     "ParameterError",
@@ -39,3 +40,12 @@ class VideoError(MHVError, ValueError):
 
 class FormatError(MHVError, ValueError):
     """A file or folder is not in the expected format, or is damaged."""
+
+
+class MHVWarning(UserWarning):
+    """Something was assumed or repaired that the caller should know about.
+
+    A reader that must guess (a BVH file's unit or up axis) or that read past
+    a defect (a frame count that disagrees with the data) says so with this
+    warning, naming what it assumed and how to state it instead.
+    """

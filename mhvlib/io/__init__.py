@@ -1,8 +1,9 @@
-"""Reading and writing 3D videos: the folder format (docs/format.md), PLY, BVH, mesh sequences."""
+"""Reading and writing 3D videos: the folder format (docs/format.md), PLY, OBJ, BVH, sequences."""
 
 from mhvlib.io.atomic import atomic_folder, write_bytes_atomic, write_text_atomic
 from mhvlib.io.bvh import BVHMotion, read_bvh, write_bvh
 from mhvlib.io.folder import FORMAT_VERSION, load_video, save_video
+from mhvlib.io.obj import read_obj
 from mhvlib.io.ply import read_ply, write_ply
 from mhvlib.io.sequence import bone_weights, read_mesh, read_mesh_sequence
 
@@ -15,6 +16,7 @@ __all__ = [
     "read_bvh",
     "read_mesh",
     "read_mesh_sequence",
+    "read_obj",
     "read_ply",
     "save_video",
     "write_bvh",

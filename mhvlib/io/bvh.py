@@ -1,34 +1,51 @@
 """BVH motion capture: read into a :class:`~mhvlib.skeleton.Skeleton` and poses, write back.
 
-Our own small parser (about 200 lines): the PyPI readers do not all keep end
-sites and per-joint channel orders, and this one is strict in the way the
-fuzzing of issue 8 asks (every malformed file is a :class:`FormatError` naming
-the line).  What it reads:
+Our own small parser: the PyPI readers do not all keep end sites and
+per-joint channel orders, and this one is strict where a file is broken
+(every malformed file is a :class:`FormatError` naming the line) and lenient
+where common exporters differ.  What it reads:
 
 * any channel order per joint; rotation channels are intrinsic, applied in the
-  order listed (the BVH convention), positions only on the root;
+  order listed (the BVH convention);
+* position channels on the root: its position (absolute, as Blender and the
+  other common readers take it); a root without them stands at its OFFSET;
+* position channels on other joints (Bandai Namco, Axis Neuron, many game
+  rigs write six channels everywhere): the joint's local translation, which
+  replaces its OFFSET; channels constant over the take fold into the OFFSET,
+  channels that vary (a joint that slides) are refused, naming the joint;
 * ``End Site`` blocks become joints named ``<parent>_end`` (they carry the
   finger and head tips), with no channels;
 * zero-length bones (CMU's dropped wrist) are kept as they are;
 * units: ``scale`` metres per file unit, or inferred from the legs when
-  ``None`` (the candidate among m, cm, mm, inch and the CMU unit 0.056444 m that
-  makes hip-to-ankle nearest 0.86 m, an adult's);
-* ``up="y"`` files are turned to this project's z-up by conjugating every
-  frame with the quarter turn about x (``x' = x, y' = -z, z' = y``), local
-  frames included, so the rest pose stands upright along z.
+  ``None``: the candidate among m, cm, mm, inch and the CMU unit 0.056444 m
+  that makes hips to feet (from the joint where the legs branch) nearest an
+  adult's 0.86 m;
+* the up axis: ``up="y"`` or ``"z"``, or inferred when ``None`` from the rest
+  pose (the axis from the feet to the head); y-up files are turned to this
+  project's z-up by conjugating every frame with the quarter turn about x
+  (``x' = x, y' = -z, z' = y``), local frames included;
+* leniencies of real files: a UTF-8 byte-order mark, Latin-1 joint names,
+  ``Frames:75`` without a space, ``End Site`` followed by a name, a take of 0
+  frames, and a frame count that disagrees with the data (read as the data
+  says, with a warning).
+
+Whatever it infers (unit, up axis) or repairs it says with an
+:class:`~mhvlib.errors.MHVWarning` naming the assumption and the argument
+that states it; :attr:`BVHMotion.assumed` keeps it.
 """
 
 from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from mhvlib.errors import FormatError, MHVError, ParameterError
+from mhvlib.errors import FormatError, MHVError, MHVWarning, ParameterError
 from mhvlib.io.atomic import write_text_atomic
 from mhvlib.skeleton import Skeleton
 
@@ -58,6 +75,11 @@ class BVHMotion:
         Metres per file unit that were applied.
     channels : tuple of tuple of str
         The file's channels per joint (empty for end sites).
+    up : str
+        The file's up axis (``"y"`` or ``"z"``) that was applied.
+    assumed : dict of str -> str
+        What was inferred rather than given (``"scale"``, ``"up"``) or
+        repaired (``"frames"``), and how.
     """
 
     skeleton: Skeleton
@@ -66,6 +88,8 @@ class BVHMotion:
     fps: float
     scale: float
     channels: tuple[tuple[str, ...], ...]
+    up: str = "y"
+    assumed: dict = field(default_factory=dict)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -85,7 +109,10 @@ class _Tokens:
         self.path = path
         self.items: list[tuple[str, int]] = []
         for n, line in enumerate(text.splitlines(), start=1):
-            self.items += [(t, n) for t in line.replace("{", " { ").replace("}", " } ").split()]
+            line = line.replace("{", " { ").replace("}", " } ")
+            for word in ("Frames:", "Time:"):  # "Frames:75" -> "Frames:" "75"
+                line = line.replace(word, f"{word} ")
+            self.items += [(t, n) for t in line.split()]
         self.i = 0
 
     def error(self, what: str) -> FormatError:
@@ -141,9 +168,6 @@ def _parse_joint(tk: _Tokens, name: str, parent: int, names: list, parents: list
                 raise tk.error(f"unknown channel {c!r} (expected e.g. Xposition, Zrotation)")
         if len(set(chans)) != len(chans):
             raise tk.error(f"joint {name!r} repeats a channel: {chans}")
-        if parent >= 0 and any(c.endswith("position") for c in chans):
-            raise tk.error(f"joint {name!r} has position channels; only the root may move "
-                           "(this reader has no translating joints)")
     channels.append(chans)
     while True:
         word = tk.next("JOINT, End Site or '}'")
@@ -154,7 +178,12 @@ def _parse_joint(tk: _Tokens, name: str, parent: int, names: list, parents: list
             _parse_joint(tk, tk.next("a joint name"), me, names, parents, offsets, channels,
                          depth + 1)
         elif up == "END":
-            tk.expect("Site")
+            site = tk.next("'Site'")
+            if not site.upper().startswith("SITE"):  # "End Site", "End Site4", "End Sitename"
+                tk.i -= 1
+                raise tk.error(f"expected 'Site' after 'End', found {site!r}")
+            if tk.i < len(tk.items) and tk.items[tk.i][0] != "{":
+                tk.next()  # a name after "End Site"
             tk.expect("{")
             tk.expect("OFFSET")
             end = [tk.number("OFFSET x"), tk.number("OFFSET y"), tk.number("OFFSET z")]
@@ -168,23 +197,150 @@ def _parse_joint(tk: _Tokens, name: str, parent: int, names: list, parents: list
             raise tk.error(f"expected JOINT, End Site or '}}', found {word!r}")
 
 
-def _infer_scale(names, parents, offsets) -> float:
-    """The unit whose hip-to-ankle length is nearest an adult's (see module doc)."""
-    off = np.asarray(offsets)
-    depth_len = np.zeros(len(names))  # path length from the root
-    for j in range(1, len(names)):
-        depth_len[j] = depth_len[parents[j]] + np.linalg.norm(off[j])
-    low = [j for j, n in enumerate(names) if any(k in n.lower() for k in ("foot", "ankle"))]
-    if low:
-        leg = float(np.max(depth_len[low]))
-    else:  # no named ankle: half the height of the rest pose
-        leg = 0.5 * float(np.ptp(np.cumsum(off, axis=0)[:, 1])) or 1.0
-    if leg <= 0:
-        return 1.0
-    return min(UNITS.values(), key=lambda u: abs(math.log(leg * u / LEG_M)))
+def _rest_positions(parents: list[int], offsets: np.ndarray) -> np.ndarray:
+    P = np.zeros_like(offsets)
+    for j, p in enumerate(parents):
+        P[j] = offsets[j] + (P[p] if p >= 0 else 0.0)
+    return P
 
 
-def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str = "y",
+def _named(names: list[str], words: tuple[str, ...]) -> list[int]:
+    return [j for j, n in enumerate(names)
+            if any(w in n.lower() for w in words) and not n.endswith("_end")]
+
+
+def _ancestors(parents: list[int], j: int) -> list[int]:
+    out = []
+    while j >= 0:
+        out.append(j)
+        j = parents[j]
+    return out
+
+
+def _legs(names: list[str], parents: list[int], offsets: np.ndarray) -> float | None:
+    """Hips-to-feet length in file units: from the joint where the legs branch to the feet."""
+    feet = _named(names, ("foot", "ankle"))
+    if not feet:
+        return None
+    common = set(_ancestors(parents, feet[0]))
+    for f in feet[1:]:
+        common &= set(_ancestors(parents, f))
+    hips = max(common, key=lambda j: len(_ancestors(parents, j))) if common else 0
+    lengths = []
+    for f in feet:
+        chain = _ancestors(parents, f)
+        path = chain[:chain.index(hips)] if hips in chain else chain
+        lengths.append(sum(float(np.linalg.norm(offsets[j])) for j in path))
+    return max(lengths)
+
+
+def _infer_scale(names: list[str], parents: list[int], offsets: np.ndarray, up: int
+                 ) -> tuple[float, str]:
+    """The unit whose hips-to-feet length is nearest an adult's (see module doc), and why."""
+    leg = _legs(names, parents, offsets)
+    how = "hips to feet"
+    if not leg:
+        leg = 0.5 * float(np.ptp(_rest_positions(parents, offsets)[:, up])) or 1.0
+        how = "half the rest pose's height (no foot or ankle joint named)"
+    unit = min(UNITS, key=lambda u: abs(math.log(leg * UNITS[u] / LEG_M)))
+    return UNITS[unit], f"{unit} ({how} {leg * UNITS[unit]:.2f} m)"
+
+
+def _infer_up(names: list[str], parents: list[int], offsets: np.ndarray) -> tuple[str, str]:
+    """The file's up axis from the rest pose, feet to head, and how it was found."""
+    P = _rest_positions(parents, offsets)
+    head, feet = _named(names, ("head",)), _named(names, ("foot", "ankle", "toe"))
+    if head and feet:
+        v = P[head].mean(axis=0) - P[feet].mean(axis=0)
+        k = int(np.argmax(np.abs(v)))
+        if k in (1, 2) and v[k] > 0.8 * np.linalg.norm(v):
+            axis = "yz"[k - 1]
+            return axis, f"{axis} (the head is above the feet along +{axis})"
+    ext = np.ptp(P, axis=0)
+    axis = "y" if ext[1] >= ext[2] else "z"
+    return axis, f"{axis} (a guess: no head above the feet; the rest pose is longest along {axis})"
+
+
+def _read_text(path: Path) -> str:
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise FormatError(f"{path} does not exist") from None
+    except OSError as exc:
+        raise FormatError(f"{path} is not a readable file: {exc}") from None
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raw = raw[3:]
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError:
+        return raw.decode("latin-1")  # joint names written by Windows tools
+
+
+def _frames(tk: _Tokens, path: Path, declared: int, width: int, assumed: dict) -> np.ndarray:
+    """The MOTION block as ``(F, width)``: one frame per line, or a flat run of numbers."""
+    rest = tk.items[tk.i:]
+    lines: dict[int, list[str]] = {}
+    for t, line in rest:
+        lines.setdefault(line, []).append(t)
+    rows = list(lines.items())
+    if width == 0:
+        data_tokens = []
+    elif all(len(v) == width for _, v in rows[:-1]) and rows and len(rows[-1][1]) < width:
+        assumed["frames"] = (f"the last line ({rows[-1][0]}) holds {len(rows[-1][1])} of "
+                             f"{width} values: a cut frame, dropped")
+        rows = rows[:-1]
+        data_tokens = [(t, n) for n, v in rows for t in v]
+    elif all(len(v) == width for _, v in rows):
+        data_tokens = rest
+    elif len(rest) == declared * width:  # frames wrapped over several lines
+        data_tokens = rest
+    else:
+        bad = next(n for n, v in rows if len(v) != width)
+        raise FormatError(f"{path}, line {bad}: a frame has {len(lines[bad])} values; the "
+                          f"channels need {width} per frame (MOTION holds {len(rest)} numbers; "
+                          f"{declared} frames of {width} channels need {declared * width})")
+    values = []
+    for t, line in data_tokens:
+        try:
+            values.append(float(t))
+        except ValueError:
+            raise FormatError(f"{path}, line {line}: MOTION value {t!r} is not a number"
+                              ) from None
+    n = len(values) // width if width else declared
+    if n != declared:
+        assumed["frames"] = (assumed.get("frames", "") + "; " if "frames" in assumed else "") + (
+            f"the header says {declared} frames, the data holds {n}: read {n}")
+    data = np.array(values, dtype=np.float64).reshape(n, width)
+    if not np.all(np.isfinite(data)):
+        bad = int(np.argwhere(~np.isfinite(data))[0, 0])
+        raise FormatError(f"{path}, line {data_tokens[bad * width][1]}: frame {bad} has a "
+                          "value that is not finite")
+    return data
+
+
+def _local_translations(path: Path, names: list[str], channels: list, data: np.ndarray,
+                        offsets: np.ndarray) -> np.ndarray:
+    """Offsets with the non-root joints' constant position channels folded in."""
+    off = np.array(offsets, dtype=np.float64)
+    size = max(float(np.linalg.norm(offsets, axis=1).max()), 1e-12)
+    col = 0
+    for j, chans in enumerate(channels):
+        for k, c in enumerate(chans):
+            if j > 0 and c.endswith("position") and len(data):
+                v = data[:, col + k]
+                mid = float(np.median(v))
+                if float(np.max(np.abs(v - mid))) > 1e-4 * size:
+                    raise FormatError(
+                        f"{path}: joint {names[j]!r} translates during the take (its {c} "
+                        f"varies over {float(np.ptp(v)):.4g} file units); this reader keeps "
+                        "bone lengths fixed: remove that joint's position channels, or the "
+                        "joint, and read again")
+                off[j, "XYZ".index(c[0])] = mid
+        col += len(chans)
+    return off
+
+
+def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str | None = None,
              drop_tpose: bool = False) -> BVHMotion:
     """Read a BVH file.
 
@@ -193,27 +349,24 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
     path : path
     scale : float, unit name or None, default: None
         Metres per file unit (a number, or one of ``m, cm, mm, inch, cmu``);
-        ``None`` infers it from the legs (see module doc).
-    up : {"y", "z"}, default: "y"
-        The file's up axis; the result is always z up.
+        ``None`` infers it from the legs (see module doc) and says so with an
+        :class:`~mhvlib.errors.MHVWarning`.
+    up : {"y", "z"} or None, default: None
+        The file's up axis; ``None`` infers it from the rest pose (the feet
+        to the head) and says so.  The result is always z up.
     drop_tpose : bool, default: False
         Drop frame 0 (a T-pose calibration frame in CMU files).
 
     Raises
     ------
     FormatError
-        Missing file, malformed hierarchy or motion, naming the line.
+        Missing file, malformed hierarchy or motion (naming the line), a
+        joint whose position channels vary.
     """
     path = Path(path)
-    if up not in ("y", "z"):
-        raise ParameterError(f"up must be 'y' or 'z', got {up!r}")
-    try:
-        text = path.read_text(encoding="utf-8", errors="strict")
-    except FileNotFoundError:
-        raise FormatError(f"{path} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FormatError(f"{path} is not a readable text file: {exc}") from None
-    tk = _Tokens(text, path)
+    if up not in (None, "y", "z"):
+        raise ParameterError(f"up must be 'y', 'z' or None (infer), got {up!r}")
+    tk = _Tokens(_read_text(path), path)
     tk.expect("HIERARCHY")
     tk.expect("ROOT")
     names: list[str] = []
@@ -224,75 +377,68 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
     tk.expect("MOTION")
     tk.expect("Frames:")
     n = tk.number("the frame count")
-    if n != int(n) or n < 1:
-        raise tk.error(f"the frame count must be a positive integer, got {n:g}")
+    if n != int(n) or n < 0:
+        raise tk.error(f"the frame count must be a whole number, got {n:g}")
     tk.expect("Frame")
     tk.expect("Time:")
     dt = tk.number("the frame time")
     if not dt > 0:
         raise tk.error(f"the frame time must be positive, got {dt:g}")
-    width = sum(len(c) for c in channels)
-    rest = tk.items[tk.i:]
-    if len(rest) != int(n) * width:
-        last = rest[-1][1] if rest else tk.items[-1][1]
-        raise FormatError(f"{path}, line {last}: MOTION holds {len(rest)} numbers; {int(n)} "
-                          f"frames of {width} channels need {int(n) * width}")
-    values = []
-    for t, line in rest:
-        try:
-            values.append(float(t))
-        except ValueError:
-            raise FormatError(f"{path}, line {line}: MOTION value {t!r} is not a number"
-                              ) from None
-    data = np.array(values, dtype=np.float64).reshape(int(n), width)
-    if not np.all(np.isfinite(data)):
-        bad = int(np.argwhere(~np.isfinite(data))[0, 0])
-        line = rest[bad * width][1]
-        raise FormatError(f"{path}, line {line}: frame {bad} has a value that is not finite")
     if len(set(names)) != len(names):
         dup = sorted({x for x in names if names.count(x) > 1})
         raise FormatError(f"{path}: joint names repeat: {dup}")
+    assumed: dict[str, str] = {}
+    data = _frames(tk, path, int(n), sum(len(c) for c in channels), assumed)
+    off_file = _local_translations(path, names, channels, data, np.asarray(offsets, float))
+    if up is None:
+        up, assumed["up"] = _infer_up(names, parents, off_file)
     if isinstance(scale, str):
         if scale not in UNITS:
             raise ParameterError(f"unknown unit {scale!r}; one of {sorted(UNITS)} or a number")
         s = UNITS[scale]
     elif scale is None:
-        s = _infer_scale(names, parents, offsets)
+        s, assumed["scale"] = _infer_scale(names, parents, off_file, "yz".index(up) + 1)
     else:
         s = float(scale)
         if not (math.isfinite(s) and s > 0):
             raise ParameterError(f"scale must be a positive number of metres, got {scale!r}")
-    F, J = int(n), len(names)
-    root = np.zeros((F, 3))
+    F, J = len(data), len(names)
+    root = np.tile(off_file[0], (F, 1))  # a root without position channels stands at its OFFSET
     R = np.tile(np.eye(3), (F, J, 1, 1))
     col = 0
     for j, chans in enumerate(channels):
         rot_axes = "".join(c[0] for c in chans if c.endswith("rotation"))
         rot_cols = [col + k for k, c in enumerate(chans) if c.endswith("rotation")]
-        for k, c in enumerate(chans):
-            if c.endswith("position"):
-                root[:, "XYZ".index(c[0])] = data[:, col + k]
-        if rot_axes:
+        if j == 0:
+            for k, c in enumerate(chans):
+                if c.endswith("position"):
+                    root[:, "XYZ".index(c[0])] = data[:, col + k]
+        if rot_axes and F:
             R[:, j] = Rotation.from_euler(rot_axes.upper(), data[:, rot_cols],
                                           degrees=True).as_matrix()
         col += len(chans)
-    off = np.asarray(offsets) * s
-    root *= s
+    off = off_file * s
+    root = root * s
     if up == "y":  # conjugate every frame by C: world z up, and each local frame too
         C = _Y_TO_Z
         R = C @ R @ C.T
         off = off @ C.T
         root = root @ C.T
-    rot = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_rotvec().reshape(F, J, 3)
+    rot = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_rotvec().reshape(F, J, 3) if F else \
+        np.zeros((0, J, 3))
     if drop_tpose:
         if F < 2:
-            raise FormatError(f"{path}: one frame only; there is no T-pose to drop")
+            raise FormatError(f"{path}: {F} frame(s) only; there is no T-pose to drop")
         root, rot = root[1:], rot[1:]
     try:
         sk = Skeleton(tuple(names), np.array(parents), off)
     except MHVError as exc:
         raise FormatError(f"{path}: {exc}") from None
-    return BVHMotion(sk, root - off[0], rot, 1.0 / dt, s, tuple(channels))
+    if assumed:
+        said = "; ".join(f"{k}: {v}" for k, v in assumed.items())
+        warnings.warn(f"{path.name}: {said}. Pass scale= and up= to read_bvh to state the unit "
+                      "and the up axis", MHVWarning, stacklevel=2)
+    return BVHMotion(sk, root - off[0], rot, 1.0 / dt, s, tuple(channels), up, assumed)
 
 
 def write_bvh(path: str | os.PathLike, skeleton: Skeleton, root_positions: np.ndarray,

@@ -3,10 +3,16 @@
 The writer produces binary little-endian PLY with ``double`` vertex
 coordinates (exact float64 round trip) and ``uchar``/``int`` face lists,
 which MeshLab, Blender and trimesh open as a plain mesh.  The reader accepts
-ASCII and binary PLY with any scalar vertex properties (only ``x y z`` are
-kept) and a face list property named ``vertex_indices`` or ``vertex_index``;
-polygons are fan-triangulated.  Every malformed input raises
+ASCII, binary little- and big-endian PLY with any scalar vertex properties
+(only ``x y z`` are kept), any other elements (skipped), and faces whose
+``vertex_indices`` (or ``vertex_index``) list sits among other scalar or list
+properties (MeshLab's ``texcoord``, colours, flags); polygons are
+fan-triangulated.  Every malformed input raises
 :class:`~mhvlib.errors.FormatError`.
+
+Why our own reader rather than trimesh's: it is the folder format's reader,
+where a damaged file must end in a :class:`FormatError` naming the file (it is
+fuzzed) and where float64 vertices must come back bit for bit.
 """
 
 from __future__ import annotations
@@ -157,6 +163,17 @@ def _triangulate(polys: list[np.ndarray], n_vertices: int) -> np.ndarray:
     return F
 
 
+_INDEX_NAMES = ("vertex_indices", "vertex_index")
+
+
+def _face_list(props: list) -> int:
+    """Which property of the face element holds the vertex indices."""
+    for i, (name, kind, _, _) in enumerate(props):
+        if kind == "list" and name in _INDEX_NAMES:
+            return i
+    raise FormatError("the face element has no 'vertex_indices' list property")
+
+
 def _parse_binary(body: bytes, elements: list[dict], endian: str) -> tuple[np.ndarray, np.ndarray]:
     pos = 0
     V = F = None
@@ -172,36 +189,45 @@ def _parse_binary(body: bytes, elements: list[dict], endian: str) -> tuple[np.nd
             if e["name"] == "vertex":
                 V = _vertex_xyz(props, table)
             continue
-        if e["name"] != "face" or len(props) != 1 or props[0][0] not in ("vertex_indices",
-                                                                          "vertex_index"):
-            raise FormatError(f"element {e['name']!r} with list properties is not supported")
-        _, _, count_t, index_t = props[0]
-        ct = np.dtype(endian + _TYPES[count_t])
-        it = np.dtype(endian + _TYPES[index_t])
-        if V is None:
+        if e["name"] == "vertex":
+            raise FormatError("vertex elements with list properties are not supported")
+        which = _face_list(props) if e["name"] == "face" else -1
+        if e["name"] == "face" and V is None:
             raise FormatError("face element comes before the vertex element")
-        # fast path: all triangles
-        rec = np.dtype([("n", ct), ("i", it, (3,))])
-        need = rec.itemsize * e["count"]
-        if pos + need <= len(body):
-            table = np.frombuffer(body, dtype=rec, count=e["count"], offset=pos)
-            if np.all(table["n"] == 3):
-                F = table["i"].astype(np.int64)
-                if F.size and (F.min() < 0 or F.max() >= len(V)):
-                    raise FormatError(f"a face indexes a vertex outside [0, {len(V)})")
-                pos += need
-                continue
+        if which == 0 and len(props) == 1:  # fast path: only the index list, all triangles
+            _, _, count_t, index_t = props[0]
+            rec = np.dtype([("n", endian + _TYPES[count_t]), ("i", endian + _TYPES[index_t],
+                                                              (3,))])
+            need = rec.itemsize * e["count"]
+            if pos + need <= len(body):
+                table = np.frombuffer(body, dtype=rec, count=e["count"], offset=pos)
+                if np.all(table["n"] == 3):
+                    F = table["i"].astype(np.int64)
+                    if F.size and (F.min() < 0 or F.max() >= len(V)):
+                        raise FormatError(f"a face indexes a vertex outside [0, {len(V)})")
+                    pos += need
+                    continue
         polys = []
         for k in range(e["count"]):
-            if pos + ct.itemsize > len(body):
-                raise FormatError(f"file is truncated at face {k}")
-            n = int(np.frombuffer(body, dtype=ct, count=1, offset=pos)[0])
-            pos += ct.itemsize
-            if pos + n * it.itemsize > len(body):
-                raise FormatError(f"file is truncated at face {k}")
-            polys.append(np.frombuffer(body, dtype=it, count=n, offset=pos).astype(np.int64))
-            pos += n * it.itemsize
-        F = _triangulate(polys, len(V))
+            for i, (_, kind, t0, t1) in enumerate(props):
+                if kind == "scalar":
+                    pos += np.dtype(_TYPES[t0]).itemsize
+                    if pos > len(body):
+                        raise FormatError(f"file is truncated in element {e['name']!r} {k}")
+                    continue
+                ct, it = np.dtype(endian + _TYPES[t0]), np.dtype(endian + _TYPES[t1])
+                if pos + ct.itemsize > len(body):
+                    raise FormatError(f"file is truncated in element {e['name']!r} {k}")
+                n = int(np.frombuffer(body, dtype=ct, count=1, offset=pos)[0])
+                pos += ct.itemsize
+                if n < 0 or pos + n * it.itemsize > len(body):
+                    raise FormatError(f"file is truncated in element {e['name']!r} {k}")
+                if i == which:
+                    polys.append(np.frombuffer(body, dtype=it, count=n, offset=pos)
+                                 .astype(np.int64))
+                pos += n * it.itemsize
+        if which >= 0:
+            F = _triangulate(polys, len(V))
     if V is None:
         raise FormatError("no vertex element")
     return V, (np.zeros((0, 3), np.int64) if F is None else F)
@@ -225,18 +251,23 @@ def _parse_ascii(body: bytes, elements: list[dict]) -> tuple[np.ndarray, np.ndar
 
     for e in elements:
         props = e["props"]
+        which = _face_list(props) if e["name"] == "face" else -1
+        if e["name"] == "vertex" and any(kind == "list" for _, kind, _, _ in props):
+            raise FormatError("vertex elements with list properties are not supported")
         rows = []
         polys = []
         for _ in range(e["count"]):
             row = []
-            for _, kind, _, _ in props:
+            for i, (_, kind, _, _) in enumerate(props):
                 if kind == "scalar":
                     row.append(take(1)[0])
-                else:
-                    n = take(1)[0]
-                    if not n.isdigit():
-                        raise FormatError(f"bad list length {n!r}")
-                    polys.append(take(int(n)))
+                    continue
+                n = take(1)[0]
+                if not n.isdigit():
+                    raise FormatError(f"bad list length {n!r} in element {e['name']!r}")
+                items = take(int(n))
+                if i == which:  # the indices; other lists (texcoord, ...) are skipped
+                    polys.append(items)
             rows.append(row)
         try:
             if e["name"] == "vertex":

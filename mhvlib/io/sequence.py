@@ -4,8 +4,8 @@ Real 3D video arrives as one mesh per frame, each with its own topology, and a
 skeleton fitted to it (from motion capture, or a fitting tool).  This module
 turns such a folder into a :class:`~mhvlib.video.Video3D`:
 
-* frames: every ``*.obj`` / ``*.ply`` file of the folder, in name order (read by
-  trimesh without merging or reordering vertices);
+* frames: every ``*.obj`` / ``*.ply`` file of the folder, in name order (read
+  by :func:`read_mesh`, vertices in file order, never merged);
 * poses: a :class:`~mhvlib.io.bvh.BVHMotion` (its skeleton too), or an ``.npz``
   with ``root_translations (F, 3)`` and ``rotations (F, J, 3)`` plus a
   :class:`~mhvlib.skeleton.Skeleton`;
@@ -36,26 +36,27 @@ EXTENSIONS = (".obj", ".ply")
 def read_mesh(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
     """Vertices ``(n, 3)`` and triangles ``(m, 3)`` of an OBJ or PLY file (polygons split).
 
+    OBJ through :func:`mhvlib.io.obj.read_obj`, PLY through
+    :func:`mhvlib.io.ply.read_ply` (ASCII or binary, either byte order, any
+    extra vertex and face properties).
+
     Raises
     ------
     FormatError
-        The file is missing, not a mesh, or has no triangles.
+        The file is missing, not a mesh of those formats, or has no triangles.
     """
-    import trimesh
+    from mhvlib.io.obj import read_obj
+    from mhvlib.io.ply import read_ply
 
     path = Path(path)
     if not path.is_file():
         raise FormatError(f"{path} does not exist")
-    try:
-        mesh = trimesh.load(path, force="mesh", process=False, maintain_order=True)
-        V = np.asarray(mesh.vertices, dtype=np.float64)
-        F = np.asarray(mesh.faces, dtype=np.int64)
-    except MHVError:
-        raise
-    except Exception as exc:  # trimesh raises many kinds for damaged files
-        raise FormatError(f"{path} is not a readable mesh ({type(exc).__name__}: {exc})"
-                          ) from None
-    if V.ndim != 2 or V.shape[1:] != (3,) or F.ndim != 2 or F.shape[1:] != (3,) or not len(F):
+    suffix = path.suffix.lower()
+    if suffix not in EXTENSIONS:
+        raise FormatError(f"{path}: only {', '.join(EXTENSIONS)} meshes are read; convert it "
+                          "(e.g. with trimesh or MeshLab)")
+    V, F = read_obj(path) if suffix == ".obj" else read_ply(path)
+    if not len(F):
         raise FormatError(f"{path} has no triangles")
     return V, F
 

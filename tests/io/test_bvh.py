@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mhvlib.errors import FormatError, MHVError, ParameterError
+from mhvlib.errors import FormatError, MHVError, MHVWarning, ParameterError
 from mhvlib.io import read_bvh, write_bvh
 
 CMU = Path(__file__).resolve().parents[2] / "data" / "cmu"
@@ -104,8 +104,9 @@ def test_write_then_read_gives_the_same_motion(tmp_path, up):
     (SMALL.replace("HIERARCHY", "HIERARCH"), "line 1"),
     (SMALL.replace("Yrotation Xrotation Zrotation", "Yrotation Xrotation Qrotation"),
      "unknown channel"),
-    (SMALL.replace("CHANNELS 3 Yrotation", "CHANNELS 4 Xposition Yrotation"), "position"),
-    (SMALL.replace("Frames: 2", "Frames: 3"), "line 20: MOTION holds 18 numbers"),
+    (SMALL.replace("CHANNELS 3 Yrotation", "CHANNELS 4 Xposition Yrotation"),
+     "line 19: a frame has 9 values; the channels need 10"),
+    (SMALL.replace("1 2 3 0 0 0 0 0 0", "1 2 3 0 0 0 0 0"), "line 19: a frame has 8 values"),
     (SMALL.replace("1 2 3 90", "1 2 nan 90"), "line 20: frame 1 has a value that is not"),
     (SMALL.replace("1 2 3 90", "1 2 x 90"), "line 20: MOTION value 'x'"),
     (SMALL[:SMALL.index("MOTION")], "ends where 'MOTION'"),
@@ -121,6 +122,94 @@ def test_malformed_files_name_the_problem(tmp_path, text, words):
     path.write_text(text)
     with pytest.raises(FormatError, match=words):
         read_bvh(path, scale=1.0)
+
+
+def test_what_common_exporters_write_is_read(tmp_path):
+    """BOM, Latin-1 names, "Frames:75", "End Site" with a name, 0 frames, miscounted frames."""
+    ref = _write(tmp_path, "ref.bvh", SMALL)
+    rows = ref.joint_positions()
+    cases = {
+        "bom": ("\ufeff" + SMALL, None),
+        "nospace": (SMALL.replace("Frames: 2", "Frames:2").replace("Time: 0.04", "Time:0.04"),
+                    None),
+        "endsite4": (SMALL.replace("End Site", "End Site4"), None),
+        "named": (SMALL.replace("End Site", "End Site arm_tip"), None),
+        "more": (SMALL.replace("Frames: 2", "Frames: 3"), "holds 2: read 2"),
+        "cut": (SMALL.rstrip("\n") + "\n1 2 3 90\n", "a cut frame, dropped"),
+    }
+    for name, (text, said) in cases.items():
+        if said is None:
+            m = _write(tmp_path, f"{name}.bvh", text)
+        else:
+            with pytest.warns(MHVWarning, match=said):
+                m = _write(tmp_path, f"{name}.bvh", text)
+        np.testing.assert_allclose(m.joint_positions(), rows, atol=1e-12, err_msg=name)
+    latin = tmp_path / "latin.bvh"
+    latin.write_bytes(SMALL.replace("JOINT arm", "JOINT bra\xe7o").encode("latin-1"))
+    assert read_bvh(latin, scale=1.0, up="y").names[1] == "bra\xe7o"
+    empty = _write(tmp_path, "empty.bvh", SMALL[:SMALL.index("MOTION")]
+                   + "MOTION\nFrames: 0\nFrame Time: 0.04\n")
+    assert empty.n_frames == 0 and empty.rotations.shape == (0, 3, 3)
+
+
+def _write(tmp_path, name, text, **kw):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return read_bvh(path, **({"scale": 1.0, "up": "y"} | kw))
+
+
+def test_a_root_with_rotation_channels_only_stands_at_its_offset(tmp_path):
+    """Silent error (a): the root's OFFSET was dropped when it had no position channels."""
+    text = SMALL.replace("OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Xrotation",
+                         "OFFSET 5 90 -2\n  CHANNELS 3 Xrotation")
+    text = text.replace("1 2 3 0 0 0", "0 0 0").replace("1 2 3 90 0 0", "90 0 0")
+    m = _write(tmp_path, "rot_root.bvh", text, up="y")
+    np.testing.assert_allclose(m.joint_positions()[:, 0], [[5, 2, 90]] * 2, atol=1e-12)  # z up
+
+
+def test_position_channels_on_every_joint_fold_into_the_offsets(tmp_path):
+    """Bandai Namco, Axis Neuron: six channels on each joint, the positions equal to the OFFSET."""
+    six = SMALL.replace("CHANNELS 3 Yrotation Xrotation Zrotation",
+                        "CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation Zrotation")
+    six = six.replace("1 2 3 0 0 0 0 0 0", "1 2 3 0 0 0 0 10 0 0 0 0")
+    six = six.replace("1 2 3 90 0 0 0 0 30", "1 2 3 90 0 0 0 10 0 0 0 30")
+    ref = _write(tmp_path, "ref.bvh", SMALL)
+    m = _write(tmp_path, "six.bvh", six)
+    np.testing.assert_allclose(m.joint_positions(), ref.joint_positions(), atol=1e-12)
+    moved = six.replace("0 10 0 0 0 30", "0 12 0 0 0 30")  # the arm slides: refused, named
+    with pytest.raises(FormatError, match="joint 'arm' translates"):
+        _write(tmp_path, "slide.bvh", moved)
+
+
+def test_the_up_axis_is_found_from_the_feet_to_the_head(tmp_path):
+    """Silent error (c): z-up files were read lying down."""
+    body = """HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 95
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine { OFFSET 0 0 20 CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Head { OFFSET 0 0 45 CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site { OFFSET 0 0 15 } } }
+  JOINT LeftUpLeg { OFFSET 10 0 0 CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftLeg { OFFSET 0 0 -45 CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftFoot { OFFSET 0 0 -42 CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site { OFFSET 0 10 -5 } } } }
+}
+MOTION
+Frames: 1
+Frame Time: 0.033333
+0 0 95 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+"""
+    path = tmp_path / "zup.bvh"
+    path.write_text(body)
+    with pytest.warns(MHVWarning, match=r"up: z \(the head is above the feet along \+z\)"):
+        m = read_bvh(path)
+    assert m.up == "z" and m.scale == 0.01 and "scale" in m.assumed
+    p = m.joint_positions()[0]
+    height = p[m.skeleton.index("Head_end"), 2] - p[m.skeleton.index("LeftFoot_end"), 2]
+    assert height == pytest.approx(1.72, abs=1e-9)  # standing: 175 cm to the head tip, 3 cm toes
+    assert read_bvh(path, scale="cm", up="z").assumed == {}  # stated: nothing assumed
 
 
 def test_bad_arguments(tmp_path):
