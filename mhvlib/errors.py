@@ -9,9 +9,9 @@ from __future__ import annotations
 
 __all__ = [
     "FormatError",
-    "MHVWarning",
     "GeometryError",
     "MHVError",
+    "MHVWarning",
     "ParameterError",
     "SkeletonError",
     "VideoError",
