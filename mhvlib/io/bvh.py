@@ -20,8 +20,10 @@ where common exporters differ.  What it reads:
   ``None``: the candidate among m, cm, mm, inch and the CMU unit 0.056444 m
   that makes hips to feet (from the joint where the legs branch) nearest an
   adult's 0.86 m;
-* the up axis: ``up="y"`` or ``"z"``, or inferred when ``None`` from the rest
-  pose (the axis from the feet to the head); y-up files are turned to this
+* the up axis: ``up="y"`` or ``"z"``, or inferred when ``None`` from how the
+  take stands (the axis from the feet to the head over a few frames; some
+  exporters write a y-up skeleton turned to z up by the root's rotation, so
+  the rest pose alone can mislead); y-up files are turned to this
   project's z-up by conjugating every frame with the quarter turn about x
   (``x' = x, y' = -z, z' = y``), local frames included;
 * leniencies of real files: a UTF-8 byte-order mark, Latin-1 joint names,
@@ -246,19 +248,40 @@ def _infer_scale(names: list[str], parents: list[int], offsets: np.ndarray, up: 
     return UNITS[unit], f"{unit} ({how} {leg * UNITS[unit]:.2f} m)"
 
 
-def _infer_up(names: list[str], parents: list[int], offsets: np.ndarray) -> tuple[str, str]:
-    """The file's up axis from the rest pose, feet to head, and how it was found."""
-    P = _rest_positions(parents, offsets)
+def _posed(parents: list[int], offsets: np.ndarray, root: np.ndarray, R: np.ndarray
+           ) -> np.ndarray:
+    """World joint positions in the file's own axes, ``(F, J, 3)``, for a few frames."""
+    F, J = R.shape[:2]
+    G = np.zeros((F, J, 3, 3))
+    P = np.zeros((F, J, 3))
+    for j, p in enumerate(parents):
+        if p < 0:
+            G[:, j], P[:, j] = R[:, j], root
+        else:
+            G[:, j] = G[:, p] @ R[:, j]
+            P[:, j] = P[:, p] + G[:, p] @ offsets[j]
+    return P
+
+
+def _infer_up(names: list[str], parents: list[int], offsets: np.ndarray, root: np.ndarray,
+              R: np.ndarray) -> tuple[str, str]:
+    """The file's up axis, feet to head as the take stands (the rest pose for 0 frames)."""
+    if len(R):
+        pick = np.unique(np.linspace(0, len(R) - 1, min(len(R), 9)).astype(int))
+        P, where = _posed(parents, offsets, root[pick], R[pick]), "in the take"
+    else:
+        P, where = _rest_positions(parents, offsets)[None], "in the rest pose"
     head, feet = _named(names, ("head",)), _named(names, ("foot", "ankle", "toe"))
     if head and feet:
-        v = P[head].mean(axis=0) - P[feet].mean(axis=0)
+        v = (P[:, head].mean(axis=1) - P[:, feet].mean(axis=1)).mean(axis=0)
         k = int(np.argmax(np.abs(v)))
         if k in (1, 2) and v[k] > 0.8 * np.linalg.norm(v):
             axis = "yz"[k - 1]
-            return axis, f"{axis} (the head is above the feet along +{axis})"
-    ext = np.ptp(P, axis=0)
-    axis = "y" if ext[1] >= ext[2] else "z"
-    return axis, f"{axis} (a guess: no head above the feet; the rest pose is longest along {axis})"
+            return axis, f"{axis} (the head is above the feet along +{axis} {where})"
+    ext = np.ptp(_rest_positions(parents, offsets), axis=0)
+    if ext[2] > 1.5 * ext[1]:
+        return "z", "z (a guess: no head above the feet; the rest pose is longest along z)"
+    return "y", "y (a guess, the BVH convention: no head and feet joints to tell)"
 
 
 def _read_text(path: Path) -> str:
@@ -390,18 +413,6 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
     assumed: dict[str, str] = {}
     data = _frames(tk, path, int(n), sum(len(c) for c in channels), assumed)
     off_file = _local_translations(path, names, channels, data, np.asarray(offsets, float))
-    if up is None:
-        up, assumed["up"] = _infer_up(names, parents, off_file)
-    if isinstance(scale, str):
-        if scale not in UNITS:
-            raise ParameterError(f"unknown unit {scale!r}; one of {sorted(UNITS)} or a number")
-        s = UNITS[scale]
-    elif scale is None:
-        s, assumed["scale"] = _infer_scale(names, parents, off_file, "yz".index(up) + 1)
-    else:
-        s = float(scale)
-        if not (math.isfinite(s) and s > 0):
-            raise ParameterError(f"scale must be a positive number of metres, got {scale!r}")
     F, J = len(data), len(names)
     root = np.tile(off_file[0], (F, 1))  # a root without position channels stands at its OFFSET
     R = np.tile(np.eye(3), (F, J, 1, 1))
@@ -417,6 +428,18 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
             R[:, j] = Rotation.from_euler(rot_axes.upper(), data[:, rot_cols],
                                           degrees=True).as_matrix()
         col += len(chans)
+    if up is None:
+        up, assumed["up"] = _infer_up(names, parents, off_file, root, R)
+    if isinstance(scale, str):
+        if scale not in UNITS:
+            raise ParameterError(f"unknown unit {scale!r}; one of {sorted(UNITS)} or a number")
+        s = UNITS[scale]
+    elif scale is None:
+        s, assumed["scale"] = _infer_scale(names, parents, off_file, "yz".index(up) + 1)
+    else:
+        s = float(scale)
+        if not (math.isfinite(s) and s > 0):
+            raise ParameterError(f"scale must be a positive number of metres, got {scale!r}")
     off = off_file * s
     root = root * s
     if up == "y":  # conjugate every frame by C: world z up, and each local frame too

@@ -79,7 +79,7 @@ def test_channel_orders_and_units(tmp_path):
               + (R_root * R_arm).apply([0.05, 0, 0]))
     np.testing.assert_allclose(m.joint_positions()[1, 2], expect, atol=1e-12)
     # y up -> z up: the arm offset (0, 10, 0) points up
-    up = read_bvh(path, scale=0.01)
+    up = read_bvh(path, scale=0.01, up="y")
     np.testing.assert_allclose(up.joint_positions()[0, 1] - up.joint_positions()[0, 0],
                                [0, 0, 0.1], atol=1e-12)
 
@@ -203,7 +203,7 @@ Frame Time: 0.033333
 """
     path = tmp_path / "zup.bvh"
     path.write_text(body)
-    with pytest.warns(MHVWarning, match=r"up: z \(the head is above the feet along \+z\)"):
+    with pytest.warns(MHVWarning, match=r"up: z \(the head is above the feet along \+z in"):
         m = read_bvh(path)
     assert m.up == "z" and m.scale == 0.01 and "scale" in m.assumed
     p = m.joint_positions()[0]
