@@ -129,56 +129,41 @@ class Interest:
         return R @ np.asarray(self.palm_normal)
 
 
-_FOREARM = ("forearm", "lowerarm", "elbow", "lower_arm", "fore_arm")
-_HAND = ("hand", "wrist")
-_NOT_HAND = ("index", "finger", "thumb", "middle", "ring", "pinky", "_end")
-
-
-def _side_of(name: str, side: str) -> bool:
-    """``Right*``, ``r_*``, ``r.*``, ``*_r``, ``*.r`` or ``R`` + capital (CMU's ``RThumb``)."""
-    n = name.split(":")[-1]  # Mixamo: "mixamorig:RightHand"
-    low, letter = n.lower(), side[0]
-    return (low.startswith(side) or low.startswith((f"{letter}_", f"{letter}."))
-            or low.endswith((f"_{letter}", f".{letter}"))
-            or (len(n) > 1 and n[0] == letter.upper() and n[1].isupper()))
-
-
 def find_hand(skeleton: Skeleton, side: str = "right") -> Interest:
     """The hand-and-forearm interest volume of a skeleton, found by joint names.
 
-    Recognises this project's names (``r_elbow``, ``r_wrist``), CMU's
-    (``RightForeArm``, ``RightHand`` and its finger joints) and Mixamo's
-    (``mixamorig:RightForeArm``, ``mixamorig:RightHand``...): the forearm joint,
-    the hand joint and every joint below the hand; ``l_main`` is the arm from
-    the first branching joint down to the hand joint (the fingers keep their
-    captured motion).  The palm bone is the hand
-    joint; its normal is not known from names, so a ``0`` contact face needs a
-    lateral vector (or set ``palm_normal``).
+    The forearm joint (where the forearm starts: ``RightForeArm``,
+    ``r_elbow``, ``rradius``, ``LowerArm_R`` …) and, below it, the nearest
+    hand or wrist joint, matched by :mod:`mhvlib.naming` across the common
+    conventions (CMU, Mixamo, this project's, LAFAN1, Bandai Namco, Axis
+    Neuron, 3ds Max Biped, Kinect, Daz, Poser, OptiTrack, Biovision, ASF/AMC,
+    SMPL, Unreal).  The interest volume is the forearm, the hand and every joint
+    below the hand; ``l_main`` is the arm from the first branching joint down to
+    the hand joint (the fingers keep their captured motion).  The palm bone is
+    the hand joint; its normal is not known from names, so a ``0`` contact face
+    needs a lateral vector (or set ``palm_normal``).
 
     Raises
     ------
     SkeletonError
-        No forearm or hand joint of that side is found; the message lists the names.
+        No forearm with a hand below it is found on that side; the message
+        lists the names.
     """
     from mhvlib.errors import SkeletonError
+    from mhvlib.naming import find_joint
 
     if side not in ("right", "left"):
         raise ParameterError(f"side must be 'right' or 'left', got {side!r}")
     names = skeleton.names
-
-    def pick(words: tuple[str, ...], exclude: tuple[str, ...] = ()) -> int | None:
-        for j, n in enumerate(names):
-            low = n.lower().split(":")[-1]
-            if (any(w in low for w in words) and not any(x in low for x in exclude)
-                    and _side_of(n, side)):
-                return j
-        return None
-
-    hand = pick(_HAND, _NOT_HAND + _FOREARM)
-    fore = pick(_FOREARM)
+    fore = find_joint(names, "forearm", side)
+    hand = None
+    if fore is not None:  # the nearest hand or wrist below the forearm
+        below = sorted(skeleton.descendants(fore).tolist(),
+                       key=lambda j: len(skeleton.ancestors(j)))
+        hand = find_joint(names, "hand", side, among=below)
     if hand is None or fore is None:
         raise SkeletonError(
-            f"no {side} forearm and hand joints recognised among: {', '.join(names)}; "
+            f"no {side} forearm with a hand below it recognised among: {', '.join(names)}; "
             "build the Interest from the bone names yourself")
     below = skeleton.descendants(hand).tolist()
     # l_main: the arm down to the hand joint, not the fingers (IK should not curl them)

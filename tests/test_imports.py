@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "mhvlib"
 
 LAYERS = {
-    0: ("errors", "_checks", "transforms", "meshing"),
+    0: ("errors", "_checks", "transforms", "meshing", "naming"),
     1: ("skeleton",),
     2: ("skinning", "video", "ik", "interest"),
     3: ("segmentation", "io"),
