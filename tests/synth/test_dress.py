@@ -9,16 +9,16 @@ from mhvlib.skeleton import Skeleton
 
 
 def _tpose(head_axis=(0.0, 0.0, 1.0), prefix="mixamorig:"):
-    """A T-pose: 1.0 m hips, head at 1.6 m, arms 0.8 m out each side, fingers on the hands."""
+    """A T-pose: hips at 1.0 m, head tip at 1.75 m, a 1.96 m arm span, fingers on the hands."""
     up = np.asarray(head_axis, float)
     joints = [  # name, parent, offset
         ("Hips", -1, (0, 0, 1.0)), ("Spine", 0, (0, 0, 0.3)), ("Neck", 1, (0, 0, 0.2)),
         ("Head", 2, 0.1 * up), ("HeadTop_End", 3, 0.15 * up),
-        ("RightArm", 1, (-0.2, 0, 0.15)), ("RightForeArm", 5, (-0.3, 0, 0)),
-        ("RightHand", 6, (-0.25, 0, 0)), ("RightHandIndex1", 7, (-0.05, 0, 0)),
+        ("RightArm", 1, (-0.25, 0, 0.15)), ("RightForeArm", 5, (-0.35, 0, 0)),
+        ("RightHand", 6, (-0.3, 0, 0)), ("RightHandIndex1", 7, (-0.05, 0, 0)),
         ("RightHandIndex2", 8, (-0.03, 0, 0)), ("RightHandThumb1", 7, (-0.02, 0.03, 0)),
-        ("LeftArm", 1, (0.2, 0, 0.15)), ("LeftForeArm", 11, (0.3, 0, 0)),
-        ("LeftHand", 12, (0.25, 0, 0)), ("LeftHandIndex1", 13, (0.05, 0, 0)),
+        ("LeftArm", 1, (0.25, 0, 0.15)), ("LeftForeArm", 11, (0.35, 0, 0)),
+        ("LeftHand", 12, (0.3, 0, 0)), ("LeftHandIndex1", 13, (0.05, 0, 0)),
         ("RightUpLeg", 0, (-0.1, 0, 0)), ("RightLeg", 15, (0, 0, -0.45)),
         ("RightFoot", 16, (0, 0, -0.5)), ("LeftUpLeg", 0, (0.1, 0, 0)),
         ("LeftLeg", 18, (0, 0, -0.45)), ("LeftFoot", 19, (0, 0, -0.5)),
@@ -38,7 +38,9 @@ def test_one_head_and_two_hands_whatever_the_finger_names():
 
 def test_stature_is_floor_to_head_not_the_arm_span():
     sk = _tpose()
-    span = 2 * (0.2 + 0.3 + 0.25 + 0.05 + 0.03)
+    P = sk.joint_positions(np.zeros(3), np.zeros((sk.n_joints, 3)))
+    span = float(np.ptp(P[:, 0]))  # what the rest pose's largest extent measured
+    assert span == pytest.approx(1.96)
     # head tip at 1.75 m, feet (the lowest joints) at 1.0 - 0.45 - 0.5 = 0.05 m
     assert stature(sk) == pytest.approx(1.75 - 0.05, abs=1e-12)
     assert stature(sk) < span
