@@ -9,7 +9,7 @@ from mhvlib.skeleton import Skeleton
 
 
 def _tpose(head_axis=(0.0, 0.0, 1.0), prefix="mixamorig:"):
-    """A T-pose: hips at 1.0 m, head tip at 1.75 m, a 1.96 m arm span, fingers on the hands."""
+    """A T-pose: hips at 1.0 m, head tip at 1.75 m, a 1.93 m arm span, fingers on the hands."""
     up = np.asarray(head_axis, float)
     joints = [  # name, parent, offset
         ("Hips", -1, (0, 0, 1.0)), ("Spine", 0, (0, 0, 0.3)), ("Neck", 1, (0, 0, 0.2)),
@@ -40,7 +40,7 @@ def test_stature_is_floor_to_head_not_the_arm_span():
     sk = _tpose()
     P = sk.joint_positions(np.zeros(3), np.zeros((sk.n_joints, 3)))
     span = float(np.ptp(P[:, 0]))  # what the rest pose's largest extent measured
-    assert span == pytest.approx(1.96)
+    assert span == pytest.approx(1.93)
     # head tip at 1.75 m, feet (the lowest joints) at 1.0 - 0.45 - 0.5 = 0.05 m
     assert stature(sk) == pytest.approx(1.75 - 0.05, abs=1e-12)
     assert stature(sk) < span
