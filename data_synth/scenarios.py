@@ -222,15 +222,9 @@ class Separately:
 
 def _resample(m, times: np.ndarray):
     """Poses of a BVH motion at ``times`` (s): slerp per joint, linear root."""
-    from scipy.spatial.transform import Rotation, Slerp
+    from mhvlib.resample import resample_poses
 
-    src = np.arange(m.n_frames) / m.fps
-    times = np.clip(times, 0.0, src[-1])
-    root = np.stack([np.interp(times, src, m.root_positions[:, d]) for d in range(3)], axis=1)
-    rot = np.empty((len(times), m.skeleton.n_joints, 3))
-    for j in range(m.skeleton.n_joints):
-        rot[:, j] = Slerp(src, Rotation.from_rotvec(m.rotations[:, j]))(times).as_rotvec()
-    return root, rot
+    return resample_poses(m.root_positions, m.rotations, m.fps, times)
 
 
 def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, mode: str,
@@ -254,10 +248,9 @@ def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, m
     if separately is not None:
         b = b.transformed(separately.placement(b.joint_positions()[:, 0].mean(axis=0)))
     # no palm normal in BVH: the 0 faces touch on the side towards the partner
-    d = b.joint_positions()[:, 0].mean(axis=0) - a.joint_positions()[:, 0].mean(axis=0)
-    d[2] = 0.0
-    d /= np.linalg.norm(d)
-    return a, b, find_hand(a.skeleton), find_hand(b.skeleton), (d, -d), warp
+    from mhvlib.editing.scene import towards_partner
+
+    return a, b, find_hand(a.skeleton), find_hand(b.skeleton), towards_partner([a, b]), warp
 
 
 def _frame_at(t: float, fps: float, n: int, warp: np.ndarray | None) -> int:

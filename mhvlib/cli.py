@@ -19,10 +19,14 @@ into ``DIR/<experiment>/``:
 the same on real motion capture (data/cmu, dressed with a procedural body):
 as captured, or with B first moved, turned and time-warped (issue 6).
 
-``mhv edit A_DIR B_DIR --commands "C0,0;C0,0" --frames 13,11 --out DIR``
-does the same for any two saved videos.  ``mhv info DIR`` summarises a saved
-video.  Every result folder is written to a temporary folder and renamed
-into place when complete.  User errors print one line and exit with status
+``mhv edit A B --commands "C0,0;C0,0" --disc-counts 13,11 --out DIR`` does
+the same for any two takes: saved video folders or BVH files (dressed with a
+procedural body on the fly), each with an optional frame range
+(``--range-a 120:420``) and its hand found by name unless ``--interest`` says.
+``mhv import TAKE.bvh --out DIR [--fps 30] [--frames 120:420]`` turns a BVH
+take into a video folder; ``mhv info DIR_OR_BVH`` summarises either.  Every
+result folder is written to a temporary folder and renamed into place when
+complete.  User errors print one line and exit with status
 2; ``--debug`` shows the traceback.
 """
 
@@ -32,12 +36,13 @@ import argparse
 import json
 import sys
 import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from mhvlib.errors import MHVError, ParameterError
+from mhvlib.errors import MHVError, MHVWarning, ParameterError
 
 __all__ = ["main"]
 
@@ -188,28 +193,111 @@ def _floats(text: str, what: str, n: int) -> tuple[float, ...]:
     return vals
 
 
+_FLAGS = {"segments_a": "--segments-a", "segments_b": "--segments-b", "n_frames": "--disc-counts",
+          "N_i": "N_i (--disc-counts)"}
+
+
+def _flag_names(message: str) -> str:
+    """A library message with its parameter names turned into this command's flags."""
+    for name, flag in _FLAGS.items():
+        message = message.replace(f"({name}", f"({flag}").replace(f" {name} ", f" {flag} ")
+        message = message.replace(f"{name} /", f"{flag} /").replace(f"/ {name})", f"/ {flag})")
+    return message
+
+
+def _frame_range(text: str | None, n: int, flag: str) -> tuple[int, int]:
+    """``"A:B"`` (B exclusive, either may be empty) as ``(start, stop)`` within ``n`` frames."""
+    if text is None:
+        return 0, n
+    start, sep, stop = text.partition(":")
+    try:
+        a = int(start) if start.strip() else 0
+        b = int(stop) if stop.strip() else n
+    except ValueError:
+        raise ParameterError(f"{flag} must be A:B (frames A to B-1), got {text!r}") from None
+    if not sep or not 0 <= a < b <= n or b - a < 2:
+        raise ParameterError(f"{flag} {text!r} is not a range of at least 2 of the {n} frames "
+                             f"(0:{n}); write A:B with 0 <= A < B <= {n}")
+    return a, b
+
+
+def _load_take(path: str, fps: float | None, frames: str | None, flag: str,
+               resolution: float, seed: int):
+    """A Video3D from a video folder or a BVH file (dressed), cut to its frame range."""
+    from mhvlib.io import load_video
+
+    p = Path(path)
+    if p.suffix.lower() != ".bvh":
+        video = load_video(p)
+        a, b = _frame_range(frames, len(video), flag)
+        if fps is not None and abs(fps - video.fps) > 1e-9:
+            raise ParameterError(f"{p} is a 3D video at {video.fps:g} fps; a video's meshes "
+                                 f"cannot be resampled to --fps {fps:g}: leave --fps out, or "
+                                 "give BVH takes")
+        return video if (a, b) == (0, len(video)) else video[a:b]
+    from data_synth.dress import dress  # the CLI is the one place mhvlib reaches data_synth
+    from mhvlib.io import read_bvh
+    from mhvlib.resample import resample_poses, resample_times
+
+    with warnings.catch_warnings():  # said below, once, as this command's own lines
+        warnings.simplefilter("ignore", MHVWarning)
+        m = read_bvh(p)
+    for key, said in m.assumed.items():
+        _progress(f"[{p.name}] assumed {key}: {said}")
+    a, b = _frame_range(frames, m.n_frames, flag)
+    root, rot = m.root_positions[a:b], m.rotations[a:b]
+    rate = m.fps if fps is None else float(fps)
+    if abs(rate - m.fps) > 1e-9:
+        root, rot = resample_poses(root, rot, m.fps, resample_times(b - a, m.fps, rate))
+    _progress(f"[{p.name}] dressing {len(root)} frames at {rate:g} fps (resolution "
+              f"{resolution:g})")
+    return dress(m.skeleton, root, rot, rate, seed=seed, resolution=resolution, name=p.stem)
+
+
+def _interest(video, bones: str | None, palm_bone: str | None, palm_normal: str | None):
+    from mhvlib.interest import Interest, find_hand
+
+    if bones is None:
+        return find_hand(video.skeleton)
+    names = tuple(x.strip() for x in bones.split(",") if x.strip())
+    palm = None if palm_normal is None else _floats(palm_normal, "--palm-normal", 3)
+    return Interest(names, palm_bone=palm_bone or names[-1], palm_normal=palm)
+
+
 def _cmd_edit(args: argparse.Namespace) -> int:
     from mhvlib.editing import EditParams, edit_pair
-    from mhvlib.interest import Interest
-    from mhvlib.io import atomic_folder, load_video
+    from mhvlib.editing.scene import towards_partner
+    from mhvlib.io import atomic_folder
     from mhvlib.metrics import edit_report
 
     out = Path(args.out)
     if out.exists() and not args.overwrite:
         raise MHVError(f"{out} exists; pass --overwrite to replace it")
-    a, b = load_video(args.a), load_video(args.b)
-    bones = tuple(x.strip() for x in args.interest.split(",") if x.strip())
-    palm = _floats(args.palm_normal, "--palm-normal", 3)
-    interest = Interest(bones, palm_bone=args.palm_bone or bones[-1], palm_normal=palm)
-    frames = _ints(args.frames, "--frames")
-    lateral: object = "palm" if args.lateral == "palm" else np.array(
-        _floats(args.lateral, "--lateral", 3))
-    result = edit_pair(a, b, args.commands, frames, interest, interest, lateral,
-                       segments_a=_ints(args.segments_a, "--segments-a"),
-                       segments_b=_ints(args.segments_b, "--segments-b"),
-                       params=EditParams(skip_posture=args.skip_posture),
-                       progress=lambda m: _progress(f"[edit] {m}"))
-    report = {"experiment": f"{a.name} + {b.name}", **edit_report(result, lateral)}
+    any_bvh = any(Path(x).suffix.lower() == ".bvh" for x in (args.a, args.b))
+    fps = args.fps if args.fps is not None else (30.0 if any_bvh else None)
+    videos = [_load_take(path, fps, rng, flag, args.resolution, args.seed + k)
+              for k, (path, rng, flag) in enumerate(((args.a, args.range_a, "--range-a"),
+                                                     (args.b, args.range_b, "--range-b")))]
+    interests = [_interest(v, bones or args.interest, args.palm_bone, args.palm_normal)
+                 for v, bones in zip(videos, (args.interest_a, args.interest_b))]
+    if args.lateral == "auto":  # the palm where the interest knows it, else towards the partner
+        towards = towards_partner(videos)
+        lateral: object = tuple("palm" if it.palm_normal is not None else d
+                                for it, d in zip(interests, towards))
+    elif args.lateral == "palm":
+        lateral = "palm"
+    else:
+        lateral = np.array(_floats(args.lateral, "--lateral", 3))
+    try:
+        result = edit_pair(videos[0], videos[1], args.commands,
+                           _ints(args.disc_counts, "--disc-counts"), interests[0], interests[1],
+                           lateral, segments_a=_ints(args.segments_a, "--segments-a"),
+                           segments_b=_ints(args.segments_b, "--segments-b"),
+                           params=EditParams(skip_posture=args.skip_posture),
+                           progress=lambda m: _progress(f"[edit] {m}"))
+    except MHVError as exc:
+        raise type(exc)(_flag_names(str(exc))) from None
+    report = {"experiment": f"{videos[0].name} + {videos[1].name}", **edit_report(result)}
     with atomic_folder(out, overwrite=args.overwrite) as tmp:
         _write_outputs(tmp, result, report, "edit", not args.no_gif)
     _summary("edit", report)
@@ -217,10 +305,39 @@ def _cmd_edit(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_info(args: argparse.Namespace) -> int:
-    from mhvlib.io import load_video
+def _cmd_import(args: argparse.Namespace) -> int:
+    from mhvlib.io import save_video
 
-    v = load_video(args.folder)
+    out = Path(args.out)
+    if out.exists() and not args.overwrite:
+        raise MHVError(f"{out} exists; pass --overwrite to replace it")
+    if Path(args.take).suffix.lower() != ".bvh":
+        raise ParameterError(f"{args.take}: mhv import reads BVH takes (a .bvh file)")
+    video = _load_take(args.take, args.fps, args.frames, "--frames", args.resolution, args.seed)
+    save_video(video, out, overwrite=args.overwrite)  # atomic
+    counts = video.vertex_counts()
+    _progress(f"[import] {len(video)} frames at {video.fps:g} fps, {counts.min()}-{counts.max()} "
+              f"vertices per frame -> {out}")
+    return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from mhvlib.io import load_video, read_bvh
+
+    path = Path(args.folder)
+    if path.suffix.lower() == ".bvh":
+        with warnings.catch_warnings():  # printed below as lines of the summary
+            warnings.simplefilter("ignore", MHVWarning)
+            m = read_bvh(path)
+        P = m.joint_positions()
+        print(f"{path.name}: BVH take, {m.n_frames} frames at {m.fps:g} fps "
+              f"({max(m.n_frames - 1, 0) / m.fps:.2f} s), {m.skeleton.n_joints} joints "
+              f"(end sites included), unit {m.scale:g} m, up {m.up}"
+              + (f", {float(np.ptp(P[0, :, 2])):.2f} m tall in frame 0" if m.n_frames else ""))
+        for key, said in m.assumed.items():
+            print(f"  assumed {key}: {said}")
+        return 0
+    v = load_video(path)
     counts = v.vertex_counts()
     print(f"{v.name}: {len(v)} frames at {v.fps:g} fps ({v.duration:.2f} s), "
           f"{v.skeleton.n_joints} joints, {counts.min()}-{counts.max()} vertices per frame")
@@ -243,29 +360,53 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--separately", action="store_true",
                    help="real takes: move, turn and time-warp B first (issue 6, experiment 2)")
     r.set_defaults(func=_cmd_reproduce)
-    e = sub.add_parser("edit", help="edit two saved videos into contact (docs/method.md §5)")
-    e.add_argument("a", help="folder of video A (moved by position editing)")
-    e.add_argument("b", help="folder of video B")
+    e = sub.add_parser("edit", help="edit two takes into contact (docs/method.md §5)")
+    e.add_argument("a", help="take A (moved by position editing): a video folder or a .bvh file")
+    e.add_argument("b", help="take B: a video folder or a .bvh file")
     e.add_argument("--commands", required=True,
                    help='one command per segment, e.g. "C0,0;C0,0"')
-    e.add_argument("--frames", required=True, help="N_i per segment, e.g. 13,11")
+    e.add_argument("--disc-counts", "--frames", dest="disc_counts", required=True,
+                   help="N_i per segment, e.g. 13,11 (--frames is the older name)")
     e.add_argument("--out", required=True, help="output folder")
     e.add_argument("--overwrite", action="store_true", help="replace an existing result")
-    e.add_argument("--interest", default="r_elbow,r_wrist",
-                   help="interest bones (default: r_elbow,r_wrist)")
+    e.add_argument("--range-a", default=None, help="frames of A to edit, A:B (B exclusive)")
+    e.add_argument("--range-b", default=None, help="frames of B to edit, A:B (B exclusive)")
+    e.add_argument("--fps", type=float, default=None,
+                   help="frame rate BVH takes are resampled to (default: 30 with a BVH take)")
+    e.add_argument("--resolution", type=float, default=60.0,
+                   help="cells per stature of the body dressed on a BVH take (default: 60)")
+    e.add_argument("--seed", type=int, default=0, help="random seed of the dressing (default: 0)")
+    e.add_argument("--interest", default=None,
+                   help="interest bones of both takes, e.g. r_elbow,r_wrist (default: each "
+                        "take's right forearm and hand, found by name)")
+    e.add_argument("--interest-a", default=None, help="interest bones of A only")
+    e.add_argument("--interest-b", default=None, help="interest bones of B only")
     e.add_argument("--palm-bone", default=None, help="bone of the palm (default: last interest "
                    "bone)")
-    e.add_argument("--palm-normal", default="0,0.978,-0.208",
-                   help="palm normal in the palm bone's frame (default: data_synth's right hand)")
-    e.add_argument("--lateral", default="palm",
-                   help='side of a 0 face that touches: "palm" or x,y,z (default: palm)')
+    e.add_argument("--palm-normal", default=None,
+                   help="palm normal in the palm bone's frame, x,y,z (e.g. 0,0.978,-0.208 for "
+                        "data_synth's right hand); default: none")
+    e.add_argument("--lateral", default="auto",
+                   help='side of a 0 face that touches: "auto" (the palm where its normal is '
+                        'known, else towards the partner), "palm", or x,y,z (default: auto)')
     e.add_argument("--segments-a", default=None, help="segment boundary frames of A, e.g. 11")
     e.add_argument("--segments-b", default=None, help="segment boundary frames of B")
     e.add_argument("--skip-posture", action="store_true", help="skip posture editing")
     e.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
     e.set_defaults(func=_cmd_edit)
-    i = sub.add_parser("info", help="summarise a saved video folder")
-    i.add_argument("folder")
+    m = sub.add_parser("import", help="dress a BVH take into a 3D video folder")
+    m.add_argument("take", help="a .bvh file")
+    m.add_argument("--out", required=True, help="output folder")
+    m.add_argument("--overwrite", action="store_true", help="replace an existing folder")
+    m.add_argument("--fps", type=float, default=None,
+                   help="resample to this frame rate (default: the take's own)")
+    m.add_argument("--frames", default=None, help="frames to keep, A:B (B exclusive)")
+    m.add_argument("--resolution", type=float, default=60.0,
+                   help="cells per stature of the dressed body (default: 60)")
+    m.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    m.set_defaults(func=_cmd_import)
+    i = sub.add_parser("info", help="summarise a saved video folder or a BVH take")
+    i.add_argument("folder", help="a video folder or a .bvh file")
     i.set_defaults(func=_cmd_info)
     return p
 

@@ -1,5 +1,6 @@
 import json
 
+import numpy as np
 import pytest
 
 from mhvlib.cli import main
@@ -108,3 +109,39 @@ def test_reproduce_a_real_take_separately(tmp_path, capsys):
     capsys.readouterr()
     assert main(["reproduce", "handshake", "--out", str(tmp_path), "--separately"]) == 2
     assert "real takes" in capsys.readouterr().err
+
+
+def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
+    """A BVH take is dressed into a video folder, summarised, and edited directly."""
+    from mhvlib.io import load_video, write_bvh
+
+    paths = []
+    for name, v in (("a", high_five_low.a), ("b", high_five_low.b)):
+        path = tmp_path / f"{name}.bvh"
+        write_bvh(path, v.skeleton, v.root_translations, v.rotations, v.fps, scale=0.01)
+        paths.append(str(path))
+    assert main(["info", paths[1]]) == 0
+    out = capsys.readouterr().out
+    assert "13 frames at 10 fps" in out and "assumed scale: cm" in out and "up y" in out
+    assert main(["import", paths[1], "--out", str(tmp_path / "vb"), "--frames", "2:11",
+                 "--resolution", "35"]) == 0
+    vb = load_video(tmp_path / "vb")
+    assert len(vb) == 9 and vb.fps == 10
+    np.testing.assert_allclose(vb.rotations, high_five_low.b.rotations[2:11], atol=1e-6)
+    assert main(["import", paths[1], "--out", str(tmp_path / "vb30"), "--fps", "30",
+                 "--resolution", "35"]) == 0
+    assert len(load_video(tmp_path / "vb30")) == 37  # 12 steps of 1/10 s at 30 fps, + 1
+    assert main(["import", paths[1], "--out", str(tmp_path / "bad"), "--frames", "9:3"]) == 2
+    assert "--frames '9:3' is not a range" in capsys.readouterr().err
+    args = ["edit", paths[0], paths[1], "--commands", "C+,+", "--disc-counts", "8", "--fps",
+            "10", "--resolution", "35", "--out", str(tmp_path / "edit"), "--no-gif",
+            "--skip-posture"]
+    assert main(args) == 0
+    report = json.loads((tmp_path / "edit" / "report.json").read_text())
+    assert report["total_frames"] == 8 and report["after"]["max_contact_gap_mm"] <= 10.0
+    capsys.readouterr()
+    # errors name the command's flags, not the library's parameters
+    assert main(args[:4] + ["C+,+;C0,0", "--disc-counts", "8,5"] + args[7:-4]
+                + ["--out", str(tmp_path / "bad2")]) == 2
+    err = capsys.readouterr().err
+    assert "--segments-a" in err and "segments_a" not in err

@@ -16,7 +16,7 @@ PACKAGE = ROOT / "mhvlib"
 
 LAYERS = {
     0: ("errors", "_checks", "transforms", "meshing", "naming"),
-    1: ("skeleton",),
+    1: ("skeleton", "resample"),
     2: ("skinning", "video", "ik", "interest"),
     3: ("segmentation", "io"),
     4: ("mhv",),

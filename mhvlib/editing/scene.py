@@ -31,6 +31,7 @@ __all__ = [
     "laterals",
     "make_performer",
     "resolve_segments",
+    "towards_partner",
 ]
 
 
@@ -60,6 +61,25 @@ def resolve_segments(video: Video3D, interest: Interest,
                                  f"{len(video)} frames of {video.name!r}")
         return segs  # they may start after frame 0: the edit then uses that part of the take
     return segments_from_boundaries([int(x) for x in given], len(video))
+
+
+def towards_partner(videos: Sequence[Video3D]) -> tuple[np.ndarray, np.ndarray]:
+    """Per performer of a pair, the horizontal unit vector towards the other, ``(3,)`` each.
+
+    From where each stands on average (the root over the take): the lateral
+    direction of a ``0`` face when the interest volume has no palm normal
+    (skeletons from BVH, found by :func:`mhvlib.interest.find_hand`).
+    """
+    if len(videos) != 2:
+        raise ParameterError(f"towards_partner takes the two videos of a pair, got {len(videos)}")
+    a, b = (v.joint_positions()[:, 0].mean(axis=0) for v in videos)
+    d = b - a
+    d[2] = 0.0
+    n = float(np.linalg.norm(d))
+    if n < 1e-6:
+        raise ParameterError("the two performers stand at one place on average; give the "
+                             "lateral direction as a vector")
+    return d / n, -d / n
 
 
 def laterals(lateral: object, n: int = 2) -> tuple[object, ...]:
