@@ -11,6 +11,8 @@ dependencies:
   - trimesh>=4.0
   - pyvista>=0.43
   - matplotlib>=3.7
+  - imageio>=2.30
+  - imageio-ffmpeg>=0.5
   - ipywidgets>=8.0
   - jupyterlab>=4.0
   - pytest>=7.4

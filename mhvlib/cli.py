@@ -12,8 +12,9 @@ into ``DIR/<experiment>/``:
 * ``comparison_strip.png`` (the paper's figures 15 and 17: as captured,
   played simultaneously, above the edited pair), ``simultaneous_strip.png``
   (figures 13 and 16), ``bones_a.png`` / ``bones_b.png`` (figure 3),
-  ``contact_gap.png`` (the edit against both baselines), ``disc_positions.png``
-  and ``edited.gif``.
+  ``contact_gap.png`` (the edit against both baselines), ``disc_positions.png``,
+  ``edited.gif`` and ``edited.mp4``;
+* ``edited.glb``: the edited pair as an animated glTF binary (Blender, web viewers).
 
 ``mhv reproduce cmu-handshake|cmu-high-five --out DIR [--separately]`` does
 the same on real motion capture (data/cmu, dressed with a procedural body):
@@ -63,16 +64,18 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from mhvlib.io import save_video, write_text_atomic
+    from mhvlib.io import save_video, write_glb, write_text_atomic
     from mhvlib.viz import (
         comparison_strip,
         frame_strip,
         interest_masks,
         plot_contact_gap,
         plot_disc_positions,
+        render_animation,
         render_frames,
         save_gif,
         save_image,
+        save_mp4,
     )
 
     a, b = result.originals[0], result.originals[1]
@@ -99,11 +102,15 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
     fig.tight_layout()
     fig.savefig(tmp / "disc_positions.png", dpi=110)
     plt.close(fig)
+    _progress(f"[{tag}] writing edited.glb (an animated glTF: Blender, web viewers)")
+    write_glb(tmp / "edited.glb", list(result.videos))
     if gif:
-        _progress(f"[{tag}] rendering edited.gif ({len(result.a)} frames)")
-        save_gif([result.a, result.b], tmp / "edited.gif",
-                 highlight=[interest_masks(result.a, result.interests[0]),
-                            interest_masks(result.b, result.interests[1])])
+        _progress(f"[{tag}] rendering edited.gif and edited.mp4 ({len(result.a)} frames)")
+        images = render_animation(list(result.videos),
+                                  highlight=[interest_masks(v, it) for v, it in
+                                             zip(result.edited, result.interests)])
+        save_gif(list(result.videos), tmp / "edited.gif", images=images)
+        save_mp4(images, tmp / "edited.mp4", result.a.fps)
     write_text_atomic(tmp / "report.json", json.dumps(report, indent=2))
 
 

@@ -3,6 +3,7 @@
 from mhvlib.io.atomic import atomic_folder, write_bytes_atomic, write_text_atomic
 from mhvlib.io.bvh import BVHMotion, read_bvh, write_bvh
 from mhvlib.io.folder import FORMAT_VERSION, load_video, save_video
+from mhvlib.io.gltf import glb_bytes, write_glb
 from mhvlib.io.obj import read_obj
 from mhvlib.io.ply import read_ply, write_ply
 from mhvlib.io.sequence import bone_weights, read_mesh, read_mesh_sequence
@@ -12,6 +13,7 @@ __all__ = [
     "BVHMotion",
     "atomic_folder",
     "bone_weights",
+    "glb_bytes",
     "load_video",
     "read_bvh",
     "read_mesh",
@@ -21,6 +23,7 @@ __all__ = [
     "save_video",
     "write_bvh",
     "write_bytes_atomic",
+    "write_glb",
     "write_ply",
     "write_text_atomic",
 ]

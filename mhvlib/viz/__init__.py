@@ -9,7 +9,9 @@ from mhvlib.viz.edit_view import (
     interest_masks,
     plot_contact_gap,
     plot_disc_positions,
+    render_animation,
     save_gif,
+    save_mp4,
 )
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, render_mhv
 from mhvlib.viz.render import (
@@ -30,10 +32,12 @@ __all__ = [
     "plot_contact_gap",
     "plot_disc_positions",
     "plot_disc_spacing",
+    "render_animation",
     "render_frames",
     "render_mhv",
     "save_gif",
     "save_image",
+    "save_mp4",
     "show",
     "skeleton_lines",
 ]

@@ -140,13 +140,11 @@ def plot_disc_positions(result: EditResult, segment: int = 0, ax=None):
     return fig
 
 
-def save_gif(videos: Sequence[Video3D], path: str | os.PathLike,
-             highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
-             size: tuple[int, int] = (420, 360), view: tuple[float, float, float] = (0.2, -1, 0.3),
-             fps: float | None = None) -> None:
-    """An animated GIF of videos played together (one camera for all frames), written atomically."""
-    from PIL import Image
-
+def render_animation(videos: Sequence[Video3D],
+                     highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
+                     size: tuple[int, int] = (420, 360),
+                     view: tuple[float, float, float] = (0.2, -1, 0.3)) -> list[np.ndarray]:
+    """Every frame of videos played together, one camera for all, ``(h, w, 3) uint8`` each."""
     n = max(len(v) for v in videos)
     bounds = _bounds(videos, [list(range(len(v))) for v in videos])
     images = []
@@ -154,11 +152,61 @@ def save_gif(videos: Sequence[Video3D], path: str | os.PathLike,
         hl = None
         if highlight is not None:
             hl = [None if h is None else h[min(k, len(h) - 1)] for h in highlight]
-        img = render_frames(videos, [k] * len(videos), highlight=hl, bounds=bounds, view=view,
-                            size=size, title=f"frame {k}")
-        images.append(Image.fromarray(img))
+        images.append(render_frames(videos, [k] * len(videos), highlight=hl, bounds=bounds,
+                                    view=view, size=size, title=f"frame {k}"))
+    return images
+
+
+def save_gif(videos: Sequence[Video3D], path: str | os.PathLike,
+             highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
+             size: tuple[int, int] = (420, 360), view: tuple[float, float, float] = (0.2, -1, 0.3),
+             fps: float | None = None, images: Sequence[np.ndarray] | None = None) -> None:
+    """An animated GIF of videos played together (one camera for all frames), written atomically.
+
+    ``images``: frames already rendered by :func:`render_animation` (then
+    ``highlight``, ``size`` and ``view`` are not used).
+    """
+    from PIL import Image
+
+    if images is None:
+        images = render_animation(videos, highlight, size, view)
     rate = float(fps if fps is not None else videos[0].fps)
+    frames = [Image.fromarray(np.asarray(im)) for im in images]
     buf = io.BytesIO()
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
+    frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
                    duration=round(1000 / rate), loop=0)
     write_bytes_atomic(path, buf.getvalue())
+
+
+def save_mp4(images: Sequence[np.ndarray], path: str | os.PathLike, fps: float) -> None:
+    """An H.264 MP4 of rendered frames (:func:`render_animation`), written atomically.
+
+    Through imageio's ffmpeg plugin (the ``imageio-ffmpeg`` package ships the
+    ffmpeg binary); frames are padded to even sizes, which H.264 needs.
+    """
+    import tempfile
+    from pathlib import Path
+
+    import imageio.v2 as imageio
+
+    if not images:
+        raise ParameterError("no frames to write")
+    if not (np.isfinite(fps) and fps > 0):
+        raise ParameterError(f"fps must be positive, got {fps!r}")
+    frames = []
+    for im in images:
+        im = np.asarray(im, dtype=np.uint8)
+        h, w = im.shape[:2]
+        frames.append(np.pad(im, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge"))
+    path = Path(path)
+    with tempfile.TemporaryDirectory(dir=path.parent) as tmp:
+        part = Path(tmp) / path.name
+        writer = imageio.get_writer(part, fps=float(fps), codec="libx264", quality=7,
+                                    macro_block_size=1, pixelformat="yuv420p",
+                                    ffmpeg_log_level="error")
+        try:
+            for im in frames:
+                writer.append_data(im)
+        finally:
+            writer.close()
+        part.replace(path)
