@@ -1,0 +1,110 @@
+"""Mesh files as exporters write them: PLY with extra face properties, both byte orders; OBJ
+with negative indices, texture and normal indices, several objects."""
+
+import numpy as np
+import pytest
+
+from mhvlib.errors import FormatError
+from mhvlib.io import read_mesh, read_obj, read_ply
+
+QUAD = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]])
+TRIS = [[0, 1, 2], [0, 2, 3]]
+
+
+def _ply_with_texcoords(fmt: str) -> bytes:
+    """Like MeshLab's textured meshes: faces carry a texcoord list and a flags scalar."""
+    head = (f"ply\nformat {fmt} 1.0\ncomment TextureFile fuze.png\nelement vertex 4\n"
+            "property float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+            "element face 2\nproperty list uchar int vertex_indices\n"
+            "property list uchar float texcoord\nproperty int flags\nend_header\n")
+    if fmt == "ascii":
+        body = "".join(f"{x} {y} {z} 200\n" for x, y, z in QUAD)
+        body += "3 0 1 2 6 0 0 1 0 1 1 0\n3 0 2 3 6 0 0 1 1 0 1 0\n"
+        return (head + body).encode()
+    e = "<" if fmt == "binary_little_endian" else ">"
+    out = bytearray(head.encode())
+    for v in QUAD:
+        out += np.array(v, dtype=e + "f4").tobytes() + bytes([200])
+    for f in TRIS:
+        out += bytes([3]) + np.array(f, dtype=e + "i4").tobytes()
+        out += bytes([6]) + np.arange(6, dtype=e + "f4").tobytes()
+        out += np.array([7], dtype=e + "i4").tobytes()
+    return bytes(out)
+
+
+@pytest.mark.parametrize("fmt", ["ascii", "binary_little_endian", "binary_big_endian"])
+def test_ply_faces_with_texture_coordinates_are_two_triangles(tmp_path, fmt):
+    """Silent error (b): the texcoord list of an ASCII PLY was read as more triangles."""
+    path = tmp_path / f"fuze_{fmt}.ply"
+    path.write_bytes(_ply_with_texcoords(fmt))
+    V, F = read_ply(path)
+    np.testing.assert_allclose(V, QUAD)
+    assert F.tolist() == TRIS
+    assert read_mesh(path)[1].tolist() == TRIS
+
+
+def test_integer_texcoords_are_not_indices(tmp_path):
+    text = _ply_with_texcoords("ascii").decode().replace("list uchar float texcoord",
+                                                         "list uchar int texcoord")
+    path = tmp_path / "int_tex.ply"
+    path.write_text(text)
+    assert read_ply(path)[1].tolist() == TRIS
+
+
+def test_a_ply_without_vertex_indices_is_refused(tmp_path):
+    text = _ply_with_texcoords("ascii").decode().replace("vertex_indices", "corners")
+    path = tmp_path / "no_idx.ply"
+    path.write_text(text)
+    with pytest.raises(FormatError, match="vertex_indices"):
+        read_ply(path)
+
+
+OBJ = """# two objects, negative indices counting back from each point of the file
+mtllib scene.mtl
+o first
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0 1.0
+vt 0 0
+vt 1 0
+vt 1 1
+vn 0 0 1
+usemtl skin
+s 1
+f -4/-3/-1 -3/-2/-1 -2/-1/-1
+f -4//-1 -2//-1 -1//-1
+o second
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+f -4 -3 -2 -1
+l 1 2
+f 5/1 6/2 7/3
+"""
+
+
+def test_obj_negative_indices_count_back_from_where_they_stand(tmp_path):
+    """trimesh 5.2 resolves these against the last object's vertices; read_obj does not."""
+    path = tmp_path / "scene.obj"
+    path.write_text(OBJ)
+    V, F = read_obj(path)
+    assert V.shape == (8, 3)
+    assert F.tolist() == [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7], [4, 5, 6]]
+    assert read_mesh(path)[1].shape == (5, 3)
+
+
+@pytest.mark.parametrize(("text", "words"), [
+    ("v 0 0 0\nv 1 0 0\nf 1 2 3\n", "line 3: face corner '3' refers to vertex 3, but 2"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 1 2\n", "refers to vertex -4"),
+    ("v 0 0\n", "line 1: vertex"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "a face needs 3 corners"),
+    ("v 0 0 0\n", "no faces"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 2\n", "'x' is not an index"),
+])
+def test_broken_obj_files_name_the_line(tmp_path, text, words):
+    path = tmp_path / "bad.obj"
+    path.write_text(text)
+    with pytest.raises(FormatError, match=words):
+        read_obj(path)
