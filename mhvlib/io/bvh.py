@@ -341,26 +341,74 @@ def _frames(tk: _Tokens, path: Path, declared: int, width: int, assumed: dict) -
     return data
 
 
-def _local_translations(path: Path, names: list[str], channels: list, data: np.ndarray,
-                        offsets: np.ndarray) -> np.ndarray:
-    """Offsets with the non-root joints' constant position channels folded in."""
+def _local_translations(path: Path, names: list[str], parents: list[int], channels: list,
+                        data: np.ndarray, offsets: np.ndarray) -> tuple[np.ndarray, int | None]:
+    """Offsets with the non-root joints' constant position channels folded in.
+
+    Returns the offsets and the joint that really translates, if one does and
+    may become the root (see :func:`_drop_still_roots`); any other translating
+    joint is refused.
+    """
     off = np.array(offsets, dtype=np.float64)
     size = max(float(np.linalg.norm(offsets, axis=1).max()), 1e-12)
-    col = 0
-    for j, chans in enumerate(channels):
-        for k, c in enumerate(chans):
-            if j > 0 and c.endswith("position") and len(data):
-                v = data[:, col + k]
-                mid = float(np.median(v))
-                if float(np.max(np.abs(v - mid))) > 1e-4 * size:
-                    raise FormatError(
-                        f"{path}: joint {names[j]!r} translates during the take (its {c} "
-                        f"varies over {float(np.ptp(v)):.4g} file units); this reader keeps "
-                        "bone lengths fixed: remove that joint's position channels, or the "
-                        "joint, and read again")
-                off[j, "XYZ".index(c[0])] = mid
+    tol = 1e-4 * size
+    cols, col = [], 0
+    for chans in channels:
+        cols.append(col)
         col += len(chans)
-    return off
+    static = [bool(len(data) == 0 or all(float(np.ptp(data[:, cols[j] + k])) <= tol
+                                         for k in range(len(c)))) for j, c in enumerate(channels)]
+    kids = [sum(1 for q in parents if q == j) for j in range(len(names))]
+    moving = []
+    for j, chans in enumerate(channels):
+        pos = [(k, c) for k, c in enumerate(chans) if c.endswith("position")]
+        if j == 0 or not pos or not len(data):  # the root's are its position; 0 frames: OFFSET
+            continue
+        v = np.stack([data[:, cols[j] + k] for k, _ in pos], axis=1)
+        mid = np.median(v, axis=0)
+        if float(np.max(np.abs(v - mid))) <= tol:
+            for (_, c), m in zip(pos, mid):
+                off[j, "XYZ".index(c[0])] = float(m)
+        else:
+            moving.append((j, pos, v))
+    for j, pos, v in moving:
+        chain = _ancestors(parents, parents[j])
+        if (len(moving) > 1 or sorted(chain) != list(range(len(chain)))
+                or not all(static[a] and kids[a] == 1 for a in chain)):
+            k = int(np.argmax(np.ptp(v, axis=0)))
+            raise FormatError(
+                f"{path}: joint {names[j]!r} translates during the take (its {pos[k][1]} "
+                f"varies over {float(np.ptp(v[:, k])):.4g} file units) below joints that move "
+                "or carry other limbs; this reader keeps bone lengths fixed: remove that "
+                "joint's position channels, or the joint, and read again")
+        return off, j
+    return off, None
+
+
+def _drop_still_roots(j: int, channels: list, data: np.ndarray, off: np.ndarray,
+                      root: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray,
+                                                                np.ndarray]:
+    """Joint ``j``, which translates below roots that stand still, as the new root.
+
+    Bandai Namco writes a ground ``joint_Root`` that never moves and a ``Hips``
+    that does: the still joints above ``j`` are dropped and their constant
+    transform folded into ``j``'s motion, so every remaining joint is exactly
+    where the file puts it.  Returns ``j``'s world position per frame
+    ``(F, 3)`` and world rotation ``(F, 3, 3)`` (file units and axes), and its
+    new offset.
+    """
+    G = R[0, 0] if len(R) else np.eye(3)
+    P = root[0] if len(root) else off[0]
+    for a in range(1, j):  # the still chain below the root, in order
+        P = P + G @ off[a]
+        G = G @ R[0, a]
+    local = np.tile(off[j], (len(data), 1))
+    col = sum(len(c) for c in channels[:j])
+    for k, c in enumerate(channels[j]):
+        if c.endswith("position"):
+            local[:, "XYZ".index(c[0])] = data[:, col + k]
+    world = P + local @ G.T
+    return world, G @ R[:, j], world[0] if len(world) else P + G @ off[j]
 
 
 def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str | None = None,
@@ -412,9 +460,8 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         raise FormatError(f"{path}: joint names repeat: {dup}")
     assumed: dict[str, str] = {}
     data = _frames(tk, path, int(n), sum(len(c) for c in channels), assumed)
-    off_file = _local_translations(path, names, channels, data, np.asarray(offsets, float))
     F, J = len(data), len(names)
-    root = np.tile(off_file[0], (F, 1))  # a root without position channels stands at its OFFSET
+    root = np.tile(np.asarray(offsets, float)[0], (F, 1))  # without position channels: OFFSET
     R = np.tile(np.eye(3), (F, J, 1, 1))
     col = 0
     for j, chans in enumerate(channels):
@@ -428,6 +475,20 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
             R[:, j] = Rotation.from_euler(rot_axes.upper(), data[:, rot_cols],
                                           degrees=True).as_matrix()
         col += len(chans)
+    off_file, mover = _local_translations(path, names, parents, channels, data,
+                                          np.asarray(offsets, float))
+    if mover is not None:
+        dropped = names[:mover]
+        root, R_new, off_new = _drop_still_roots(mover, channels, data, off_file, root, R)
+        names, channels = names[mover:], channels[mover:]
+        parents = [p - mover for p in parents[mover:]]
+        off_file = off_file[mover:].copy()
+        off_file[0] = off_new
+        R = R[:, mover:].copy()
+        R[:, 0] = R_new
+        J = len(names)
+        assumed["root"] = (f"{', '.join(dropped)} stand(s) still and only carry {names[0]!r}, "
+                           f"which moves: {names[0]!r} is the root")
     if up is None:
         up, assumed["up"] = _infer_up(names, parents, off_file, root, R)
     if isinstance(scale, str):

@@ -181,6 +181,50 @@ def test_position_channels_on_every_joint_fold_into_the_offsets(tmp_path):
         _write(tmp_path, "slide.bvh", moved)
 
 
+def test_a_moving_hips_below_a_still_ground_root_becomes_the_root(tmp_path):
+    """Bandai Namco: a ground joint_Root that never moves, a Hips that does (6 channels each)."""
+    from test_bvh_corpus import reference_fk
+
+    text = """HIERARCHY
+ROOT joint_Root
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Hips
+  {
+    OFFSET 0.8 94.0 -452.2
+    CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+    JOINT Spine
+    {
+      OFFSET 15.7 0 0
+      CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+      End Site { OFFSET 20 0 0 }
+    }
+  }
+}
+MOTION
+Frames: 3
+Frame Time: 0.0333333
+0 0 0 0 0 -0 -0.53 93.5 -9.0 88.9 -5.1 4.5 15.7 5.1e-06 -5.5e-07 90.4 85.4 -90.5
+0 0 0 0 0 -0 -0.71 93.4 -8.3 89.0 -4.9 5.4 15.7 5.1e-06 -5.5e-07 90.5 85.3 -90.6
+0 0 0 0 0 -0 -0.90 93.2 -7.6 89.1 -4.8 6.3 15.7 5.1e-06 -5.5e-07 90.6 85.2 -90.7
+"""
+    path = tmp_path / "bandai.bvh"
+    path.write_text(text)
+    with pytest.warns(MHVWarning, match="joint_Root stand.s. still and only carry 'Hips'"):
+        m = read_bvh(path, scale=0.01)
+    assert m.names == ("Hips", "Spine", "Spine_end")
+    _, ref = reference_fk(path)
+    world = ref[:, 1:] * 0.01
+    np.testing.assert_allclose(m.joint_positions(),
+                               np.stack([world[..., 0], -world[..., 2], world[..., 1]], -1),
+                               atol=1e-12)
+    slid = text.replace("0 0 0 0 0 -0 -0.90", "0 0 0 0 5 -0 -0.90")  # the ground root turns
+    path.write_text(slid)
+    with pytest.raises(FormatError, match="joint 'Hips' translates"):
+        read_bvh(path, scale=0.01, up="y")
+
+
 def test_the_up_axis_is_found_from_the_feet_to_the_head(tmp_path):
     """Silent error (c): z-up files were read lying down."""
     body = """HIERARCHY

@@ -99,15 +99,17 @@ def test_real_files_read_as_an_independent_reader_reads_them(path):
     with pytest.warns(Warning):  # unit and up axis are inferred, and said
         m = read_bvh(path)
     names, ref = reference_fk(path)
-    assert list(m.names) == names
+    drop = len(names) - len(m.names)  # still roots above a moving one are dropped (Bandai)
+    assert list(m.names) == names[drop:] and (drop == 0 or "root" in m.assumed)
     ours = m.joint_positions()
-    world = ref * m.scale
+    world = ref[:, drop:] * m.scale
     if m.up == "y":
         world = np.stack([world[..., 0], -world[..., 2], world[..., 1]], axis=-1)
     np.testing.assert_allclose(ours, world, atol=1e-9)
     assert m.up == UP.get(path.stem, "y")
     if path.stem in UNIT:
         assert m.scale == UNIT[path.stem]
+    names = names[drop:]
     if "head" in " ".join(names).lower() and any("foot" in n.lower() for n in names):
         head = max(j for j, n in enumerate(names) if n.lower().startswith("head"))
         foot = [j for j, n in enumerate(names) if "foot" in n.lower()]
