@@ -1,6 +1,8 @@
 """Mesh files as exporters write them: PLY with extra face properties, both byte orders; OBJ
 with negative indices, texture and normal indices, several objects."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -108,3 +110,49 @@ def test_broken_obj_files_name_the_line(tmp_path, text, words):
     path.write_text(text)
     with pytest.raises(FormatError, match=words):
         read_obj(path)
+
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "meshes"
+# file: (vertices, triangles, enclosed volume or None for an open surface)
+REAL = {
+    "box.obj": (8, 12, 8.0),
+    "negative_indices.obj": (8, 12, 8.0),
+    "cube.OBJ": (8, 12, 1.0),
+    "cubevt.obj": (24, 12, None),  # every face its own vertices: closed in shape, not topology
+    "two_objects.obj": (12, 16, 1.0 + 1.0 / 6.0),
+    "joined_tetrahedra.obj": (5, 8, None),
+    "textured_tetrahedron.obj": (4, 4, None),
+    "polygonfaces.obj": (5, 3, None),
+    "singlevn.obj": (4, 2, None),
+    "plane.ply": (4, 2, None),
+    "plane_tri.ply": (4, 2, None),
+    "cube_blender_uv.ply": (24, 12, None),
+}
+
+
+@pytest.mark.parametrize("name", sorted(REAL))
+def test_real_meshes_read_with_their_counts_and_volumes(name):
+    import trimesh
+
+    V, F = read_mesh(DATA / name)
+    n_v, n_f, volume = REAL[name]
+    assert V.shape == (n_v, 3) and F.shape == (n_f, 3)
+    assert F.min() >= 0 and F.max() < n_v
+    if volume is not None:  # the faces enclose the solid they should, consistently wound
+        assert abs(trimesh.Trimesh(V, F, process=False).volume) == pytest.approx(volume)
+    # an independent reader finds the same surface (area), whatever its vertex order
+    other = trimesh.load(DATA / name, force="mesh", process=False)
+    if name != "negative_indices.obj":
+        assert trimesh.Trimesh(V, F, process=False).area == pytest.approx(other.area)
+
+
+def test_negative_indices_are_the_same_box():
+    V1, F1 = read_mesh(DATA / "box.obj")
+    V2, F2 = read_mesh(DATA / "negative_indices.obj")
+    np.testing.assert_array_equal(V1, V2)
+    np.testing.assert_array_equal(F1, F2)
+
+
+def test_a_file_whose_only_f_is_in_a_group_name_has_no_faces():
+    with pytest.raises(FormatError, match="has no faces"):
+        read_mesh(DATA / "face_in_group_name.obj")
