@@ -6,7 +6,8 @@ import pytest
 from mhvlib.cli import main
 
 OUTPUTS = ["bones_a.png", "bones_b.png", "comparison_strip.png", "contact_gap.png",
-           "disc_positions.png", "edited.gif", "edited_a", "edited_b", "input_a", "input_b",
+           "disc_positions.png", "edited.gif", "edited.glb", "edited.mp4", "edited_a", "edited_b",
+           "input_a", "input_b",
            "report.json", "simultaneous_strip.png"]
 
 
@@ -26,6 +27,8 @@ def test_reproduce_writes_videos_figures_and_report(tmp_path, capsys):
         assert report["runtime_s"][key] >= 0
     assert (out / "comparison_strip.png").stat().st_size > 10_000
     assert (out / "edited.gif").read_bytes()[:6] == b"GIF89a"
+    assert (out / "edited.glb").read_bytes()[:4] == b"glTF"
+    assert (out / "edited.mp4").read_bytes()[4:8] == b"ftyp"
     assert not list(tmp_path.glob(".*"))  # no temporary folder left behind
     assert "done" in capsys.readouterr().err
     # a second run refuses to overwrite, with one line and status 2
