@@ -121,6 +121,14 @@ def _summary(tag: str, report: dict) -> None:
         f"{report['simultaneous']['max_contact_gap_mm']:.0f} mm, durations equalised "
         f"{report['duration_matched']['max_contact_gap_mm']:.0f} mm; max penetration "
         f"{report['after']['max_penetration_mm']:.2f} mm")
+    v = report.get("verdict")
+    if v is not None:
+        _progress(f"[{tag}] verdict: {'good' if v['passed'] else 'NOT GOOD'}")
+        for c in v["checks"]:
+            _progress(f"[{tag}]   {'pass' if c['passed'] else 'FAIL'}  {c['name']}: "
+                      f"{c['value']:.4g} {c['unit']} (at most {c['threshold']:g})")
+        for w in v["warnings"]:
+            _progress(f"[{tag}]   WARNING  {w}")
 
 
 def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | None, seed: int,
@@ -129,6 +137,7 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     from mhvlib.editing import EditParams, edit_pair
     from mhvlib.io import atomic_folder
     from mhvlib.metrics import edit_report
+    from mhvlib.verdict import verdict
 
     t0 = time.perf_counter()
     what = "reading and dressing the two takes" if key in REAL else "capturing the two performers"
@@ -151,6 +160,7 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     t = time.perf_counter()
     report = {"experiment": sc.name, "description": sc.description,
               **edit_report(result, sc.lateral)}
+    report["verdict"] = verdict(result, report).as_dict()
     report["runtime_s"]["metrics"] = round(time.perf_counter() - t, 3)
     report["runtime_s"]["capture"] = round(t_capture, 3)
     report["inputs"] = {
@@ -175,10 +185,12 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         folder = out / (f"{key}-separately" if args.separately else key)
         if folder.exists() and not args.overwrite:
             raise MHVError(f"{folder} exists; pass --overwrite to replace it")
+    good = True
     for key in keys:
-        _reproduce_one(key, out, args.overwrite, args.resolution, args.seed, not args.no_gif,
-                       args.separately)
-    return 0
+        report = _reproduce_one(key, out, args.overwrite, args.resolution, args.seed,
+                                not args.no_gif, args.separately)
+        good &= bool(report["verdict"]["passed"])
+    return 1 if args.strict and not good else 0
 
 
 def _ints(text: str | None, what: str) -> list[int] | None:
@@ -271,11 +283,31 @@ def _interest(video, bones: str | None, palm_bone: str | None, palm_normal: str 
     return Interest(names, palm_bone=palm_bone or names[-1], palm_normal=palm)
 
 
+def _thresholds(pairs: Sequence[str] | None):
+    """``["penetration_mm=3", ...]`` as :class:`mhvlib.verdict.Thresholds`."""
+    from dataclasses import fields
+
+    from mhvlib.verdict import Thresholds
+
+    names = [f.name for f in fields(Thresholds)]
+    values = {}
+    for pair in pairs or []:
+        name, _, value = pair.partition("=")
+        if name not in names:
+            raise ParameterError(f"--threshold {name}: unknown; one of {', '.join(names)}")
+        try:
+            values[name] = float(value)
+        except ValueError:
+            raise ParameterError(f"--threshold {pair!r}: the value must be a number") from None
+    return Thresholds(**values)
+
+
 def _cmd_edit(args: argparse.Namespace) -> int:
     from mhvlib.editing import EditParams, edit_pair
     from mhvlib.editing.scene import towards_partner
     from mhvlib.io import atomic_folder
     from mhvlib.metrics import edit_report
+    from mhvlib.verdict import verdict
 
     out = Path(args.out)
     if out.exists() and not args.overwrite:
@@ -305,11 +337,12 @@ def _cmd_edit(args: argparse.Namespace) -> int:
     except MHVError as exc:
         raise type(exc)(_flag_names(str(exc))) from None
     report = {"experiment": f"{videos[0].name} + {videos[1].name}", **edit_report(result)}
+    report["verdict"] = verdict(result, report, _thresholds(args.threshold)).as_dict()
     with atomic_folder(out, overwrite=args.overwrite) as tmp:
         _write_outputs(tmp, result, report, "edit", not args.no_gif)
     _summary("edit", report)
     _progress(f"[edit] done -> {out}")
-    return 0
+    return 1 if args.strict and not report["verdict"]["passed"] else 0
 
 
 def _cmd_import(args: argparse.Namespace) -> int:
@@ -364,6 +397,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="marching-cubes cells per stature (default: 150; 60 for CMU takes)")
     r.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     r.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
+    r.add_argument("--strict", action="store_true",
+                   help="exit with status 1 when the verdict is not good")
     r.add_argument("--separately", action="store_true",
                    help="real takes: move, turn and time-warp B first (issue 6, experiment 2)")
     r.set_defaults(func=_cmd_reproduce)
@@ -399,6 +434,11 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--segments-a", default=None, help="segment boundary frames of A, e.g. 11")
     e.add_argument("--segments-b", default=None, help="segment boundary frames of B")
     e.add_argument("--skip-posture", action="store_true", help="skip posture editing")
+    e.add_argument("--strict", action="store_true",
+                   help="exit with status 1 when the verdict is not good")
+    e.add_argument("--threshold", action="append", default=None, metavar="NAME=VALUE",
+                   help="a verdict threshold, e.g. penetration_mm=3 (repeatable; default: "
+                        "mhvlib.verdict.Thresholds)")
     e.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
     e.set_defaults(func=_cmd_edit)
     m = sub.add_parser("import", help="dress a BVH take into a 3D video folder")

@@ -48,7 +48,17 @@ def test_edit_two_saved_videos(tmp_path, capsys, high_five_low):
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["total_frames"] == 10 and report["after"]["max_contact_gap_mm"] <= 5.0
     assert len(load_video(tmp_path / "out" / "edited_a")) == 10
-    capsys.readouterr()
+    # the verdict is in the report and printed; --strict exits 1 on a bad one
+    v = report["verdict"]
+    assert [c["name"] for c in v["checks"]][:3] == ["contact gap", "surface gap", "penetration"]
+    assert "verdict:" in capsys.readouterr().err
+    loose = ["--threshold", "penetration_mm=1000", "--threshold", "surface_gap_mm=1000"]
+    assert main(args + ["--strict", "--overwrite", *loose]) == 0
+    tight = main(args + ["--strict", "--overwrite", *loose, "--threshold", "joint_change_deg=0"])
+    assert tight == 1  # a joint moved: no edit changes nothing
+    assert "FAIL  joint change" in capsys.readouterr().err
+    assert main(args + ["--overwrite", "--threshold", "speed=3"]) == 2
+    assert "--threshold speed" in capsys.readouterr().err
     # N outside [8, 13]: one line naming the range, status 2, nothing written
     bad = args[:6] + ["20", "--out", str(tmp_path / "bad"), "--no-gif"]
     assert main(bad) == 2

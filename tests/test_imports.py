@@ -27,7 +27,7 @@ LAYERS = {
     8: ("editing.result",),
     9: ("editing.stages",),
     10: ("editing.pipeline", "editing"),
-    11: ("metrics",),
+    11: ("metrics", "verdict"),
     12: ("viz",),
     13: ("cli",),
 }

@@ -125,6 +125,8 @@ class PanelState:
     gaps : dict of str -> (k,) float64
         Contact gap per contact frame, metres: the edit and both baselines.
     error : str
+    verdict : Verdict or None
+        The quick checks (no surface queries) of the result.
     """
 
     controls: Controls
@@ -133,6 +135,7 @@ class PanelState:
     ran: tuple[str, ...]
     gaps: dict
     error: str = ""
+    verdict: object = None
 
 
 def apply_controls(editor: Editor, controls: Controls, base: EditParams | None = None
@@ -144,6 +147,7 @@ def apply_controls(editor: Editor, controls: Controls, base: EditParams | None =
     panel can say what is wrong and keep the last good views.
     """
     from mhvlib.metrics import contact_gaps
+    from mhvlib.verdict import verdict
 
     try:
         cmds = controls.commands()
@@ -152,14 +156,31 @@ def apply_controls(editor: Editor, controls: Controls, base: EditParams | None =
         return PanelState(controls, None, f"cannot edit: {exc}", tuple(editor.ran), {},
                           str(exc))
     gaps = contact_gaps(result)
+    quick = verdict(result, surfaces=False)  # the surface queries are left to the report
     lines = [" ; ".join(f"segment {i + 1}: {c} ({c.kind}), N = {n}"
                         for i, (c, n) in enumerate(zip(cmds, controls.disc_counts))),
              f"{len(result.a)} frames (Σ N_i − {len(cmds) - 1} shared); re-ran: "
              f"{', '.join(editor.ran) or 'nothing'} in {result.runtime_s['total'] * 1000:.0f} ms",
              f"max contact gap: edited {gaps['after'].max() * 1000:.2f} mm, simultaneous "
              f"{gaps['simultaneous'].max() * 1000:.0f} mm, durations equalised "
-             f"{gaps['duration_matched'].max() * 1000:.0f} mm"]
-    return PanelState(controls, result, "\n".join(lines), tuple(editor.ran), gaps)
+             f"{gaps['duration_matched'].max() * 1000:.0f} mm",
+             str(quick)]
+    return PanelState(controls, result, "\n".join(lines), tuple(editor.ran), gaps, "", quick)
+
+
+def text_html(text: str) -> str:
+    """The panel's text as HTML: failed checks and warnings in red, passed ones in green."""
+    import html
+
+    out = []
+    for line in text.splitlines():
+        esc = html.escape(line).replace("  ", "&nbsp;&nbsp;")
+        if any(k in line for k in ("FAIL", "WARNING", "NOT GOOD", "cannot edit")):
+            esc = f'<span style="color:#c62828"><b>{esc}</b></span>'
+        elif line.strip().startswith("pass") or "verdict: good" in line:
+            esc = f'<span style="color:#2e7d32">{esc}</span>'
+        out.append(esc)
+    return "<br>".join(out)
 
 
 def _png(fig) -> bytes:
@@ -241,7 +262,7 @@ class EditorPanel:
     def update(self) -> PanelState:
         """Apply the widgets' controls and redraw (what every control change calls)."""
         state = apply_controls(self.editor, self.controls(), self.base)
-        self.text.value = "<br>".join(state.text.splitlines())
+        self.text.value = text_html(state.text)
         if state.result is None:
             return state
         r = state.result

@@ -1,0 +1,64 @@
+"""The verdict: it passes the paper's edits and catches the bad ones users made in the widget."""
+
+import numpy as np
+import pytest
+
+from mhvlib.editing import EditParams, PostureWeights, edit_pair
+from mhvlib.errors import ParameterError
+from mhvlib.metrics import edit_report
+from mhvlib.verdict import Thresholds, boundary_warnings, contact_timing, verdict
+
+
+def _edit(sc, commands, params=None, lateral=None):
+    return edit_pair(sc.a, sc.b, commands, sc.disc_counts, *sc.interests,
+                     sc.lateral if lateral is None else lateral, params=params)
+
+
+def test_the_paper_handshake_passes_but_for_its_coarse_hands(handshake_edit):
+    """At test resolution (45 cells per stature) the hands are two cells thick and pass
+    23 mm into each other (1.3 mm at the default 150): the verdict says so, and only that."""
+    v = verdict(handshake_edit, edit_report(handshake_edit))
+    assert [c.name for c in v.failed] == ["penetration"] and not v.warnings, str(v)
+    assert v.failed[0].value > 5.0
+    names = [c.name for c in v.checks]
+    assert names == ["contact gap", "surface gap", "penetration", "joint change",
+                     "distorted frames", "contact timing"]
+    assert "verdict: NOT GOOD" in str(v) and v.as_dict()["passed"] is False
+    quick = verdict(handshake_edit, surfaces=False)  # what the widget shows
+    assert [c.name for c in quick.checks] == ["contact gap", "joint change", "distorted frames",
+                                              "contact timing"]
+
+
+def test_weights_that_give_up_contact_fail(handshake_low):
+    bad = _edit(handshake_low, handshake_low.commands,
+                EditParams(posture=PostureWeights(lambdas=(10.0, 10.0, 1.0, 1.0))))
+    v = verdict(bad, surfaces=False)
+    assert not v.passed and "contact gap" in [c.name for c in v.failed]
+
+
+def test_a_command_that_leaves_the_hands_apart_at_a_shared_frame_is_warned(handshake_low):
+    assert boundary_warnings(["C0,-", "C0,0"]) and not boundary_warnings(["C0,0", "C-,-"])
+    r = _edit(handshake_low, ["C0,-", "C0,0"])
+    v = verdict(r, surfaces=False)
+    assert not v.passed and v.warnings and "segment 1 (C0,−)" in v.warnings[0]
+
+
+def test_the_high_five_is_on_time_and_thresholds_are_the_users(high_five_low):
+    r = _edit(high_five_low, high_five_low.commands, EditParams(skip_posture=True))
+    assert contact_timing(r) <= 1
+    strict = Thresholds(contact_gap_mm=0.0, joint_change_deg=0.0)
+    v = verdict(r, surfaces=False, thresholds=strict)
+    assert {c.name for c in v.failed} >= {"joint change"}
+    with pytest.raises(ParameterError, match="penetration_mm"):
+        Thresholds(penetration_mm=-1)
+
+
+def test_a_measured_report_is_judged_as_it_says(handshake_edit):
+    report = edit_report(handshake_edit)
+    report["after"] = {**report["after"], "max_penetration_mm": 0.5}
+    assert verdict(handshake_edit, report).passed
+    report["after"] = {**report["after"], "max_penetration_mm": 37.0}  # a Bandai-like result
+    v = verdict(handshake_edit, report)
+    assert [c.name for c in v.failed] == ["penetration"]
+    assert "FAIL  penetration: 37 mm" in str(v)
+    assert np.isfinite([c.value for c in v.checks]).all()
