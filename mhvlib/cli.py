@@ -249,11 +249,14 @@ def _load_take(path: str, fps: float | None, frames: str | None, flag: str,
     if p.suffix.lower() != ".bvh":
         video = load_video(p)
         a, b = _frame_range(frames, len(video), flag)
+        video = video if (a, b) == (0, len(video)) else video[a:b]
         if fps is not None and abs(fps - video.fps) > 1e-9:
-            raise ParameterError(f"{p} is a 3D video at {video.fps:g} fps; a video's meshes "
-                                 f"cannot be resampled to --fps {fps:g}: leave --fps out, or "
-                                 "give BVH takes")
-        return video if (a, b) == (0, len(video)) else video[a:b]
+            from mhvlib.resample import resample_video
+
+            _progress(f"[{p.name}] resampling {len(video)} frames from {video.fps:g} to "
+                      f"{fps:g} fps (the nearest captured mesh, skinned to slerped poses)")
+            video = resample_video(video, fps)
+        return video
     from data_synth.dress import dress  # the CLI is the one place mhvlib reaches data_synth
     from mhvlib.io import read_bvh
     from mhvlib.resample import resample_poses, resample_times
@@ -317,6 +320,11 @@ def _cmd_edit(args: argparse.Namespace) -> int:
     videos = [_load_take(path, fps, rng, flag, args.resolution, args.seed + k)
               for k, (path, rng, flag) in enumerate(((args.a, args.range_a, "--range-a"),
                                                      (args.b, args.range_b, "--range-b")))]
+    if abs(videos[0].fps - videos[1].fps) > 1e-9:  # two folders at two rates: B follows A
+        from mhvlib.resample import resample_video
+
+        _progress(f"[edit] resampling B from {videos[1].fps:g} to A's {videos[0].fps:g} fps")
+        videos[1] = resample_video(videos[1], videos[0].fps)
     interests = [_interest(v, bones or args.interest, args.palm_bone, args.palm_normal)
                  for v, bones in zip(videos, (args.interest_a, args.interest_b))]
     if args.lateral == "auto":  # the palm where the interest knows it, else towards the partner
@@ -414,7 +422,8 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--range-a", default=None, help="frames of A to edit, A:B (B exclusive)")
     e.add_argument("--range-b", default=None, help="frames of B to edit, A:B (B exclusive)")
     e.add_argument("--fps", type=float, default=None,
-                   help="frame rate BVH takes are resampled to (default: 30 with a BVH take)")
+                   help="frame rate both takes are resampled to (default: 30 with a BVH take; "
+                        "else A's)")
     e.add_argument("--resolution", type=float, default=60.0,
                    help="cells per stature of the body dressed on a BVH take (default: 60)")
     e.add_argument("--seed", type=int, default=0, help="random seed of the dressing (default: 0)")

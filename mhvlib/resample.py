@@ -3,9 +3,11 @@
 Root translations are interpolated linearly, joint rotations by spherical
 linear interpolation (scipy's ``Slerp``) joint by joint, so a resampled pose
 is always a valid pose and a rotation never shortcuts through the identity.
-Used for BVH takes and for the poses of a 3D video alike (a video's meshes
-cannot be resampled; its poses can, and :func:`data_synth.dress` or surface
-generation makes meshes for them).
+Used for BVH takes and for 3D videos alike: a video's captured meshes cannot
+be interpolated (every frame has its own topology), so :func:`resample_video`
+takes, for each new frame, the captured frame nearest in time and deforms it to
+the interpolated pose by skinning, as surface generation does
+(docs/method.md §5.4).
 """
 
 from __future__ import annotations
@@ -14,8 +16,11 @@ import numpy as np
 
 from mhvlib._checks import float_array
 from mhvlib.errors import ParameterError
+from mhvlib.skeleton import Pose
+from mhvlib.skinning import skin_between
+from mhvlib.video import Frame, Video3D
 
-__all__ = ["resample_poses", "resample_times"]
+__all__ = ["resample_poses", "resample_times", "resample_video"]
 
 
 def resample_times(n_frames: int, fps: float, new_fps: float) -> np.ndarray:
@@ -82,3 +87,32 @@ def resample_poses(root_positions: np.ndarray, rotations: np.ndarray, fps: float
     for j in range(r.shape[1]):
         out[:, j] = Slerp(src, Rotation.from_rotvec(r[:, j]))(times).as_rotvec()
     return root, out
+
+
+def resample_video(video: Video3D, fps: float) -> Video3D:
+    """The video replayed at ``fps``: interpolated poses, the nearest captured frame's mesh.
+
+    Each new frame's pose is :func:`resample_poses` of the video's poses; its
+    mesh is the captured frame nearest in time, skinned to that pose
+    (:func:`mhvlib.skinning.skin_between`), so every frame keeps a captured
+    surface and its own topology.
+
+    Parameters
+    ----------
+    video : Video3D
+    fps : float
+
+    Returns
+    -------
+    Video3D
+        ``floor(duration · fps) + 1`` frames at ``fps``.
+    """
+    times = resample_times(len(video), video.fps, fps)
+    root, rot = resample_poses(video.root_translations, video.rotations, video.fps, times)
+    frames = []
+    for t, r, q in zip(times, root, rot):
+        src = video.frames[min(round(t * video.fps), len(video) - 1)]
+        pose = Pose(r, q)
+        V = skin_between(video.skeleton, src.vertices, src.weights, src.pose, pose)
+        frames.append(Frame(V, src.faces, src.weights, pose))
+    return Video3D(tuple(frames), video.skeleton, float(fps), f"{video.name} @ {fps:g} fps")

@@ -16,8 +16,8 @@ PACKAGE = ROOT / "mhvlib"
 
 LAYERS = {
     0: ("errors", "_checks", "transforms", "meshing", "naming"),
-    1: ("skeleton", "resample"),
-    2: ("skinning", "video", "ik", "interest"),
+    1: ("skeleton",),
+    2: ("skinning", "video", "ik", "interest", "resample"),
     3: ("segmentation", "io"),
     4: ("mhv",),
     5: ("contact",),

@@ -74,7 +74,7 @@ class Editor:
         rates = {p.video.fps for p in self.performers}
         if len(rates) > 1:
             raise VideoError(f"the performers run at {sorted(rates)} fps; resample them to one "
-                             "rate first")
+                             "rate first (mhvlib.resample.resample_video)")
         ends = []
         for e in self.contact.ends:
             if not (0 <= e.performer < len(self.performers)
@@ -110,7 +110,7 @@ class Editor:
         """
         if len({v.fps for v in videos}) > 1:
             raise VideoError(f"A runs at {videos[0].fps} fps and B at {videos[1].fps} fps; "
-                             "resample one first")
+                             "resample one first (mhvlib.resample.resample_video)")
         t = time.perf_counter()
         given = [None] * len(videos) if segments is None else list(segments)
         perfs = [make_performer(v, i, lat, s)
