@@ -63,3 +63,16 @@ def test_panel_widgets_update_in_place(handshake_low):
     panel.lambdas[0].value = 2.0
     assert "posture 1" in panel.state.ran
     assert panel.sliders[0].min == 12 and panel.sliders[0].max == 16
+
+
+def test_the_panel_colours_what_fails(editor, handshake_low):
+    from mhvlib.viz.widgets import text_html
+
+    st = apply_controls(editor, controls_for(handshake_low.commands, handshake_low.disc_counts))
+    assert st.verdict is not None and "verdict:" in st.text
+    html = text_html("verdict: NOT GOOD\n  FAIL  contact gap: 56 mm\n  pass  joint change: 3 deg")
+    lines = html.split("<br>")
+    assert "#c62828" in lines[0] and "#c62828" in lines[1] and "#2e7d32" in lines[2]
+    bad = apply_controls(editor, Controls((15, 12), (("0", "0"), ("-", "0"))))  # C0,−; C0,0
+    assert bad.verdict is not None and bad.verdict.warnings  # C0,− then C0,0: apart at frame 14
+    assert "WARNING" in bad.text and "#c62828" in text_html(bad.text)
