@@ -44,6 +44,7 @@ __all__ = [
     "original_contact_points",
     "pair_metrics",
     "penetration_depth",
+    "physical_report",
     "played_frames",
     "rotation_angles_deg",
     "surface_gap",
@@ -305,6 +306,54 @@ def _second_difference_error(result: EditResult) -> float:
     return float(np.sqrt(np.mean(np.concatenate(errs) ** 2))) if errs else 0.0
 
 
+def physical_report(result: EditResult) -> dict:
+    """Foot skating, boundary jerk, contact area and penetrating fraction of an edit.
+
+    Foot skating and the jerk are measured on the edit and on the input over
+    the edited frames (what the capture itself does), per performer; contact
+    area (cm², both surfaces within 2 mm of the other) and the penetrating
+    vertex fraction per contact frame (:mod:`mhvlib.physical`).
+    """
+    from mhvlib.physical import boundary_jerk, contact_area, penetrating_fraction, video_foot_skate
+    from mhvlib.segmentation import interest_trajectory
+
+    skate, jerk = [], []
+    for k, (video, original, interest) in enumerate(zip(result.edited, result.originals,
+                                                        result.interests)):
+        segs = result.input_segments[k]
+        used = original[segs[0].start:segs[-1].stop + 1]
+        before = video_foot_skate(used)
+        after = video_foot_skate(video, before.floor)
+        skate.append({"performer": original.name, "edited_ratio": round(after.ratio, 4),
+                      "edited_max_slide_mm": round(after.max_slide * 1e3, 3),
+                      "input_ratio": round(before.ratio, 4),
+                      "input_max_slide_mm": round(before.max_slide * 1e3, 3)})
+        out_b = [s.start for s in result.segments[1:]]
+        in_b = [s.start - segs[0].start for s in segs[1:]]
+        entry = {"performer": original.name}
+        for name, traj, traj_in in (
+                ("interest", interest_trajectory(video, interest),
+                 interest_trajectory(used, interest)),
+                ("root", video.joint_positions()[:, 0], used.joint_positions()[:, 0])):
+            at, inside = boundary_jerk(traj, out_b)
+            at_in, inside_in = boundary_jerk(traj_in, in_b)
+            entry[name] = {"at_boundaries_mm": round(at * 1e3, 4),
+                           "inside_mm": round(inside * 1e3, 4),
+                           "input_at_boundaries_mm": round(at_in * 1e3, 4),
+                           "input_inside_mm": round(inside_in * 1e3, 4)}
+        jerk.append(entry)
+    ea, eb = result.edited
+    cf = result.contact_frames
+    return {
+        "foot_skate": skate,
+        "boundary_jerk_mm_per_frame2": jerk,
+        "contact_area_cm2": [round(contact_area(ea.frames[k], eb.frames[k]) * 1e4, 3)
+                             for k in cf],
+        "penetrating_fraction": [round(penetrating_fraction(ea.frames[k], eb.frames[k]), 6)
+                                 for k in cf],
+    }
+
+
 def edit_report(result: EditResult, lateral: object | None = None) -> dict:
     """Every measure of an edit and of both baselines, as a JSON-ready dict.
 
@@ -375,6 +424,7 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
             }
             for e in result.segment_edits
         ],
+        "physical": physical_report(result),
         "runtime_s": {k: round(v, 3) for k, v in result.runtime_s.items()},
     })
     return out

@@ -3,8 +3,9 @@
 An edit can bring the contact points together and still be a bad result:
 bodies passing through each other, an arm bent far from how it was captured,
 a surface stretched past the distortion threshold, the touch on the wrong
-frame, or a command sequence that asks two hands to touch at a frame where
-the previous segment left them apart.  :func:`verdict` measures each and
+frame, feet that skate more than the capture's, a jerk where segments meet,
+or a command sequence that asks two hands to touch at a frame where the
+previous segment left them apart.  :func:`verdict` measures each and
 says which fail; the CLI prints it (``--strict`` exits non-zero on a fail),
 ``report.json`` stores it and the editor widget colours it.
 """
@@ -43,6 +44,11 @@ class Thresholds:
         Output frames whose surface is over the distortion threshold.
     timing_frames : int, default: 1
         How far the closest approach of an instantaneous contact may be from its frame.
+    foot_skate_extra : float, default: 0
+        How much the edit's foot-skate ratio may exceed the input's own.
+    boundary_jerk_ratio : float, default: 1
+        The interest point's largest acceleration change at a segment boundary
+        over the largest inside the segments.
     """
 
     contact_gap_mm: float = 5.0
@@ -51,6 +57,8 @@ class Thresholds:
     joint_change_deg: float = 25.0
     frames_over_distortion: int = 0
     timing_frames: int = 1
+    foot_skate_extra: float = 0.0
+    boundary_jerk_ratio: float = 1.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -197,4 +205,36 @@ def verdict(result: EditResult, report: dict | None = None,
     checks.append(Check("contact timing", timing, t.timing_frames, "frames",
                         timing <= t.timing_frames,
                         "closest approach against the instantaneous contact's frame"))
+    phys = None if report is None else report.get("physical")
+    skate, jerk = (phys["foot_skate"], phys["boundary_jerk_mm_per_frame2"]) if phys else (
+        _skate_and_jerk(result))
+    worst = max(skate, key=lambda s: s["edited_ratio"] - s["input_ratio"])
+    limit = worst["input_ratio"] + t.foot_skate_extra
+    checks.append(Check("foot skating", worst["edited_ratio"], limit, "of frames",
+                        worst["edited_ratio"] <= limit + 1e-12,
+                        f"{worst['performer']}: a planted foot slides > 2.5 cm; the input's "
+                        f"own ratio is {worst['input_ratio']:.3g}"))
+    ratios = [j["interest"]["at_boundaries_mm"] / max(j["interest"]["inside_mm"], 1e-9)
+              for j in jerk]
+    checks.append(Check("boundary jerk", max(ratios, default=0.0), t.boundary_jerk_ratio,
+                        "x inside", max(ratios, default=0.0) <= t.boundary_jerk_ratio,
+                        "acceleration change where segments meet, against inside them"))
     return Verdict(tuple(checks), boundary_warnings(result.commands))
+
+
+def _skate_and_jerk(result: EditResult) -> tuple[list, list]:
+    from mhvlib.physical import boundary_jerk, video_foot_skate
+    from mhvlib.segmentation import interest_trajectory
+
+    skate, jerk = [], []
+    for k, (video, original, interest) in enumerate(zip(result.edited, result.originals,
+                                                        result.interests)):
+        segs = result.input_segments[k]
+        before = video_foot_skate(original[segs[0].start:segs[-1].stop + 1])
+        after = video_foot_skate(video, before.floor)
+        skate.append({"performer": original.name, "edited_ratio": after.ratio,
+                      "input_ratio": before.ratio})
+        at, inside = boundary_jerk(interest_trajectory(video, interest),
+                                   [s.start for s in result.segments[1:]])
+        jerk.append({"interest": {"at_boundaries_mm": at, "inside_mm": inside}})
+    return skate, jerk

@@ -18,7 +18,7 @@ LAYERS = {
     0: ("errors", "_checks", "transforms", "meshing", "naming"),
     1: ("skeleton",),
     2: ("skinning", "video", "ik", "interest", "resample"),
-    3: ("segmentation", "io"),
+    3: ("segmentation", "io", "physical"),
     4: ("mhv",),
     5: ("contact",),
     6: ("editing.track", "editing.position", "editing.posture", "editing.motion",

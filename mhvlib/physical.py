@@ -1,0 +1,193 @@
+"""Whether edited bodies behave like bodies: the measures animation papers report.
+
+* **foot skating** (:func:`foot_skate`): a foot within 5 cm of the floor that
+  slides more than 2.5 cm between two frames skates; the ratio is the share
+  of frames where some foot does, as in the motion-generation literature;
+* **acceleration jumps at segment boundaries** (:func:`boundary_jerk`): how
+  much the interest point's and the root's acceleration change across a
+  boundary, against the largest change inside the segments;
+* **contact area** (:func:`contact_area`): the surface of each body within
+  2 mm of the other;
+* **penetrating fraction** (:func:`penetrating_fraction`): the share of a
+  body's vertices inside the other (with :func:`mhvlib.metrics.penetration_depth`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib.errors import ParameterError
+from mhvlib.naming import find_joint
+from mhvlib.skeleton import Skeleton
+from mhvlib.video import Frame, Video3D
+
+__all__ = ["FootSkate", "boundary_jerk", "contact_area", "foot_joints", "foot_skate",
+           "penetrating_fraction", "video_foot_skate"]
+
+FLOOR_BAND = 0.05
+"""Metres above the floor within which a foot is planted."""
+SLIDE = 0.025
+"""Metres a planted foot may move between two frames before it skates."""
+
+
+def foot_joints(skeleton: Skeleton) -> np.ndarray:
+    """The feet of a skeleton, found by name (ankle or foot joint of each side), ``(k,) int64``.
+
+    The lowest joint below each foot (its toe or end site) stands in for it,
+    since that is what touches the floor; without named feet, the two lowest
+    leaves of the rest pose.
+    """
+    out = []
+    for side in ("right", "left"):
+        j = find_joint(skeleton.names, "foot", side)
+        if j is not None:
+            out.append(j)
+    if not out:
+        P = skeleton.joint_positions(np.zeros(3), np.zeros((skeleton.n_joints, 3)))
+        leaves = [j for j in range(skeleton.n_joints) if not len(skeleton.children(j))]
+        out = sorted(leaves, key=lambda j: P[j, 2])[:2]
+    return np.array(out, dtype=np.int64)
+
+
+@dataclass(frozen=True)
+class FootSkate:
+    """Foot skating of one video.
+
+    Attributes
+    ----------
+    ratio : float
+        Share of frame steps in which a planted foot slides more than 2.5 cm.
+    max_slide : float
+        Largest horizontal step of a planted foot, metres.
+    floor : float
+        The floor height used (the lowest foot over the take), metres.
+    """
+
+    ratio: float
+    max_slide: float
+    floor: float
+
+
+def foot_skate(positions: np.ndarray, floor: float | None = None,
+               band: float = FLOOR_BAND, slide: float = SLIDE) -> FootSkate:
+    """Foot skating from foot positions over a take.
+
+    Parameters
+    ----------
+    positions : (F, k, 3) float
+        World positions of the ``k`` feet per frame, z up.
+    floor : float, optional
+        Default: the lowest foot height over the take.
+    band, slide : float
+        Metres: a foot is planted within ``band`` of the floor in both frames
+        of a step; it skates when it moves more than ``slide`` in x, y.
+
+    Examples
+    --------
+    >>> P = np.zeros((4, 1, 3)); P[2:, 0, 0] = 0.03  # a planted foot slides 3 cm once
+    >>> s = foot_skate(P)
+    >>> round(s.ratio, 4), round(s.max_slide, 3)
+    (0.3333, 0.03)
+    """
+    P = np.asarray(positions, dtype=np.float64)
+    if P.ndim != 3 or P.shape[2] != 3 or P.shape[0] < 2:
+        raise ParameterError(f"foot positions must be (F >= 2, k, 3), got {P.shape}")
+    ground = float(P[..., 2].min()) if floor is None else float(floor)
+    planted = P[..., 2] <= ground + band
+    both = planted[1:] & planted[:-1]
+    step = np.linalg.norm(np.diff(P[..., :2], axis=0), axis=2)
+    moved = np.where(both, step, 0.0)
+    skating = (moved > slide).any(axis=1)
+    return FootSkate(float(skating.mean()), float(moved.max()), ground)
+
+
+def boundary_jerk(points: np.ndarray, boundaries: Sequence[int]) -> tuple[float, float]:
+    """The largest acceleration change at the boundaries and inside the segments.
+
+    Parameters
+    ----------
+    points : (F, 3) float
+        A trajectory (an interest point or the root) per frame.
+    boundaries : sequence of int
+        Frames shared by consecutive segments.
+
+    Returns
+    -------
+    at_boundaries, inside : float
+        ``max |a(k+1) − a(k−1)|`` over the boundary frames ``k``, and over every
+        other interior frame, with ``a`` the second difference per frame
+        (metres per frame²).  A ratio above 1 means the edit jerks where
+        segments meet more than the motion does anywhere else.
+
+    Examples
+    --------
+    >>> t = np.arange(9.0)
+    >>> P = np.stack([np.where(t < 4, t**2, 16 + 8 * (t - 4)), 0 * t, 0 * t], axis=1)
+    >>> [round(x, 3) for x in boundary_jerk(P, [4])]  # accelerate, then coast from frame 4
+    [2.0, 1.0]
+    """
+    P = np.asarray(points, dtype=np.float64)
+    if len(P) < 5:
+        return 0.0, 0.0
+    a = P[2:] - 2 * P[1:-1] + P[:-2]  # a[i] is the acceleration at frame i + 1
+    change = np.linalg.norm(a[2:] - a[:-2], axis=1)  # at frames 2 .. F-3
+    frames = np.arange(2, len(P) - 2)
+    at = np.isin(frames, np.asarray(boundaries, dtype=np.int64))
+    jumps = change[at]
+    rest = change[~at]
+    return (float(jumps.max()) if len(jumps) else 0.0,
+            float(rest.max()) if len(rest) else 0.0)
+
+
+def _vertex_areas(V: np.ndarray, F: np.ndarray) -> np.ndarray:
+    tri = np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1) / 2
+    area = np.zeros(len(V))
+    for k in range(3):
+        np.add.at(area, F[:, k], tri / 3.0)
+    return area
+
+
+def contact_area(a: Frame, b: Frame, within: float = 0.002) -> float:
+    """Surface of each mesh within ``within`` metres of the other, summed, m².
+
+    A vertex counts with a third of its faces' area when its distance to the
+    other surface (outside or inside) is at most ``within``.
+    """
+    import igl
+
+    total = 0.0
+    for p, q in ((a, b), (b, a)):
+        lo, hi = q.vertices.min(0) - within, q.vertices.max(0) + within
+        near = np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1)
+        if not near.any():
+            continue
+        d, _, _ = igl.point_mesh_squared_distance(p.vertices[near], q.vertices, q.faces)
+        close = np.zeros(p.n_vertices, dtype=bool)
+        close[np.flatnonzero(near)[np.sqrt(d) <= within]] = True
+        total += float(_vertex_areas(p.vertices, p.faces)[close].sum())
+    return total
+
+
+def penetrating_fraction(a: Frame, b: Frame, tolerance: float = 0.0) -> float:
+    """Share of both meshes' vertices deeper than ``tolerance`` inside the other."""
+    import igl
+
+    inside = 0
+    for p, q in ((a, b), (b, a)):
+        lo, hi = q.vertices.min(0), q.vertices.max(0)
+        near = np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1)
+        if near.any():
+            d, _, _, _ = igl.signed_distance(p.vertices[near], q.vertices, q.faces,
+                                             igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
+            inside += int((d < -tolerance).sum())
+    return inside / float(a.n_vertices + b.n_vertices)
+
+
+def video_foot_skate(video: Video3D, floor: float | None = None) -> FootSkate:
+    """:func:`foot_skate` of a video's feet (:func:`foot_joints`)."""
+    feet = foot_joints(video.skeleton)
+    return foot_skate(video.joint_positions()[:, feet], floor)
+

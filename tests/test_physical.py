@@ -1,0 +1,77 @@
+"""Physical plausibility measures against answers known by construction (mhvlib.physical)."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from mhvlib.physical import (
+    boundary_jerk,
+    contact_area,
+    foot_joints,
+    foot_skate,
+    penetrating_fraction,
+    video_foot_skate,
+)
+from mhvlib.skeleton import Pose
+from mhvlib.video import Frame
+
+
+def _box(lo, hi, subdivisions=0):
+    m = trimesh.creation.box(bounds=np.array([lo, hi], float))
+    for _ in range(subdivisions):
+        m = m.subdivide()
+    n = len(m.vertices)
+    return Frame(np.asarray(m.vertices, float), np.asarray(m.faces, np.int64), np.ones((n, 1)),
+                 Pose(np.zeros(3), np.zeros((1, 3))))
+
+
+def test_a_planted_foot_sliding_three_centimetres_in_one_frame_is_counted():
+    P = np.zeros((5, 2, 3))
+    P[3:, 0, 0] = 0.03  # foot 0 slides 3 cm between frames 2 and 3
+    P[:, 1, 2] = 0.2  # foot 1 is in the air...
+    P[2:, 1, 0] = 0.5  # ...so its move is no slide
+    s = foot_skate(P)
+    assert s.ratio == pytest.approx(1 / 4) and s.max_slide == pytest.approx(0.03)
+    P[3:, 0, 0] = 0.02  # 2 cm: under the 2.5 cm of the convention
+    assert foot_skate(P).ratio == 0.0
+    lifted = P.copy()
+    lifted[:, 0, 2] = 0.06  # 6 cm above the floor (the lowest foot, at 0): not planted
+    lifted[3:, 0, 0] = 0.03
+    assert foot_skate(lifted, floor=0.0).ratio == 0.0
+
+
+def test_acceleration_jumps_are_found_where_segments_meet():
+    t = np.arange(12.0)
+    smooth = np.stack([0.5 * t**2, 0 * t, 0 * t], axis=1)  # constant acceleration
+    assert boundary_jerk(smooth, [6]) == (0.0, 0.0)
+    kinked = smooth.copy()
+    kinked[6:, 1] = 0.1 * (t[6:] - 6) ** 2  # a sideways push starts at the boundary
+    at, inside = boundary_jerk(kinked, [6])
+    assert at == pytest.approx(0.2) and inside == pytest.approx(0.1)  # twice anything inside
+    at, inside = boundary_jerk(kinked, [7])
+    assert inside >= at
+
+
+def test_two_boxes_face_to_face_touch_over_their_face():
+    a = _box((0, 0, 0), (0.2, 0.2, 0.2), 5)
+    b = _box((0.2, 0, 0), (0.4, 0.2, 0.2), 5)
+    area = contact_area(a, b)
+    # both 20 x 20 cm faces, and at most the strip of one grid step (0.2 / 32 m) around them
+    h = 0.2 / 2**5
+    assert 2 * 0.04 <= area <= 2 * (0.04 + 0.8 * h)
+    apart = _box((0.21, 0, 0), (0.41, 0.2, 0.2), 5)
+    assert contact_area(a, apart) == 0.0
+
+
+def test_a_box_inside_another_penetrates_with_all_its_vertices():
+    inner, outer = _box((0.1, 0.1, 0.1), (0.2, 0.2, 0.2)), _box((0, 0, 0), (0.3, 0.3, 0.3))
+    frac = penetrating_fraction(inner, outer)
+    assert frac == pytest.approx(inner.n_vertices / (inner.n_vertices + outer.n_vertices))
+    assert penetrating_fraction(_box((0, 0, 0), (0.1, 0.1, 0.1)),
+                                _box((0.2, 0, 0), (0.3, 0.1, 0.1))) == 0.0
+
+
+def test_the_feet_of_a_performer_stay_put_in_the_paper_handshake(handshake_edit):
+    a = handshake_edit.a
+    assert [a.skeleton.names[j] for j in foot_joints(a.skeleton)] == ["r_ankle", "l_ankle"]
+    assert video_foot_skate(a).ratio == 0.0
