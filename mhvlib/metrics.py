@@ -31,6 +31,7 @@ from mhvlib.editing.track import contact_track
 from mhvlib.errors import ParameterError
 from mhvlib.interest import Interest
 from mhvlib.meshing import submesh
+from mhvlib.physical import penetration
 from mhvlib.transforms import r_to_R
 from mhvlib.video import Frame, Video3D
 
@@ -94,20 +95,9 @@ def penetration_depth(a: Frame, b: Frame, margin: float = 0.01) -> float:
     """Deepest vertex of either mesh inside the other, metres (0 when apart).
 
     Only vertices within ``margin`` of the other mesh's bounding box are
-    tested (the rest cannot be inside).
+    tested (the rest cannot be inside); see :func:`mhvlib.physical.penetration`.
     """
-    import igl
-
-    depth = 0.0
-    for p, q in ((a, b), (b, a)):
-        lo, hi = q.vertices.min(0) - margin, q.vertices.max(0) + margin
-        near = np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1)
-        if not near.any():
-            continue
-        d, _, _, _ = igl.signed_distance(p.vertices[near], q.vertices, q.faces,
-                                         igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-        depth = max(depth, float(-d.min()))
-    return max(depth, 0.0)
+    return penetration(a, b, margin)[0]
 
 
 def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray) -> float:
@@ -136,12 +126,15 @@ class PairMetrics:
         The output frames measured.
     contact_gap, surface_gap, penetration : (k,) float64
         Metres.
+    penetrating : (k,) float64
+        Share of both bodies' vertices inside the other.
     """
 
     frames: np.ndarray
     contact_gap: np.ndarray
     surface_gap: np.ndarray
     penetration: np.ndarray
+    penetrating: np.ndarray
 
     def as_dict(self) -> dict:
         mm = 1000.0
@@ -153,6 +146,7 @@ class PairMetrics:
             "max_surface_gap_mm": round(float(np.nanmax(self.surface_gap) * mm), 3),
             "penetration_mm": (self.penetration * mm).round(3).tolist(),
             "max_penetration_mm": round(float(self.penetration.max() * mm), 3),
+            "penetrating_fraction": self.penetrating.round(6).tolist(),
         }
 
 
@@ -174,13 +168,15 @@ def pair_metrics(frames_a: list[Frame], frames_b: list[Frame], points_a: np.ndar
     """
     cf = np.asarray(contact_frames, dtype=np.int64)
     gap = np.linalg.norm(points_a[cf] - points_b[cf], axis=1)
-    sg, pen = [], []
+    sg, pen, frac = [], [], []
     for k in cf:
         fa, fb = frames_a[k], frames_b[k]
         sg.append(surface_gap(fa, fb, interest_a.vertex_mask(fa, video_a.skeleton),
                               interest_b.vertex_mask(fb, video_b.skeleton)))
-        pen.append(penetration_depth(fa, fb))
-    return PairMetrics(cf, gap, np.array(sg), np.array(pen))
+        depth, share = penetration(fa, fb)
+        pen.append(depth)
+        frac.append(share)
+    return PairMetrics(cf, gap, np.array(sg), np.array(pen), np.array(frac))
 
 
 def original_contact_points(result: EditResult, lateral: object | None = None
@@ -306,13 +302,14 @@ def _second_difference_error(result: EditResult) -> float:
     return float(np.sqrt(np.mean(np.concatenate(errs) ** 2))) if errs else 0.0
 
 
-def physical_report(result: EditResult) -> dict:
+def physical_report(result: EditResult, after: PairMetrics | None = None) -> dict:
     """Foot skating, boundary jerk, contact area and penetrating fraction of an edit.
 
     Foot skating and the jerk are measured on the edit and on the input over
     the edited frames (what the capture itself does), per performer; contact
     area (cm², both surfaces within 2 mm of the other) and the penetrating
-    vertex fraction per contact frame (:mod:`mhvlib.physical`).
+    vertex fraction per contact frame (:mod:`mhvlib.physical`; from ``after``,
+    the edit's :func:`pair_metrics`, when given).
     """
     from mhvlib.physical import boundary_jerk, contact_area, penetrating_fraction, video_foot_skate
     from mhvlib.segmentation import interest_trajectory
@@ -322,12 +319,12 @@ def physical_report(result: EditResult) -> dict:
                                                         result.interests)):
         segs = result.input_segments[k]
         used = original[segs[0].start:segs[-1].stop + 1]
-        before = video_foot_skate(used)
-        after = video_foot_skate(video, before.floor)
-        skate.append({"performer": original.name, "edited_ratio": round(after.ratio, 4),
-                      "edited_max_slide_mm": round(after.max_slide * 1e3, 3),
-                      "input_ratio": round(before.ratio, 4),
-                      "input_max_slide_mm": round(before.max_slide * 1e3, 3)})
+        captured = video_foot_skate(used)
+        edited = video_foot_skate(video, captured.floor)
+        skate.append({"performer": original.name, "edited_ratio": round(edited.ratio, 4),
+                      "edited_max_slide_mm": round(edited.max_slide * 1e3, 3),
+                      "input_ratio": round(captured.ratio, 4),
+                      "input_max_slide_mm": round(captured.max_slide * 1e3, 3)})
         out_b = [s.start for s in result.segments[1:]]
         in_b = [s.start - segs[0].start for s in segs[1:]]
         entry = {"performer": original.name}
@@ -349,8 +346,9 @@ def physical_report(result: EditResult) -> dict:
         "boundary_jerk_mm_per_frame2": jerk,
         "contact_area_cm2": [round(contact_area(ea.frames[k], eb.frames[k]) * 1e4, 3)
                              for k in cf],
-        "penetrating_fraction": [round(penetrating_fraction(ea.frames[k], eb.frames[k]), 6)
-                                 for k in cf],
+        "penetrating_fraction": (after.penetrating.round(6).tolist() if after is not None else
+                                 [round(penetrating_fraction(ea.frames[k], eb.frames[k]), 6)
+                                  for k in cf]),
     }
 
 
@@ -424,7 +422,7 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
             }
             for e in result.segment_edits
         ],
-        "physical": physical_report(result),
+        "physical": physical_report(result, after),
         "runtime_s": {k: round(v, 3) for k, v in result.runtime_s.items()},
     })
     return out

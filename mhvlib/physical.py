@@ -25,7 +25,7 @@ from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame, Video3D
 
 __all__ = ["FootSkate", "boundary_jerk", "contact_area", "foot_joints", "foot_skate",
-           "penetrating_fraction", "video_foot_skate"]
+           "penetrating_fraction", "penetration", "video_foot_skate"]
 
 FLOOR_BAND = 0.05
 """Metres above the floor within which a foot is planted."""
@@ -171,19 +171,37 @@ def contact_area(a: Frame, b: Frame, within: float = 0.002) -> float:
     return total
 
 
-def penetrating_fraction(a: Frame, b: Frame, tolerance: float = 0.0) -> float:
-    """Share of both meshes' vertices deeper than ``tolerance`` inside the other."""
+def penetration(a: Frame, b: Frame, margin: float = 0.01) -> tuple[float, float]:
+    """How deep and how much two meshes pass into each other.
+
+    Returns
+    -------
+    depth : float
+        Deepest vertex of either mesh inside the other, metres (0 when apart).
+    fraction : float
+        Share of both meshes' vertices inside the other.
+
+    Only vertices within ``margin`` of the other mesh's bounding box are
+    tested (the rest cannot be inside); the sign is libigl's fast winding number.
+    """
     import igl
 
-    inside = 0
+    depth, inside = 0.0, 0
     for p, q in ((a, b), (b, a)):
-        lo, hi = q.vertices.min(0), q.vertices.max(0)
+        lo, hi = q.vertices.min(0) - margin, q.vertices.max(0) + margin
         near = np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1)
-        if near.any():
-            d, _, _, _ = igl.signed_distance(p.vertices[near], q.vertices, q.faces,
-                                             igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-            inside += int((d < -tolerance).sum())
-    return inside / float(a.n_vertices + b.n_vertices)
+        if not near.any():
+            continue
+        d, _, _, _ = igl.signed_distance(p.vertices[near], q.vertices, q.faces,
+                                         igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
+        depth = max(depth, float(-d.min()))
+        inside += int((d < 0).sum())
+    return max(depth, 0.0), inside / float(a.n_vertices + b.n_vertices)
+
+
+def penetrating_fraction(a: Frame, b: Frame) -> float:
+    """Share of both meshes' vertices inside the other (:func:`penetration`)."""
+    return penetration(a, b)[1]
 
 
 def video_foot_skate(video: Video3D, floor: float | None = None) -> FootSkate:

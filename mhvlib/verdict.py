@@ -210,7 +210,7 @@ def verdict(result: EditResult, report: dict | None = None,
         _skate_and_jerk(result))
     worst = max(skate, key=lambda s: s["edited_ratio"] - s["input_ratio"])
     limit = worst["input_ratio"] + t.foot_skate_extra
-    checks.append(Check("foot skating", worst["edited_ratio"], limit, "of frames",
+    checks.append(Check("foot skating", worst["edited_ratio"], limit, "of the steps",
                         worst["edited_ratio"] <= limit + 1e-12,
                         f"{worst['performer']}: a planted foot slides > 2.5 cm; the input's "
                         f"own ratio is {worst['input_ratio']:.3g}"))
