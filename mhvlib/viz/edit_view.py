@@ -87,9 +87,11 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):
             ax.bar(x, gap[0], color=colour, label=text)
             ax.text(x, gap[0] * 1.2, f"{m['max_contact_gap_mm']:.2f} mm", ha="center",
                     fontsize=8)
-        else:
-            ax.plot(m["frames"], gap, style, color=colour, marker="o" if len(gap) < 3 else None,
-                    lw=2, label=text)
+        else:  # lines only between measured frames that follow each other
+            f = np.asarray(m["frames"], dtype=float)
+            cut = np.flatnonzero(np.diff(f) > 1) + 1
+            ax.plot(np.insert(f, cut, np.nan), np.insert(gap, cut, np.nan), style,
+                    color=colour, marker="o", markersize=3, lw=2, label=text)
     ax.axhline(threshold_mm, color="black", lw=0.8)
     ax.text(ax.get_xlim()[0], threshold_mm * 1.15, f" {threshold_mm:g} mm", fontsize=8)
     ax.set_yscale("log")

@@ -168,6 +168,10 @@ def apply_controls(editor: Editor, controls: Controls, base: EditParams | None =
     return PanelState(controls, result, "\n".join(lines), tuple(editor.ran), gaps, "", quick)
 
 
+STALE = "3px dashed #c62828"
+"""Border of a view that shows an earlier edit than the controls (after a refused change)."""
+
+
 def text_html(text: str) -> str:
     """The panel's text as HTML: failed checks and warnings in red, passed ones in green."""
     import html
@@ -262,9 +266,15 @@ class EditorPanel:
     def update(self) -> PanelState:
         """Apply the widgets' controls and redraw (what every control change calls)."""
         state = apply_controls(self.editor, self.controls(), self.base)
-        self.text.value = text_html(state.text)
-        if state.result is None:
+        if state.result is None:  # refused: say so, and mark the views as the last good edit's
+            self.text.value = text_html(state.text + "\nWARNING  the views below still show the "
+                                        "last edit that ran, not these controls")
+            for view in (self.view, self.gap_plot, self.disc_plot):
+                view.layout.border = STALE
             return state
+        self.text.value = text_html(state.text)
+        for view in (self.view, self.gap_plot, self.disc_plot):
+            view.layout.border = None
         r = state.result
         self.frame.max = len(r.a) - 1
         self.frame.value = min(self.frame.value, self.frame.max)

@@ -62,6 +62,15 @@ def test_panel_widgets_update_in_place(handshake_low):
     assert "C+,− (continuous)" in panel.text.value
     panel.lambdas[0].value = 2.0
     assert "posture 1" in panel.state.ran
+    # a refused change leaves the views marked as the last good edit's, until one runs again
+    from mhvlib.viz.widgets import STALE
+
+    assert panel.faces[1][1].value == "-"
+    panel.faces[0][1].value = "-"  # C−,−: both trailing faces point the same way, refused
+    assert panel.state.error and "point the same way" in panel.state.error
+    assert panel.view.layout.border == STALE and "still show" in panel.text.value
+    panel.faces[0][1].value = "+"
+    assert panel.state.result is not None and panel.view.layout.border is None
     assert panel.sliders[0].min == 12 and panel.sliders[0].max == 16
 
 
