@@ -413,3 +413,22 @@ def test_fuzzed_obj_frames_raise_only_format_errors(tmp_path):
             assert V.shape[1] == 3 and F.shape[1] == 3
         except MHVError:
             pass
+
+
+def test_cmu_shoulder_rub_facts():
+    """CMU 22/23 take 09 (data/cmu/README.md): A's hands never come within 15 cm of B's
+    shoulder joints (no wrist bone, no flesh); closest 0.162 m (right) and 0.173 m (left)."""
+    a = read_bvh(CMU / "22_09.bvh", scale="cmu", up="y")
+    b = read_bvh(CMU / "23_09.bvh", scale="cmu", up="y")
+    assert a.n_frames == b.n_frames == 539 and a.fps == pytest.approx(120, abs=0.01)
+    pa, pb = a.joint_positions(), b.joint_positions()
+    shoulders = b.skeleton.indices(["LeftShoulder", "RightShoulder", "LeftArm", "RightArm",
+                                    "Neck", "Spine1"])
+    for side, closest, frame in (("Right", 0.162, 38), ("Left", 0.173, 25)):
+        hand = a.skeleton.indices([f"{side}Hand", f"{side}HandIndex1_end", f"{side[0]}Thumb_end"])
+        d = np.linalg.norm(pa[1:, hand][:, :, None] - pb[1:, shoulders][:, None], axis=3)
+        per_frame = d.min(axis=(1, 2))
+        assert per_frame.min() == pytest.approx(closest, abs=0.001)
+        assert int(np.argmin(per_frame)) + 1 == frame
+    # B sits: its root stays 0.75-0.77 m above the floor, A's about 1.05 m
+    assert 0.74 < pb[1:, 0, 2].min() and pb[1:, 0, 2].max() < 0.78
