@@ -42,6 +42,7 @@ __all__ = [
     "edit_report",
     "interpolated_original",
     "joint_change_deg",
+    "motion_report",
     "original_contact_points",
     "pair_metrics",
     "penetration_depth",
@@ -302,16 +303,14 @@ def _second_difference_error(result: EditResult) -> float:
     return float(np.sqrt(np.mean(np.concatenate(errs) ** 2))) if errs else 0.0
 
 
-def physical_report(result: EditResult, after: PairMetrics | None = None) -> dict:
-    """Foot skating, boundary jerk, contact area and penetrating fraction of an edit.
+def motion_report(result: EditResult) -> dict:
+    """Foot skating and boundary jerk of an edit, per performer, against its input.
 
-    Foot skating and the jerk are measured on the edit and on the input over
-    the edited frames (what the capture itself does), per performer; contact
-    area (cm², both surfaces within 2 mm of the other) and the penetrating
-    vertex fraction per contact frame (:mod:`mhvlib.physical`; from ``after``,
-    the edit's :func:`pair_metrics`, when given).
+    Both are measured on the edit and on the input over the edited frames
+    (what the capture itself does) (:mod:`mhvlib.physical`); no surface
+    queries, so cheap enough for an interactive view.
     """
-    from mhvlib.physical import boundary_jerk, contact_area, penetrating_fraction, video_foot_skate
+    from mhvlib.physical import boundary_jerk, video_foot_skate
     from mhvlib.segmentation import interest_trajectory
 
     skate, jerk = [], []
@@ -339,11 +338,22 @@ def physical_report(result: EditResult, after: PairMetrics | None = None) -> dic
                            "input_at_boundaries_mm": round(at_in * 1e3, 4),
                            "input_inside_mm": round(inside_in * 1e3, 4)}
         jerk.append(entry)
+    return {"foot_skate": skate, "boundary_jerk_mm_per_frame2": jerk}
+
+
+def physical_report(result: EditResult, after: PairMetrics | None = None) -> dict:
+    """:func:`motion_report`, plus contact area and penetrating fraction per contact frame.
+
+    Contact area: cm², both surfaces within 2 mm of the other; the
+    penetrating vertex fraction is taken from ``after``, the edit's
+    :func:`pair_metrics`, when given (:mod:`mhvlib.physical`).
+    """
+    from mhvlib.physical import contact_area, penetrating_fraction
+
     ea, eb = result.edited
     cf = result.contact_frames
     return {
-        "foot_skate": skate,
-        "boundary_jerk_mm_per_frame2": jerk,
+        **motion_report(result),
         "contact_area_cm2": [round(contact_area(ea.frames[k], eb.frames[k]) * 1e4, 3)
                              for k in cf],
         "penetrating_fraction": (after.penetrating.round(6).tolist() if after is not None else

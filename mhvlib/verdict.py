@@ -21,7 +21,7 @@ import numpy as np
 from mhvlib.contact import Command, parse_commands
 from mhvlib.editing.result import EditResult
 from mhvlib.errors import ParameterError
-from mhvlib.metrics import joint_change_deg, pair_metrics
+from mhvlib.metrics import joint_change_deg, motion_report, pair_metrics
 
 __all__ = ["Check", "Thresholds", "Verdict", "boundary_warnings", "contact_timing", "verdict"]
 
@@ -193,7 +193,8 @@ def verdict(result: EditResult, report: dict | None = None,
         pen = float(after["max_penetration_mm"])
         checks.append(Check("penetration", pen, t.penetration_mm, "mm",
                             pen <= t.penetration_mm, "deepest vertex of a body inside the other"))
-    jc = joint_change_deg(result)
+    jc = (float(report["max_joint_change_deg"]) if report and "max_joint_change_deg" in report
+          else joint_change_deg(result))
     checks.append(Check("joint change", jc, t.joint_change_deg, "deg", jc <= t.joint_change_deg,
                         "from the original at the same place along the axis"))
     over = sum(int(x.over_threshold.sum()) for e in result.segment_edits for x in e.ends)
@@ -206,8 +207,8 @@ def verdict(result: EditResult, report: dict | None = None,
                         timing <= t.timing_frames,
                         "closest approach against the instantaneous contact's frame"))
     phys = None if report is None else report.get("physical")
-    skate, jerk = (phys["foot_skate"], phys["boundary_jerk_mm_per_frame2"]) if phys else (
-        _skate_and_jerk(result))
+    phys = phys or motion_report(result)
+    skate, jerk = phys["foot_skate"], phys["boundary_jerk_mm_per_frame2"]
     worst = max(skate, key=lambda s: s["edited_ratio"] - s["input_ratio"])
     limit = worst["input_ratio"] + t.foot_skate_extra
     checks.append(Check("foot skating", worst["edited_ratio"], limit, "of the steps",
@@ -220,21 +221,3 @@ def verdict(result: EditResult, report: dict | None = None,
                         "x inside", max(ratios, default=0.0) <= t.boundary_jerk_ratio,
                         "acceleration change where segments meet, against inside them"))
     return Verdict(tuple(checks), boundary_warnings(result.commands))
-
-
-def _skate_and_jerk(result: EditResult) -> tuple[list, list]:
-    from mhvlib.physical import boundary_jerk, video_foot_skate
-    from mhvlib.segmentation import interest_trajectory
-
-    skate, jerk = [], []
-    for k, (video, original, interest) in enumerate(zip(result.edited, result.originals,
-                                                        result.interests)):
-        segs = result.input_segments[k]
-        before = video_foot_skate(original[segs[0].start:segs[-1].stop + 1])
-        after = video_foot_skate(video, before.floor)
-        skate.append({"performer": original.name, "edited_ratio": after.ratio,
-                      "input_ratio": before.ratio})
-        at, inside = boundary_jerk(interest_trajectory(video, interest),
-                                   [s.start for s in result.segments[1:]])
-        jerk.append({"interest": {"at_boundaries_mm": at, "inside_mm": inside}})
-    return skate, jerk
