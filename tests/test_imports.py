@@ -20,7 +20,7 @@ LAYERS = {
     2: ("skinning", "video", "ik", "interest", "resample"),
     3: ("segmentation", "io", "physical"),
     4: ("mhv",),
-    5: ("contact",),
+    5: ("contact", "templates"),
     6: ("editing.track", "editing.position", "editing.posture", "editing.motion",
         "editing.surface"),
     7: ("editing.scene",),
