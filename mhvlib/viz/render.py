@@ -196,10 +196,16 @@ def frame_strip(
         hl = None
         if highlight is not None:
             hl = [None if h is None else h[min(f[k], len(h) - 1)] for k, h in enumerate(highlight)]
-        title = labels[j] if labels is not None else "frame " + " / ".join(str(i) for i in f)
+        title = labels[j] if labels is not None else strip_label(videos, f)
         pictures.append(render_frames(videos, f, highlight=hl, bounds=bounds, title=title,
                                       **kwargs))
     return np.concatenate(pictures, axis=1)
+
+
+def strip_label(videos: Sequence[Video3D], frames: Sequence[int]) -> str:
+    """The caption of one picture: the frame each video actually shows (a shorter one holds
+    its last frame), e.g. ``"frame 21 / 26"`` for frame 26 of a 22- and a 27-frame video."""
+    return "frame " + " / ".join(str(min(int(f), len(v) - 1)) for v, f in zip(videos, frames))
 
 
 def show(image: np.ndarray, title: str | None = None, dpi: float = 110.0) -> None:

@@ -47,3 +47,11 @@ def test_command_text_and_picker():
         for fb in ("+", "-", "0"):
             a.value, b.value = fa, fb
             assert out.value == command_text(fa, fb)
+
+
+def test_strip_captions_name_the_frame_each_video_shows(handshake_low):
+    from mhvlib.viz.render import strip_label
+
+    a, b = handshake_low.a, handshake_low.b  # 22 and 27 frames
+    assert strip_label([a, b], [26, 26]) == "frame 21 / 26"  # A holds its last frame
+    assert strip_label([a, b], [3, 3]) == "frame 3 / 3"
