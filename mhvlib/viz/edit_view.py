@@ -16,7 +16,7 @@ from mhvlib.video import Video3D
 from mhvlib.viz.render import _bounds, frame_strip, render_frames
 
 __all__ = ["comparison_strip", "interest_masks", "plot_contact_gap", "plot_disc_positions",
-           "save_gif"]
+           "render_animation", "save_gif", "save_mp4", "strip_frames"]
 
 BASELINE_STYLE = {
     "after": ("edited", "#2ca02c", "-"),
@@ -30,17 +30,43 @@ def interest_masks(video: Video3D, interest) -> list[np.ndarray]:
     return [interest.vertex_mask(f, video.skeleton, i) for i, f in enumerate(video)]
 
 
+def strip_frames(result: EditResult, n: int = 6) -> np.ndarray:
+    """``n`` output frames to show, evenly spread, with every instantaneous contact among them.
+
+    A strip that samples frames 0, 4, 8, 12 of a punch touching at frame 6
+    never shows the touch: each touching frame replaces the nearest pick.
+
+    Returns
+    -------
+    (k,) int64, increasing
+    """
+    n_out = result.n_output_frames
+    picks = list(np.unique(np.linspace(0, n_out - 1, max(1, int(n))).round().astype(int)))
+    must = sorted({int(seg.start + cmd.touching_disc(seg.n_frames))
+                   for seg, cmd in zip(result.segments, result.commands)
+                   if not cmd.is_continuous})
+    for t in must:
+        if t in picks:
+            continue
+        free = [p for p in picks if p not in must]
+        if not free:
+            picks.append(t)
+            continue
+        picks[picks.index(min(free, key=lambda p: abs(p - t)))] = t
+    return np.array(sorted(set(picks)), dtype=np.int64)
+
+
 def comparison_strip(result: EditResult, n: int = 6, **kwargs) -> np.ndarray:
     """Originals played simultaneously (top) against the edited pair (bottom), ``n`` columns.
 
-    The interest volumes are highlighted; each row keeps one camera.
+    The interest volumes are highlighted; each row keeps one camera; the
+    columns include every instantaneous contact frame (:func:`strip_frames`).
 
     Returns
     -------
     image : (2 * height, n * width, 3) uint8
     """
-    n_out = result.n_output_frames
-    picks = np.unique(np.linspace(0, n_out - 1, max(1, int(n))).round().astype(int))
+    picks = strip_frames(result, n)
     fa, fb = baseline_frames(result, "simultaneous")
     top = frame_strip(
         [result.originals[0], result.originals[1]], [[int(fa[k]), int(fb[k])] for k in picks],

@@ -55,3 +55,16 @@ def test_strip_captions_name_the_frame_each_video_shows(handshake_low):
     a, b = handshake_low.a, handshake_low.b  # 22 and 27 frames
     assert strip_label([a, b], [26, 26]) == "frame 21 / 26"  # A holds its last frame
     assert strip_label([a, b], [3, 3]) == "frame 3 / 3"
+
+
+def test_strips_show_the_touching_frame_of_an_instantaneous_contact():
+    from data_synth import scenarios
+    from mhvlib.editing import edit_pair
+    from mhvlib.viz.edit_view import strip_frames
+
+    sc = scenarios.punch(seed=0, resolution=35)  # C+,0 then C0,−: touching at frame 6
+    r = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, *sc.interests, sc.lateral)
+    touch = r.segments[0].stop
+    picks = strip_frames(r, 4)
+    assert touch in picks.tolist() and len(picks) == 4
+    assert picks[0] == 0 and picks[-1] == r.n_output_frames - 1
