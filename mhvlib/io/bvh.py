@@ -331,8 +331,8 @@ def _frames(tk: _Tokens, path: Path, declared: int, width: int, assumed: dict) -
                               ) from None
     n = len(values) // width if width else declared
     if n != declared:
-        assumed["frames"] = (assumed.get("frames", "") + "; " if "frames" in assumed else "") + (
-            f"the header says {declared} frames, the data holds {n}: read {n}")
+        said = f"the header says {declared} frames, the data holds {n}: read {n}"
+        assumed["frames"] = f"{assumed['frames']}; {said}" if "frames" in assumed else said
     data = np.array(values, dtype=np.float64).reshape(n, width)
     if not np.all(np.isfinite(data)):
         bad = int(np.argwhere(~np.isfinite(data))[0, 0])
