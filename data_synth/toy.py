@@ -17,7 +17,7 @@ from mhvlib.interest import Interest
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["HAND", "SKELETON", "box", "hand_on_path", "line"]
+__all__ = ["ARM", "ARM_SKELETON", "HAND", "SKELETON", "arm_swing", "box", "hand_on_path", "line"]
 
 SKELETON = Skeleton(("root", "hand", "tip"), np.array([-1, 0, 1]),
                     np.array([[0.0, 0, 0], [0, 0, 0], [0.1, 0, 0]]))
@@ -57,3 +57,31 @@ def hand_on_path(path, root=(0.0, 0.0, 0.0), body: bool = True, fps: float = 10.
             W = np.concatenate([W, Wb])
         frames.append(Frame(V, F, W, Pose(p, np.zeros((3, 3)))))
     return Video3D(tuple(frames), SKELETON, fps=fps, name="toy hand")
+
+
+ARM_SKELETON = Skeleton(("pelvis", "shoulder", "elbow", "wrist", "tip"), np.array([-1, 0, 1, 2, 3]),
+                        np.array([[0.0, 0, 0], [0, -0.2, 0.5], [0, 0, -0.3], [0, 0, -0.25],
+                                  [0, 0, -0.1]]))
+"""A pelvis and one straight arm hanging from the shoulder: 0.65 m, shoulder to fingertip."""
+ARM = Interest(("elbow", "wrist", "tip"))
+"""The forearm and hand of :data:`ARM_SKELETON`; interest point: the fingertip."""
+
+
+def arm_swing(angles_deg, fps: float = 30.0, scale: float = 1.0, name: str = "toy arm"
+              ) -> Video3D:
+    """A video of :data:`ARM_SKELETON` whose straight arm is raised ``angles_deg`` (F,)
+    forward from hanging: the fingertip's arm raise is exactly ``1 − cos(angle)``.
+
+    The mesh is a small box on the pelvis (the arm raise reads only the skeleton).
+    """
+    a = np.deg2rad(np.asarray(angles_deg, dtype=np.float64))
+    sk = ARM_SKELETON if scale == 1.0 else ARM_SKELETON.scaled(scale)
+    V, F = box((0.0, 0.0, 0.0), size=(0.2, 0.3, 0.4), subdivisions=0)
+    W = np.zeros((len(V), sk.n_joints))
+    W[:, 0] = 1.0
+    frames = []
+    for x in a:
+        rot = np.zeros((sk.n_joints, 3))
+        rot[1] = (0.0, -x, 0.0)  # about -y: the hand goes to +x (forward) and up
+        frames.append(Frame(V, F, W, Pose(np.array([0.0, 0.0, 1.0 * scale]), rot)))
+    return Video3D(tuple(frames), sk, fps=fps, name=name)

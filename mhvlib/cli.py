@@ -263,7 +263,7 @@ def _load_take(path: str, fps: float | None, frames: str | None, flag: str,
 
     with warnings.catch_warnings():  # said below, once, as this command's own lines
         warnings.simplefilter("ignore", MHVWarning)
-        m = read_bvh(p)
+        m = read_bvh(p, drop_tpose=None)
     for key, said in m.assumed.items():
         _progress(f"[{p.name}] assumed {key}: {said}")
     a, b = _frame_range(frames, m.n_frames, flag)
@@ -305,49 +305,110 @@ def _thresholds(pairs: Sequence[str] | None):
     return Thresholds(**values)
 
 
-def _cmd_edit(args: argparse.Namespace) -> int:
-    from mhvlib.editing import EditParams, edit_pair
-    from mhvlib.editing.scene import towards_partner
-    from mhvlib.io import atomic_folder
-    from mhvlib.metrics import edit_report
-    from mhvlib.verdict import verdict
+def _takes(args: argparse.Namespace) -> list:
+    """Takes A and B loaded, cut to their ranges and brought to one frame rate."""
+    from mhvlib.plan import common_rate
 
-    out = Path(args.out)
-    if out.exists() and not args.overwrite:
-        raise MHVError(f"{out} exists; pass --overwrite to replace it")
     any_bvh = any(Path(x).suffix.lower() == ".bvh" for x in (args.a, args.b))
     fps = args.fps if args.fps is not None else (30.0 if any_bvh else None)
     videos = [_load_take(path, fps, rng, flag, args.resolution, args.seed + k)
               for k, (path, rng, flag) in enumerate(((args.a, args.range_a, "--range-a"),
                                                      (args.b, args.range_b, "--range-b")))]
-    if abs(videos[0].fps - videos[1].fps) > 1e-9:  # two folders at two rates: B follows A
-        from mhvlib.resample import resample_video
+    # two folders at two rates: B follows A
+    return common_rate(videos, progress=lambda m: _progress(f"[takes] {m}"))
 
-        _progress(f"[edit] resampling B from {videos[1].fps:g} to A's {videos[0].fps:g} fps")
-        videos[1] = resample_video(videos[1], videos[0].fps)
-    interests = [_interest(v, bones or args.interest, args.palm_bone, args.palm_normal)
-                 for v, bones in zip(videos, (args.interest_a, args.interest_b))]
+
+def _interests(args: argparse.Namespace, videos: list) -> list | None:
+    """The interests the flags name, or None when none does (the template's parts then)."""
+    if not (args.interest or args.interest_a or args.interest_b or args.palm_normal):
+        return None
+    return [_interest(v, bones or args.interest, args.palm_bone, args.palm_normal)
+            for v, bones in zip(videos, (args.interest_a, args.interest_b))]
+
+
+def _lateral(args: argparse.Namespace, videos: list, interests: list) -> object:
+    from mhvlib.editing.scene import towards_partner
+
     if args.lateral == "auto":  # the palm where the interest knows it, else towards the partner
         towards = towards_partner(videos)
-        lateral: object = tuple("palm" if it.palm_normal is not None else d
-                                for it, d in zip(interests, towards))
-    elif args.lateral == "palm":
-        lateral = "palm"
-    else:
-        lateral = np.array(_floats(args.lateral, "--lateral", 3))
+        return tuple("palm" if it.palm_normal is not None else d
+                     for it, d in zip(interests, towards))
+    if args.lateral == "palm":
+        return "palm"
+    return np.array(_floats(args.lateral, "--lateral", 3))
+
+
+def _find_plan(args: argparse.Namespace, videos: list):
+    from mhvlib.plan import make_plan
+
+    interests = _interests(args, videos)
+    lateral = "auto" if args.lateral == "auto" else _lateral(args, videos, interests or [])
+    plan = make_plan(videos, args.interaction, interests, lateral, tempo=args.tempo)
+    for line in str(plan).splitlines():
+        _progress(f"[plan] {line}")
+    return plan
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from mhvlib.plan import save_plan
+
+    plan = _find_plan(args, _takes(args))
+    if args.out:
+        save_plan(plan, args.out)
+        _progress(f"[plan] written to {args.out}; edit it, then: mhv edit A B --plan "
+                  f"{args.out} --out DIR")
+    return 0
+
+
+def _cmd_edit(args: argparse.Namespace) -> int:
+    from mhvlib.editing import EditParams, edit_pair
+    from mhvlib.io import atomic_folder, write_text_atomic
+    from mhvlib.metrics import edit_report
+    from mhvlib.plan import edit_plan, load_plan
+    from mhvlib.verdict import verdict
+
+    given = [f for f, v in (("--commands", args.commands), ("--interaction", args.interaction),
+                            ("--plan", args.plan)) if v is not None]
+    if len(given) != 1:
+        raise ParameterError("say what to edit with one of --interaction NAME (the plan is "
+                             "found), --plan plan.json, or --commands with --disc-counts; got "
+                             + (", ".join(given) or "none"))
+    if args.commands is not None and args.disc_counts is None:
+        raise ParameterError("--commands needs --disc-counts (N_i per segment, e.g. 13,11)")
+    if args.commands is None and (args.disc_counts or args.segments_a or args.segments_b):
+        raise ParameterError(f"{given[0]} sets the segments and N_i; --disc-counts and "
+                             "--segments-a/-b go with --commands (or edit the plan's JSON)")
+    out = Path(args.out)
+    if out.exists() and not args.overwrite:
+        raise MHVError(f"{out} exists; pass --overwrite to replace it")
+    videos = _takes(args)
+    params = EditParams(skip_posture=args.skip_posture)
+
+    def progress(message: str) -> None:
+        _progress(f"[edit] {message}")
+
+    plan = None
     try:
-        result = edit_pair(videos[0], videos[1], args.commands,
-                           _ints(args.disc_counts, "--disc-counts"), interests[0], interests[1],
-                           lateral, segments_a=_ints(args.segments_a, "--segments-a"),
-                           segments_b=_ints(args.segments_b, "--segments-b"),
-                           params=EditParams(skip_posture=args.skip_posture),
-                           progress=lambda m: _progress(f"[edit] {m}"))
+        if args.commands is None:
+            plan = _find_plan(args, videos) if args.plan is None else load_plan(args.plan)
+            result = edit_plan(videos, plan, params, progress)
+        else:
+            interests = (_interests(args, videos)
+                         or [_interest(v, None, None, None) for v in videos])
+            result = edit_pair(videos[0], videos[1], args.commands,
+                               _ints(args.disc_counts, "--disc-counts"), interests[0],
+                               interests[1], _lateral(args, videos, interests),
+                               segments_a=_ints(args.segments_a, "--segments-a"),
+                               segments_b=_ints(args.segments_b, "--segments-b"),
+                               params=params, progress=progress)
     except MHVError as exc:
         raise type(exc)(_flag_names(str(exc))) from None
     report = {"experiment": f"{videos[0].name} + {videos[1].name}", **edit_report(result)}
     report["verdict"] = verdict(result, report, _thresholds(args.threshold)).as_dict()
     with atomic_folder(out, overwrite=args.overwrite) as tmp:
         _write_outputs(tmp, result, report, "edit", not args.no_gif)
+        if plan is not None:
+            write_text_atomic(tmp / "plan.json", json.dumps(plan.as_dict(), indent=2) + "\n")
     _summary("edit", report)
     _progress(f"[edit] done -> {out}")
     return 1 if args.strict and not report["verdict"]["passed"] else 0
@@ -376,7 +437,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
     if path.suffix.lower() == ".bvh":
         with warnings.catch_warnings():  # printed below as lines of the summary
             warnings.simplefilter("ignore", MHVWarning)
-            m = read_bvh(path)
+            m = read_bvh(path, drop_tpose=None)
         P = m.joint_positions()
         print(f"{path.name}: BVH take, {m.n_frames} frames at {m.fps:g} fps "
               f"({max(m.n_frames - 1, 0) / m.fps:.2f} s), {m.skeleton.n_joints} joints "
@@ -392,7 +453,38 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _take_arguments(e: argparse.ArgumentParser, resolution: float = 60.0) -> None:
+    """The arguments that say which takes, which frames and which hands (edit and plan)."""
+    e.add_argument("a", help="take A (moved by position editing): a video folder or a .bvh file")
+    e.add_argument("b", help="take B: a video folder or a .bvh file")
+    e.add_argument("--range-a", default=None, help="frames of A to use, A:B (B exclusive)")
+    e.add_argument("--range-b", default=None, help="frames of B to use, A:B (B exclusive)")
+    e.add_argument("--fps", type=float, default=None,
+                   help="frame rate both takes are resampled to (default: 30 with a BVH take; "
+                        "else A's)")
+    e.add_argument("--resolution", type=float, default=resolution,
+                   help=f"cells per stature of the body dressed on a BVH take (default: "
+                        f"{resolution:g})")
+    e.add_argument("--seed", type=int, default=0, help="random seed of the dressing (default: 0)")
+    e.add_argument("--interest", default=None,
+                   help="interest bones of both takes, e.g. r_elbow,r_wrist (default: each "
+                        "take's right forearm and hand, found by name)")
+    e.add_argument("--interest-a", default=None, help="interest bones of A only")
+    e.add_argument("--interest-b", default=None, help="interest bones of B only")
+    e.add_argument("--palm-bone", default=None, help="bone of the palm (default: last interest "
+                   "bone)")
+    e.add_argument("--palm-normal", default=None,
+                   help="palm normal in the palm bone's frame, x,y,z (e.g. 0,0.978,-0.208 for "
+                        "data_synth's right hand); default: none")
+    e.add_argument("--lateral", default="auto",
+                   help='side of a 0 face that touches: "auto" (the palm where its normal is '
+                        'known, else towards the partner), "palm", or x,y,z (default: auto)')
+
+
 def _parser() -> argparse.ArgumentParser:
+    from mhvlib.templates import TEMPLATES
+
+    interactions = [name.replace(" ", "-") for name in TEMPLATES]
     p = argparse.ArgumentParser(prog="mhv", description=__doc__.split("\n\n")[0])
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = p.add_subparsers(dest="command", required=True)
@@ -411,35 +503,20 @@ def _parser() -> argparse.ArgumentParser:
                    help="real takes: move, turn and time-warp B first (issue 6, experiment 2)")
     r.set_defaults(func=_cmd_reproduce)
     e = sub.add_parser("edit", help="edit two takes into contact (docs/method.md §5)")
-    e.add_argument("a", help="take A (moved by position editing): a video folder or a .bvh file")
-    e.add_argument("b", help="take B: a video folder or a .bvh file")
-    e.add_argument("--commands", required=True,
-                   help='one command per segment, e.g. "C0,0;C0,0"')
-    e.add_argument("--disc-counts", "--frames", dest="disc_counts", required=True,
+    _take_arguments(e)
+    what = e.add_argument_group("what to edit (one of)")
+    what.add_argument("--interaction", default=None, choices=interactions,
+                      help="find the plan for this interaction from the takes' own motion "
+                           "(docs/method.md §7.2)")
+    what.add_argument("--plan", default=None, help="a plan JSON written by `mhv plan`")
+    what.add_argument("--commands", default=None,
+                      help='one command per segment, e.g. "C0,0;C0,0" (with --disc-counts)')
+    e.add_argument("--disc-counts", "--frames", dest="disc_counts", default=None,
                    help="N_i per segment, e.g. 13,11 (--frames is the older name)")
+    e.add_argument("--tempo", default="a", choices=("a", "b", "mean"),
+                   help="with --interaction: whose tempo sets N_i (default: a)")
     e.add_argument("--out", required=True, help="output folder")
     e.add_argument("--overwrite", action="store_true", help="replace an existing result")
-    e.add_argument("--range-a", default=None, help="frames of A to edit, A:B (B exclusive)")
-    e.add_argument("--range-b", default=None, help="frames of B to edit, A:B (B exclusive)")
-    e.add_argument("--fps", type=float, default=None,
-                   help="frame rate both takes are resampled to (default: 30 with a BVH take; "
-                        "else A's)")
-    e.add_argument("--resolution", type=float, default=60.0,
-                   help="cells per stature of the body dressed on a BVH take (default: 60)")
-    e.add_argument("--seed", type=int, default=0, help="random seed of the dressing (default: 0)")
-    e.add_argument("--interest", default=None,
-                   help="interest bones of both takes, e.g. r_elbow,r_wrist (default: each "
-                        "take's right forearm and hand, found by name)")
-    e.add_argument("--interest-a", default=None, help="interest bones of A only")
-    e.add_argument("--interest-b", default=None, help="interest bones of B only")
-    e.add_argument("--palm-bone", default=None, help="bone of the palm (default: last interest "
-                   "bone)")
-    e.add_argument("--palm-normal", default=None,
-                   help="palm normal in the palm bone's frame, x,y,z (e.g. 0,0.978,-0.208 for "
-                        "data_synth's right hand); default: none")
-    e.add_argument("--lateral", default="auto",
-                   help='side of a 0 face that touches: "auto" (the palm where its normal is '
-                        'known, else towards the partner), "palm", or x,y,z (default: auto)')
     e.add_argument("--segments-a", default=None, help="segment boundary frames of A, e.g. 11")
     e.add_argument("--segments-b", default=None, help="segment boundary frames of B")
     e.add_argument("--skip-posture", action="store_true", help="skip posture editing")
@@ -450,6 +527,15 @@ def _parser() -> argparse.ArgumentParser:
                         "mhvlib.verdict.Thresholds)")
     e.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
     e.set_defaults(func=_cmd_edit)
+    n = sub.add_parser("plan", help="find the phases, commands and N_i of two takes of one "
+                       "interaction (docs/method.md §7.2)")
+    _take_arguments(n, resolution=20.0)
+    n.add_argument("--interaction", required=True, choices=interactions,
+                   help="the interaction template (mhvlib.templates)")
+    n.add_argument("--tempo", default="a", choices=("a", "b", "mean"),
+                   help="whose tempo sets N_i (default: a)")
+    n.add_argument("--out", default=None, help="write the plan to this JSON file")
+    n.set_defaults(func=_cmd_plan)
     m = sub.add_parser("import", help="dress a BVH take into a 3D video folder")
     m.add_argument("take", help="a .bvh file")
     m.add_argument("--out", required=True, help="output folder")

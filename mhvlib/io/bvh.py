@@ -411,8 +411,34 @@ def _drop_still_roots(j: int, channels: list, data: np.ndarray, off: np.ndarray,
     return world, G @ R[:, j], world[0] if len(world) else P + G @ off[j]
 
 
+CALIBRATION_JUMP_DEG = 30.0
+"""A first frame whose pose jumps more than this to the next may be a calibration pose."""
+
+
+def calibration_jump(rotations: np.ndarray) -> tuple[float, float]:
+    """Largest joint turn from frame 0 to 1, and the median of that over later steps (degrees).
+
+    Parameters
+    ----------
+    rotations : (F, J, 3) float
+        Rotation vectors.
+
+    Returns
+    -------
+    (float, float)
+        ``(0, 0)`` for a take of fewer than 4 frames.
+    """
+    r = np.asarray(rotations, dtype=np.float64)
+    if len(r) < 4:
+        return 0.0, 0.0
+    a = Rotation.from_rotvec(r[:-1].reshape(-1, 3))
+    b = Rotation.from_rotvec(r[1:].reshape(-1, 3))
+    step = np.degrees((a.inv() * b).magnitude()).reshape(len(r) - 1, -1).max(axis=1)
+    return float(step[0]), float(np.median(step[1:]))
+
+
 def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str | None = None,
-             drop_tpose: bool = False) -> BVHMotion:
+             drop_tpose: bool | None = False) -> BVHMotion:
     """Read a BVH file.
 
     Parameters
@@ -425,8 +451,11 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
     up : {"y", "z"} or None, default: None
         The file's up axis; ``None`` infers it from the rest pose (the feet
         to the head) and says so.  The result is always z up.
-    drop_tpose : bool, default: False
-        Drop frame 0 (a T-pose calibration frame in CMU files).
+    drop_tpose : bool or None, default: False
+        Drop frame 0 (a T-pose calibration frame in CMU and many exporters'
+        files).  ``None`` drops it when it is one (:func:`calibration_jump`:
+        some joint turns over 30° to frame 1, over ten times the take's median
+        step) and says so in ``assumed``.
 
     Raises
     ------
@@ -510,6 +539,12 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         root = root @ C.T
     rot = Rotation.from_matrix(R.reshape(-1, 3, 3)).as_rotvec().reshape(F, J, 3) if F else \
         np.zeros((0, J, 3))
+    if drop_tpose is None:
+        jump, median = calibration_jump(rot)
+        drop_tpose = jump > CALIBRATION_JUMP_DEG and jump > 10 * median
+        if drop_tpose:
+            assumed["first frame"] = (f"a calibration pose, dropped (a joint turns {jump:.0f}° "
+                                      f"to frame 1, the take's median step is {median:.1f}°)")
     if drop_tpose:
         if F < 2:
             raise FormatError(f"{path}: {F} frame(s) only; there is no T-pose to drop")
@@ -520,8 +555,9 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         raise FormatError(f"{path}: {exc}") from None
     if assumed:
         said = "; ".join(f"{k}: {v}" for k, v in assumed.items())
-        warnings.warn(f"{path.name}: {said}. Pass scale= and up= to read_bvh to state the unit "
-                      "and the up axis", MHVWarning, stacklevel=2)
+        warnings.warn(f"{path.name}: {said}. Pass scale=, up= (and drop_tpose=) to read_bvh "
+                      "to state the unit, the up axis (and the calibration frame)", MHVWarning,
+                      stacklevel=2)
     return BVHMotion(sk, root - off[0], rot, 1.0 / dt, s, tuple(channels), up, assumed)
 
 

@@ -432,3 +432,23 @@ def test_cmu_shoulder_rub_facts():
         assert int(np.argmin(per_frame)) + 1 == frame
     # B sits: its root stays 0.75-0.77 m above the floor, A's about 1.05 m
     assert 0.74 < pb[1:, 0, 2].min() and pb[1:, 0, 2].max() < 0.78
+
+
+def test_a_calibration_first_frame_is_found_and_said(tmp_path):
+    """CMU's frame 0 is a T-pose; drop_tpose=None finds it by the jump to frame 1."""
+    from mhvlib.io.bvh import calibration_jump
+
+    with pytest.warns(MHVWarning, match="first frame: a calibration pose, dropped"):
+        m = read_bvh(CMU / "18_01.bvh", scale="cmu", up="y", drop_tpose=None)
+    full = read_bvh(CMU / "18_01.bvh", scale="cmu", up="y")
+    assert m.n_frames == full.n_frames - 1 == 303
+    np.testing.assert_array_equal(m.rotations, full.rotations[1:])
+    jump, median = calibration_jump(full.rotations)
+    assert jump > 150 and median < 3
+    # a take that starts moving: nothing dropped, nothing said
+    moving = full.rotations[1:]
+    path = tmp_path / "moving.bvh"
+    write_bvh(path, full.skeleton, full.root_positions[1:], moving, full.fps)
+    kept = read_bvh(path, scale="m", up="y", drop_tpose=None)
+    assert kept.n_frames == 303 and "first frame" not in kept.assumed
+    assert calibration_jump(moving[:3]) == (0.0, 0.0)
