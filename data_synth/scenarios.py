@@ -14,7 +14,6 @@ the facing disagree with a consistent contact.
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,7 +23,6 @@ from data_synth import motions
 from data_synth.capture import placement, record
 from data_synth.performer import make_performer
 from mhvlib.interest import Interest
-from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
 __all__ = ["SCENARIOS", "Scenario", "Separately", "cmu_handshake", "cmu_high_five", "dap",
@@ -228,86 +226,75 @@ def _resample(m, times: np.ndarray):
 
 
 def _cmu_pair(files: tuple[str, str], step: int, resolution: float, seed: int, mode: str,
-              separately: Separately | None = None):
+              separately: Separately | None = None) -> tuple[Video3D, Video3D]:
     from data_synth.dress import dress
-    from mhvlib.interest import find_hand
     from mhvlib.io import read_bvh
 
-    videos, warp = [], None
+    videos = []
     for k, f in enumerate(files):
         # frame 0 is a T-pose; unit and up axis as data/cmu/README.md states them
         m = read_bvh(CMU / f"{f}.bvh", scale="cmu", up="y", drop_tpose=True)
         fps = m.fps / step
         if k == 1 and separately is not None:
-            warp = separately.source_times((m.n_frames - 1) / m.fps, fps)
-            root, rot = _resample(m, warp)
+            root, rot = _resample(m, separately.source_times((m.n_frames - 1) / m.fps, fps))
         else:
             root, rot = m.root_positions[::step], m.rotations[::step]
         videos.append(dress(m.skeleton, root, rot, fps, mode, seed + k, resolution, name=f))
     a, b = videos
     if separately is not None:
         b = b.transformed(separately.placement(b.joint_positions()[:, 0].mean(axis=0)))
-    # no palm normal in BVH: the 0 faces touch on the side towards the partner
-    from mhvlib.editing.scene import towards_partner
-
-    return a, b, find_hand(a.skeleton), find_hand(b.skeleton), towards_partner([a, b]), warp
+    return a, b
 
 
-def _frame_at(t: float, fps: float, n: int, warp: np.ndarray | None) -> int:
-    """The frame showing capture time ``t`` (s): through B's warp if it was replayed."""
-    f = round(t * fps) if warp is None else int(np.argmin(np.abs(warp - t)))
-    return min(max(f, 0), n - 1)
+def _planned(name: str, videos: tuple[Video3D, Video3D], interaction: str, description: str,
+             phases: tuple[str, ...] | None = None) -> Scenario:
+    """A real pair's scenario from the plan the library finds (mhvlib.plan): no phase
+    table, no knowledge of how B was moved or time-warped."""
+    from mhvlib.plan import make_plan
 
-
-def _segments(frames: list[int]) -> tuple[Segment, ...]:
-    return tuple(Segment(x, y) for x, y in itertools.pairwise(frames))
+    plan = make_plan(videos, interaction, phases=phases)
+    lateral = tuple(x if isinstance(x, str) else np.asarray(x) for x in plan.lateral)
+    return Scenario(name, videos, tuple(str(c) for c in plan.commands), plan.disc_counts,
+                    plan.interests,
+                    tuple(tuple(s.n_frames for s in segs) for segs in plan.segments), lateral,
+                    description, plan.segments)
 
 
 def cmu_handshake(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
                   step: int = 6, separately: Separately | None = None) -> Scenario:
     """CMU subjects 18 and 19, take 01: a real handshake captured together.
 
-    Played at 120 / ``step`` fps (20 by default).  The phases of table 1's
-    handshake row, read off the take (data/cmu/README.md): the hands rise to
-    meet until 0.56 s (``C+,+``), shake up and down until 1.68 s (``C0,0`` on
-    three monotonic pieces, cut at 0.9 s and 1.25 s), then drop (``C−,−``).
-    As captured (experiment 1): the same boundaries for both (one clock) and
-    ``N_i`` equal to the segment lengths keep the capture's timing; the edit
-    only closes the gap the dropped wrist bone leaves (0.23-0.29 m).  With
-    ``separately`` (experiment 2) B is moved, turned and time-warped first
-    (:class:`Separately`), and ``N_i`` are A's lengths.
+    Played at 120 / ``step`` fps (20 by default).  The edit is the plan
+    :func:`mhvlib.plan.make_plan` finds for a handshake from each take's own
+    motion: the reach (``C+,+``), the shake's monotonic pieces (``C0,0``)
+    and the release (``C−,−``), ``N_i`` at A's tempo.  As captured
+    (experiment 1) the edit only closes the gap the dropped wrist bone leaves
+    (0.23-0.29 m, data/cmu/README.md); with ``separately`` (experiment 2) B
+    is moved, turned and time-warped first (:class:`Separately`), and the plan
+    knows nothing of it.
     """
-    a, b, ia, ib, lateral, warp = _cmu_pair(("18_01", "19_01"), step, resolution, seed, mode,
-                                            separately)
-    times = (0.0, 0.56, 0.9, 1.25, 1.68)
-    sa = _segments([_frame_at(t, a.fps, len(a), None) for t in times] + [len(a) - 1])
-    sb = _segments([_frame_at(t, b.fps, len(b), warp) for t in times] + [len(b) - 1])
-    n = tuple(s.n_frames for s in sa)
     tag = "separately" if separately is not None else "as captured"
-    return Scenario("cmu_handshake", (a, b), ("C+,+", "C0,0", "C0,0", "C0,0", "C-,-"), n,
-                    (ia, ib), (n, tuple(s.n_frames for s in sb)), lateral,
-                    f"CMU 18/19 take 01: a real handshake, {tag}, edited into contact.",
-                    (sa, sb))
+    return _planned("cmu_handshake",
+                    _cmu_pair(("18_01", "19_01"), step, resolution, seed, mode, separately),
+                    "handshake",
+                    f"CMU 18/19 take 01: a real handshake, {tag}, edited into contact.")
 
 
 def cmu_high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
                   step: int = 6, separately: Separately | None = None) -> Scenario:
     """CMU subjects 20 and 21, take 11: a real high five captured together.
 
-    One ``C+,+`` segment: both right hands rise from 0.4 s to the slap at
-    1.10 s (about 1.6 m high), the same frames for both as captured; posture
-    editing is skipped, as in the paper's high five.  ``separately`` as for
-    :func:`cmu_handshake`.
+    The plan's reach to the slap (``C+,+``), one segment as in the paper's
+    high five; the withdrawal after it is left out (an edited ``C−,−`` from a
+    contact this high asks the arm for more than it has: the verdict fails it
+    on joint change).  ``separately`` as for :func:`cmu_handshake`.
     """
-    a, b, ia, ib, lateral, warp = _cmu_pair(("20_11", "21_11"), step, resolution, seed, mode,
-                                            separately)
-    sa = _segments([_frame_at(t, a.fps, len(a), None) for t in (0.4, 1.10)])
-    sb = _segments([_frame_at(t, b.fps, len(b), warp) for t in (0.4, 1.10)])
     tag = "separately" if separately is not None else "as captured"
-    return Scenario("cmu_high_five", (a, b), ("C+,+",), (sa[0].n_frames,), (ia, ib),
-                    ((sa[0].n_frames,), (sb[0].n_frames,)), lateral,
+    return _planned("cmu_high_five",
+                    _cmu_pair(("20_11", "21_11"), step, resolution, seed, mode, separately),
+                    "high five",
                     f"CMU 20/21 take 11: a real high five, {tag}, edited into contact.",
-                    (sa, sb), skip_posture=True)
+                    phases=("reach",))
 
 
 SCENARIOS = {"handshake": handshake, "high_five": high_five, "push": push, "punch": punch,

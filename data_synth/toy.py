@@ -72,16 +72,23 @@ def arm_swing(angles_deg, fps: float = 30.0, scale: float = 1.0, name: str = "to
     """A video of :data:`ARM_SKELETON` whose straight arm is raised ``angles_deg`` (F,)
     forward from hanging: the fingertip's arm raise is exactly ``1 − cos(angle)``.
 
-    The mesh is a small box on the pelvis (the arm raise reads only the skeleton).
+    The mesh is a box on the pelvis and a box around the hand (wrist to fingertip),
+    rigid on their joints.
     """
     a = np.deg2rad(np.asarray(angles_deg, dtype=np.float64))
     sk = ARM_SKELETON if scale == 1.0 else ARM_SKELETON.scaled(scale)
-    V, F = box((0.0, 0.0, 0.0), size=(0.2, 0.3, 0.4), subdivisions=0)
-    W = np.zeros((len(V), sk.n_joints))
-    W[:, 0] = 1.0
+    Vb, Fb = box((0.0, 0.0, 0.0), size=(0.2, 0.3, 0.4), subdivisions=0)
+    Vh, Fh = box((0.0, 0.0, 0.0), size=(0.04, 0.08, 0.14 * scale), subdivisions=1)
+    F = np.concatenate([Fb, Fh + len(Vb)])
+    W = np.zeros((len(Vb) + len(Vh), sk.n_joints))
+    W[:len(Vb), 0] = 1.0
+    W[len(Vb):, 3] = 1.0
     frames = []
     for x in a:
         rot = np.zeros((sk.n_joints, 3))
         rot[1] = (0.0, -x, 0.0)  # about -y: the hand goes to +x (forward) and up
-        frames.append(Frame(V, F, W, Pose(np.array([0.0, 0.0, 1.0 * scale]), rot)))
+        pose = Pose(np.array([0.0, 0.0, 1.0 * scale]), rot)
+        G = sk.fk_pose(pose)
+        hand = Vh @ G[3, :3, :3].T + 0.5 * (G[3, :3, 3] + G[4, :3, 3])
+        frames.append(Frame(np.concatenate([Vb + G[0, :3, 3], hand]), F, W, pose))
     return Video3D(tuple(frames), sk, fps=fps, name=name)

@@ -58,6 +58,7 @@ from mhvlib.video import Video3D
 
 __all__ = [
     "ACTIVE",
+    "CONTACT_LEVEL",
         "REST_BAND",
     "REST_RAISE",
     "SETTLE",
@@ -78,6 +79,10 @@ REST_BAND = 0.1
 SETTLE = 0.2
 """The rise has ended (and the fall not begun) where the raise moves slower than this
 fraction of its fastest rise (fall)."""
+CONTACT_LEVEL = 0.9
+"""An instantaneous contact (a slap) is where the raise first reaches this fraction of its
+span: on the way up, as in captured high fives, not at the top where the arm has no reach
+left for the edit."""
 SMOOTHING_S = 0.05
 """Standard deviation (seconds) of the Gaussian that smooths the raise."""
 
@@ -247,8 +252,10 @@ def find_phases(video: Video3D, interest: Interest, template: Template,
         c1 = n - 1 if raised_last else (c0 + int(k1[-1]) if len(k1) else peak_i)
         if c1 - c0 < 1:
             c0, c1 = max(0, c0 - 1), min(n - 1, c1 + 1)
-    else:
+    elif peak_i == n - 1:  # the take stops at the top of the reach: cut at the contact
         c0 = c1 = peak_i
+    else:  # the hands meet on the way up, before the arm is at its fullest
+        c0 = c1 = a + int(np.flatnonzero(r[a:peak_i + 1] >= rest + CONTACT_LEVEL * span)[0])
     P = interest_trajectory(video, interest)[lo:hi + 1]
     spans = {"approach": (s, c0), "hold": (c0, c1), "leave": (c1, e)}
     absent = {"approach": raised_first or c0 - s < 1, "leave": raised_last or e - c1 < 1,

@@ -285,7 +285,8 @@ def _pair_phases(found: Sequence[TakePhases], points: Sequence[np.ndarray], tmpl
 
 def make_plan(videos: Sequence[Video3D], interaction: str | Template = "handshake",
               interests: Sequence[Interest] | None = None, lateral: object = "auto",
-              tempo: str = "a", frames: Sequence[tuple[int, int] | None] | None = None) -> Plan:
+              tempo: str = "a", frames: Sequence[tuple[int, int] | None] | None = None,
+              phases: Sequence[str] | None = None) -> Plan:
     """Find a plan for two takes of one interaction (rules in the module doc).
 
     Parameters
@@ -302,6 +303,9 @@ def make_plan(videos: Sequence[Video3D], interaction: str | Template = "handshak
         Whose segment lengths set ``N_i``.
     frames : sequence of (int, int) or None, optional
         Per take, first and last frame to search.
+    phases : sequence of str, optional
+        Edit only these phases (consecutive ones, e.g. ``["reach"]`` for the
+        paper's one-segment high five); default: every phase found in both.
 
     Returns
     -------
@@ -322,6 +326,15 @@ def make_plan(videos: Sequence[Video3D], interaction: str | Template = "handshak
     found = [find_phases(v, it, tmpl, r) for v, it, r in zip(videos, ints, rng)]
     points = [interest_trajectory(v, it) for v, it in zip(videos, ints)]
     rows, notes = _pair_phases(found, points, tmpl)
+    if phases is not None:
+        names = [p.name for p in tmpl.phases]
+        unknown = set(phases) - set(names)
+        if unknown:
+            raise ParameterError(f"the {tmpl.name} has no phase {sorted(unknown)}; its phases: "
+                                 f"{names}")
+        rows = [row for row in rows if row[0] in set(phases)]
+        if not rows:
+            raise ParameterError(f"none of the phases {list(phases)} is in both takes")
     steps = []
     for name, cmd, segs in rows:
         n = [s.n_frames for s in segs]

@@ -7,7 +7,7 @@ import pytest
 
 from data_synth.toy import ARM, arm_swing
 from mhvlib.errors import ParameterError, VideoError
-from mhvlib.phases import arm_raise, find_phases, merge_pieces, phase_role
+from mhvlib.phases import CONTACT_LEVEL, arm_raise, find_phases, merge_pieces, phase_role
 from mhvlib.segmentation import Segment
 from mhvlib.templates import template
 from mhvlib.transforms import Rt_to_T, rotation_z
@@ -104,13 +104,19 @@ def test_a_take_that_starts_and_ends_holding_has_no_reach_or_release():
     assert ph.phases["shake"][0].start == 0 and ph.phases["shake"][-1].stop == len(v) - 1
 
 
-def test_a_high_five_touches_at_the_top_of_its_reach():
+def test_a_high_five_touches_on_the_way_up_near_the_top():
     t = np.arange(0.0, 2.0, 1 / 30)
     angle = 5 + 160 * np.exp(-((t - 1.0) / 0.3) ** 2)
     ph = find_phases(arm_swing(angle, 30.0), ARM, template("high five"))
-    assert ph.contact == (30, 30)
-    assert ph.phases["reach"][0].stop == 30 and ph.phases["withdraw"][0].start == 30
+    r = 1 - np.cos(np.deg2rad(angle))
+    level = r.min() + CONTACT_LEVEL * (r.max() - r.min())
+    expected = int(np.flatnonzero(r >= level)[0])  # 0.9 of the way up: frame 25 of the 30
+    assert abs(ph.contact[0] - expected) <= 1 and ph.contact[0] == ph.contact[1] < 30
+    assert ph.phases["reach"][0].stop == ph.contact[0] == ph.phases["withdraw"][0].start
     assert ph.phases["reach"][0].start <= 18 and ph.phases["withdraw"][0].stop >= 42
+    # a take cut at the top of the reach touches at its last frame (the paper's high five)
+    cut = find_phases(arm_swing(angle[:31], 30.0), ARM, template("high five"))
+    assert cut.contact == (30, 30) and set(cut.phases) == {"reach"}
 
 
 def test_the_search_range_limits_the_phases():
