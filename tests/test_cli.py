@@ -158,3 +158,54 @@ def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
                 + ["--out", str(tmp_path / "bad2")]) == 2
     err = capsys.readouterr().err
     assert "--segments-a" in err and "segments_a" not in err
+
+
+CMU_DIR = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "cmu"
+
+
+def test_plan_then_edit_real_takes_with_nothing_but_the_interaction(tmp_path, capsys):
+    """Issue 13: `mhv plan` finds the phases of two BVH takes; `mhv edit --plan` and
+    `--interaction` edit them; the plan is saved next to the result."""
+    a, b = str(CMU_DIR / "20_11.bvh"), str(CMU_DIR / "21_11.bvh")
+    plan_path = tmp_path / "plan.json"
+    assert main(["plan", a, b, "--interaction", "high-five", "--out", str(plan_path)]) == 0
+    err = capsys.readouterr().err
+    assert "assumed first frame: a calibration pose, dropped" in err
+    assert "reach" in err and "C+,+" in err
+    plan = json.loads(plan_path.read_text())
+    assert [s["phase"] for s in plan["steps"]] == ["reach", "withdraw"]
+    assert plan["fps"] == 30.0 and plan["interaction"]["name"] == "high five"
+    # keep the reach only (a user's change of the plan), then edit by it
+    plan["steps"] = plan["steps"][:1]
+    plan_path.write_text(json.dumps(plan))
+    out = tmp_path / "out"
+    assert main(["edit", a, b, "--plan", str(plan_path), "--out", str(out), "--no-gif",
+                 "--resolution", "30"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["commands"] == ["C+,+"] and report["after"]["max_contact_gap_mm"] <= 5
+    assert json.loads((out / "plan.json").read_text())["steps"] == plan["steps"]
+    assert "verdict:" in capsys.readouterr().err
+    # --interaction alone finds the plan itself
+    assert main(["edit", a, b, "--interaction", "high-five", "--out", str(tmp_path / "o2"),
+                 "--no-gif", "--resolution", "30"]) == 0
+    saved = json.loads((tmp_path / "o2" / "plan.json").read_text())
+    assert [s["phase"] for s in saved["steps"]] == ["reach", "withdraw"]
+    capsys.readouterr()
+
+
+def test_edit_needs_one_way_to_say_what_to_edit(tmp_path, capsys):
+    a, b = str(CMU_DIR / "20_11.bvh"), str(CMU_DIR / "21_11.bvh")
+    assert main(["edit", a, b, "--out", str(tmp_path / "x")]) == 2
+    assert "one of --interaction" in capsys.readouterr().err
+    assert main(["edit", a, b, "--interaction", "handshake", "--plan", "p.json",
+                 "--out", str(tmp_path / "x")]) == 2
+    assert "--interaction, --plan" in capsys.readouterr().err
+    assert main(["edit", a, b, "--commands", "C+,+", "--out", str(tmp_path / "x")]) == 2
+    assert "--commands needs --disc-counts" in capsys.readouterr().err
+    assert main(["edit", a, b, "--interaction", "handshake", "--disc-counts", "9",
+                 "--out", str(tmp_path / "x")]) == 2
+    assert "go with --commands" in capsys.readouterr().err
+    assert main(["edit", a, b, "--plan", str(tmp_path / "none.json"),
+                 "--out", str(tmp_path / "x")]) == 2
+    assert "no such plan" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()

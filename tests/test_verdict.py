@@ -62,3 +62,18 @@ def test_a_measured_report_is_judged_as_it_says(handshake_edit):
     assert [c.name for c in v.failed] == ["penetration"]
     assert "FAIL  penetration: 37 mm" in str(v)
     assert np.isfinite([c.value for c in v.checks]).all()
+
+
+def test_pushing_through_a_handshake_fails(handshake_low):
+    """Issue 13: the widget accepted C+,− on the handshake (A bent over B)."""
+    r = _edit(handshake_low, ["C+,-", "C+,-"])
+    failed = {c.name for c in verdict(r, edit_report(r)).failed}
+    assert {"penetration", "joint change"} <= failed
+
+
+def test_one_lateral_vector_for_both_hands_is_refused(handshake_low):
+    """Issue 13: one vector instead of the pair put the 0 faces on the same side (19.9 mm)."""
+    from mhvlib.errors import GeometryError
+
+    with pytest.raises(GeometryError, match="point the same way"):
+        _edit(handshake_low, handshake_low.commands, lateral=np.array([0.0, 1.0, 0.0]))
