@@ -68,6 +68,7 @@ __all__ = [
     "find_phases",
     "merge_pieces",
     "phase_role",
+    "smoothed_raise",
 ]
 
 REST_RAISE = 0.2
@@ -181,11 +182,13 @@ class TakePhases:
                 + "; ".join(parts))
 
 
-def _smooth(r: np.ndarray, fps: float) -> np.ndarray:
+def smoothed_raise(video: Video3D, interest: Interest) -> np.ndarray:
+    """:func:`arm_raise` smoothed by a Gaussian of ``SMOOTHING_S`` seconds, ``(F,)``."""
     from scipy.ndimage import gaussian_filter1d
 
-    sigma = SMOOTHING_S * fps
-    return gaussian_filter1d(r, sigma, mode="nearest") if sigma >= 0.3 else r.copy()
+    r = arm_raise(video, interest)
+    sigma = SMOOTHING_S * video.fps
+    return gaussian_filter1d(r, sigma, mode="nearest") if sigma >= 0.3 else r
 
 
 def find_phases(video: Video3D, interest: Interest, template: Template,
@@ -215,7 +218,7 @@ def find_phases(video: Video3D, interest: Interest, template: Template,
     if not 0 <= lo < hi <= F - 1 or hi - lo < 2:
         raise VideoError(f"{video.name!r}: frames {lo}..{hi} are not a range of at least 3 of "
                          f"its {F} frames")
-    r_all = _smooth(arm_raise(video, interest), video.fps)
+    r_all = smoothed_raise(video, interest)
     r = r_all[lo:hi + 1]
     n = len(r)
     peak_i = int(np.argmax(r))

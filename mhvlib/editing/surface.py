@@ -19,7 +19,7 @@ for the next nearest.
   their length on average).  The paper's plain sum is reported too.
 * When every source frame is over the threshold the least distorted one is
   used and the frame is flagged (:attr:`SurfaceFrame.over_threshold`): the
-  limit of docs/method.md §7 ("surface never observed").
+  limit of docs/method.md §8 ("surface never observed").
 """
 
 from __future__ import annotations

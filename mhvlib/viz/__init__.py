@@ -14,6 +14,7 @@ from mhvlib.viz.edit_view import (
     save_mp4,
 )
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, render_mhv
+from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
 from mhvlib.viz.render import (
     bone_colours,
     frame_strip,
@@ -25,6 +26,7 @@ from mhvlib.viz.render import (
 
 __all__ = [
     "FACE_COLOURS",
+    "PHASE_COLOURS",
     "bone_colours",
     "comparison_strip",
     "frame_strip",
@@ -32,6 +34,7 @@ __all__ = [
     "plot_contact_gap",
     "plot_disc_positions",
     "plot_disc_spacing",
+    "plot_plan",
     "render_animation",
     "render_frames",
     "render_mhv",
