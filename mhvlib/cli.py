@@ -129,12 +129,15 @@ def _summary(tag: str, report: dict) -> None:
                       f"{c['value']:.4g} {c['unit']} (at most {c['threshold']:g})")
         for w in v["warnings"]:
             _progress(f"[{tag}]   WARNING  {w}")
+        for n in v.get("notes", ()):
+            _progress(f"[{tag}]   note  {n}")
 
 
 def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | None, seed: int,
                    gif: bool, separately: bool = False) -> dict:
     from data_synth import scenarios  # the CLI is the one place mhvlib reaches data_synth
     from mhvlib.editing import EditParams, edit_pair
+    from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
     from mhvlib.io import atomic_folder
     from mhvlib.metrics import edit_report
     from mhvlib.verdict import verdict
@@ -154,7 +157,8 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     skip = name in SKIP_POSTURE or sc.skip_posture
     result = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
                        sc.lateral, sc.segments[0], sc.segments[1],
-                       params=EditParams(skip_posture=skip),
+                       params=EditParams(skip_posture=skip, clearance_iter=(
+                           PHYSICAL_CLEARANCE_ITER if key in REAL else 0)),  # the paper's: 0
                        progress=lambda m: _progress(f"[{key}] {m}"))
     _progress(f"[{key}] measuring the edit and both baselines")
     t = time.perf_counter()
@@ -482,6 +486,7 @@ def _take_arguments(e: argparse.ArgumentParser, resolution: float = 60.0) -> Non
 
 
 def _parser() -> argparse.ArgumentParser:
+    from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
     from mhvlib.templates import TEMPLATES
 
     interactions = [name.replace(" ", "-") for name in TEMPLATES]
@@ -520,6 +525,9 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--segments-a", default=None, help="segment boundary frames of A, e.g. 11")
     e.add_argument("--segments-b", default=None, help="segment boundary frames of B")
     e.add_argument("--skip-posture", action="store_true", help="skip posture editing")
+    e.add_argument("--clearance", type=int, default=PHYSICAL_CLEARANCE_ITER, metavar="ROUNDS",
+                   help="rounds per frame that move a hand out of the other body "
+                        f"(docs/method.md §5.5; default: {PHYSICAL_CLEARANCE_ITER}, 0: off)")
     e.add_argument("--strict", action="store_true",
                    help="exit with status 1 when the verdict is not good")
     e.add_argument("--threshold", action="append", default=None, metavar="NAME=VALUE",

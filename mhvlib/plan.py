@@ -33,6 +33,7 @@ import numpy as np
 from mhvlib.contact import Command
 from mhvlib.editing.motion import check_disc_count
 from mhvlib.editing.pipeline import Editor, EditParams, EditResult
+from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
 from mhvlib.editing.scene import towards_partner
 from mhvlib.errors import FormatError, ParameterError, VideoError
 from mhvlib.interest import Interest, find_hand
@@ -357,6 +358,9 @@ def edit_plan(videos: Sequence[Video3D], plan: Plan, params: EditParams | None =
               progress: Callable[[str], None] | None = None) -> EditResult:
     """Run the edit a plan describes on its takes (docs/method.md §5).
 
+    ``params`` default: :class:`EditParams` with clearance on
+    (``clearance_iter=PHYSICAL_CLEARANCE_ITER``): no hand left inside the other body.
+
     Raises
     ------
     VideoError
@@ -375,4 +379,6 @@ def edit_plan(videos: Sequence[Video3D], plan: Plan, params: EditParams | None =
     lateral = tuple(x if isinstance(x, str) else np.asarray(x, dtype=np.float64)
                     for x in plan.lateral)
     ed = Editor.from_videos(videos, plan.interests, lateral, plan.segments, progress)
+    if params is None:  # real takes: bodies cleared of each other (docs/method.md §5.5)
+        params = EditParams(clearance_iter=PHYSICAL_CLEARANCE_ITER)
     return ed.edit(plan.commands, plan.disc_counts, params)

@@ -93,10 +93,14 @@ class Verdict:
     checks : tuple of Check
     warnings : tuple of str
         Command sequences that cannot be in contact where they ask to be.
+    notes : tuple of str
+        What a user should know that is not a failure (contact points that clearance
+        moved apart while the surfaces touch).
     """
 
     checks: tuple[Check, ...]
     warnings: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -112,12 +116,13 @@ class Verdict:
                 "checks": [{"name": c.name, "value": round(float(c.value), 4),
                             "threshold": c.threshold, "unit": c.unit, "passed": c.passed,
                             "detail": c.detail} for c in self.checks],
-                "warnings": list(self.warnings)}
+                "warnings": list(self.warnings), "notes": list(self.notes)}
 
     def __str__(self) -> str:
         head = "verdict: good" if self.passed else "verdict: NOT GOOD"
         return "\n".join([head, *(f"  {c}" for c in self.checks),
-                          *(f"  WARNING  {w}" for w in self.warnings)])
+                          *(f"  WARNING  {w}" for w in self.warnings),
+                          *(f"  note  {n}" for n in self.notes)])
 
 
 def boundary_warnings(commands: Sequence[str | Command] | str) -> tuple[str, ...]:
@@ -176,10 +181,16 @@ def verdict(result: EditResult, report: dict | None = None,
         ``report`` does not hold them; False leaves them out (an interactive view).
     """
     t = Thresholds() if thresholds is None else thresholds
-    checks = []
+    checks, notes = [], []
     gap = float(result.contact_gap.max()) * 1e3
-    checks.append(Check("contact gap", gap, t.contact_gap_mm, "mm", gap <= t.contact_gap_mm,
-                        "between the contact points, on the contact frames"))
+    if result.params.clearance_iter > 0 and gap > t.contact_gap_mm:
+        # clearance moved overlapping hands apart: the surfaces, not the points, say contact
+        notes.append(f"the contact points end {gap:.3g} mm apart: clearance moved hands that "
+                     "overlapped apart until their surfaces touch (the surface gap says how "
+                     "close they are); the hands' shapes do not fit at the chosen points")
+    else:
+        checks.append(Check("contact gap", gap, t.contact_gap_mm, "mm", gap <= t.contact_gap_mm,
+                            "between the contact points, on the contact frames"))
     after = None if report is None else report.get("after")
     if after is None and surfaces:
         ea, eb = result.edited
@@ -220,4 +231,4 @@ def verdict(result: EditResult, report: dict | None = None,
     checks.append(Check("boundary jerk", max(ratios, default=0.0), t.boundary_jerk_ratio,
                         "x inside", max(ratios, default=0.0) <= t.boundary_jerk_ratio,
                         "acceleration change where segments meet, against inside them"))
-    return Verdict(tuple(checks), boundary_warnings(result.commands))
+    return Verdict(tuple(checks), boundary_warnings(result.commands), tuple(notes))

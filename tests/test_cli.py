@@ -117,7 +117,7 @@ def test_reproduce_a_real_take_separately(tmp_path, capsys):
             "--no-gif", "--separately"]
     assert main(args) == 0
     report = json.loads((tmp_path / "cmu-high-five-separately" / "report.json").read_text())
-    assert report["after"]["max_contact_gap_mm"] <= 10
+    assert report["after"]["max_surface_gap_mm"] <= 5
     assert "separately" in report["description"]
     capsys.readouterr()
     assert main(["reproduce", "handshake", "--out", str(tmp_path), "--separately"]) == 2

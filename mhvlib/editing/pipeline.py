@@ -165,7 +165,8 @@ class Editor:
 
     def _posture_key(self, i: int, cmds: tuple[Command, ...], p: EditParams) -> tuple:
         return ("posture", i, cmds[0].a, cmds[0].b, cmds[:i + 1], p.envelope_spacing, p.rotate,
-                p.posture, p.skip_posture, p.ik_tol, p.ik_iter, p.distortion_threshold)
+                p.posture, p.skip_posture, p.ik_tol, p.ik_iter, p.distortion_threshold,
+                p.clearance, p.clearance_iter)
 
     def _posture(self, i: int, cmds: tuple[Command, ...], p: EditParams) -> PostureStage:
         def make() -> PostureStage:

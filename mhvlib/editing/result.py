@@ -50,6 +50,12 @@ class EditParams:
     ik_tol : float, default: 1e-7
         Metres.
     ik_iter : int, default: 200
+    clearance : float, default: 0.001
+        Metres a movable vertex may be inside the other body before its contact target
+        is moved (docs/method.md §5.5).
+    clearance_iter : int, default: 0
+        Rounds of that per output frame; 0 (the paper's edit) turns it off,
+        :data:`PHYSICAL_CLEARANCE_ITER` (3) is what plans and ``mhv edit`` use.
     """
 
     posture: PostureWeights = field(default_factory=PostureWeights)
@@ -61,11 +67,13 @@ class EditParams:
     rotate: str = "facing"
     ik_tol: float = 1e-7
     ik_iter: int = 200
+    clearance: float = 1e-3
+    clearance_iter: int = 0
 
     def __post_init__(self) -> None:
         if not isinstance(self.posture, PostureWeights):
             raise ParameterError("posture must be a PostureWeights")
-        for name in ("distortion_threshold", "envelope_spacing", "ik_tol"):
+        for name in ("distortion_threshold", "envelope_spacing", "ik_tol", "clearance"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
                 raise ParameterError(f"{name} must be a positive number, got {v!r}")
@@ -80,6 +88,13 @@ class EditParams:
             raise ParameterError(f"rotate must be one of {ROTATE}, got {self.rotate!r}")
         if int(self.ik_iter) < 1:
             raise ParameterError(f"ik_iter must be at least 1, got {self.ik_iter!r}")
+        if isinstance(self.clearance_iter, bool) or int(self.clearance_iter) < 0:
+            raise ParameterError(f"clearance_iter must be a whole number >= 0, got "
+                                 f"{self.clearance_iter!r}")
+
+
+PHYSICAL_CLEARANCE_ITER = 6
+"""Rounds of clearance (docs/method.md §5.5) that plans and ``mhv edit`` run by default."""
 
 
 @dataclass(frozen=True, eq=False)

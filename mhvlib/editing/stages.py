@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhvlib.contact import Command
+from mhvlib.editing.clearance import clear_frames, movable_vertices
 from mhvlib.editing.motion import (
     DiscPose,
     DiscResult,
@@ -187,15 +188,36 @@ def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarr
 
 
 def boundary_stage(ends: Sequence[End], st: PostureStage, p: EditParams) -> Stage:
-    """The segment's last disc per end (IK from the edited end posture, then its mesh)."""
+    """The segment's last disc per end (IK from the edited end posture, then its mesh),
+    cleared of penetration (§5.5)."""
     t = time.perf_counter()
-    frames = []
+    made = []
     for k, end in enumerate(ends):
         tr = st.tracks[k]
         dp = solve_disc(end.who.video.skeleton, st.posture.ends[k], tr, tr.n_discs - 1,
                         st.ends[k], end.part.main, p.ik_tol, p.ik_iter)
-        frames.append(disc_mesh(end, k, st, dp, st.ends[k], p))
-    return Stage(frames=tuple(frames), seconds=time.perf_counter() - t)
+        made.append(disc_mesh(end, k, st, dp, st.ends[k], p))
+    made = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p)
+    return Stage(frames=tuple(made), seconds=time.perf_counter() - t)
+
+
+def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFrame, float]],
+               targets: Sequence[np.ndarray], p: EditParams) -> list[tuple[SurfaceFrame, float]]:
+    """One disc's frames of both ends, their contact targets moved until neither passes into
+    the other (:func:`mhvlib.editing.clearance.clear_frames`)."""
+    def masks(k: int, frame) -> tuple[np.ndarray, np.ndarray]:
+        sk = ends[k].who.video.skeleton
+        return (movable_vertices(frame, sk, ends[k].part.main),
+                ends[k].part.interest.vertex_mask(frame, sk))
+
+    def redo(k: int, target: np.ndarray) -> tuple[SurfaceFrame, float]:
+        end, sf = ends[k], made[k][0]
+        dp = solve_disc(end.who.video.skeleton, sf.frame.pose, st.tracks[k], sf.source, target,
+                        end.part.main, p.ik_tol, p.ik_iter)
+        return disc_mesh(end, k, st, dp, target, p)
+
+    out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter)
+    return out
 
 
 def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n: int,
@@ -230,12 +252,17 @@ def surface_stage(i: int, ends: Sequence[End], st: PostureStage, mo: Stage,
     """
     t = time.perf_counter()
     say(f"segment {i + 1}: surface generation ({len(mo.poses[0]) + 1} frames each)")
+    made = [[before.frames[k] if j == 0 and before is not None  # the shared frame
+             else disc_mesh(end, k, st, dp, tg, p)
+             for j, (dp, tg) in enumerate(zip(mo.poses[k], mo.targets[k][:-1]))]
+            for k, end in enumerate(ends)]
+    for j in range(1 if before is not None else 0, len(made[0])):  # clear (§5.5)
+        pair = clear_disc(ends, st, [made[0][j], made[1][j]],
+                          [mo.targets[0][j], mo.targets[1][j]], p)
+        made[0][j], made[1][j] = pair
     frames, residuals = [], []
-    for k, end in enumerate(ends):
-        out = [before.frames[k] if j == 0 and before is not None  # the shared frame
-               else disc_mesh(end, k, st, dp, tg, p)
-               for j, (dp, tg) in enumerate(zip(mo.poses[k], mo.targets[k][:-1]))]
-        out.append(last.frames[k])
+    for k in range(len(ends)):
+        out = [*made[k], last.frames[k]]
         frames.append([o[0] for o in out])
         residuals.append(np.array([o[1] for o in out]))
     return Stage(frames=tuple(frames), residuals=tuple(residuals),

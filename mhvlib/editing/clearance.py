@@ -1,0 +1,227 @@
+"""Clearance: bodies that touch without passing through each other (docs/method.md §5.5).
+
+Contact points are brought together on the surfaces, but the rest of two
+hands (a fingertip past the other palm), or a hand and the partner's body (a
+low shake in front of a thigh), may still pass into the other mesh.  After
+surface generation, every output frame is checked (:func:`pushes`): the
+vertices of each performer that IK can move (the ``l_main`` chain and
+everything below it) are tested against the other's mesh near them by
+libigl on the patch of the partner's surface within ``reach`` of them: inside
+where the patch's winding number is positive (it jumps by one across a closed
+surface, so near the patch its sign is the whole mesh's: checked against the
+whole mesh's in the tests), how deep and which way out by the patch's closest
+point.  A patch is small, so this costs a few milliseconds a frame.  The deepest one inside
+says how far, and which way, the contact target must move for that vertex to
+leave:
+
+* inside the partner's **interest volume** (hand into hand): the two targets
+  move apart, half the depth each, so the hands separate until they just touch
+  (the contact points end the overlap's depth apart: coarse or ill-fitting hands
+  trade a contact-point gap for no overlap);
+* inside the partner's **body** elsewhere (hand into thigh): both targets
+  move, so the contact itself moves out of the body and stays made.
+
+IK runs again on the moved targets and the frame is re-meshed, up to
+``EditParams.clearance_iter`` times, until no movable vertex is deeper than
+``EditParams.clearance`` inside the other (:func:`clear_frames`).  Parts IK
+cannot move (a torso in a torso) are left, and the verdict reports them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mhvlib.errors import ParameterError
+from mhvlib.skeleton import Skeleton
+from mhvlib.video import Frame
+
+__all__ = ["Push", "clear_frames", "movable_vertices", "points_inside", "pushes"]
+
+
+def _orientation(frame: Frame) -> float:
+    """+1 for a mesh whose faces point outwards (positive enclosed volume), else -1."""
+    V, F = frame.vertices, frame.faces
+    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+    return 1.0 if vol >= 0 else -1.0
+
+
+def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Which points are inside a closed mesh, judged on its surface patch near them.
+
+    The patch is the mesh's faces with a vertex within ``reach`` of the points' bounding
+    box; a point within ``reach`` of a mesh vertex is inside where the patch's winding
+    number is positive (it jumps by one across the surface); a point farther away counts
+    as outside.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    frame : Frame
+        A closed mesh.
+    reach : float, default: 0.05
+
+    Returns
+    -------
+    inside : (n,) bool
+    patch : (m, 3) int64
+        The patch's faces (indices into ``frame.vertices``).
+    """
+    import igl
+    from scipy.spatial import cKDTree
+
+    points = np.asarray(points, dtype=np.float64)
+    inside = np.zeros(len(points), dtype=bool)
+    if not len(points):
+        return inside, frame.faces[:0]
+    d, _ = cKDTree(frame.vertices).query(points, distance_upper_bound=reach)
+    near = np.flatnonzero(np.isfinite(d))
+    if not len(near):
+        return inside, frame.faces[:0]
+    lo, hi = points[near].min(0) - reach, points[near].max(0) + reach
+    close = np.all((frame.vertices >= lo) & (frame.vertices <= hi), axis=1)
+    patch = frame.faces[close[frame.faces].any(axis=1)]
+    w = igl.fast_winding_number(frame.vertices, patch, points[near]) * _orientation(frame)
+    inside[near] = w > 0
+    return inside, patch
+
+
+def movable_vertices(frame: Frame, skeleton: Skeleton, main: np.ndarray) -> np.ndarray:
+    """Vertices IK on ``main`` moves: dominant bone ``main[0]`` or below it, ``(n,)`` bool."""
+    main = np.asarray(main, dtype=np.int64)
+    if not len(main):
+        raise ParameterError("l_main is empty: nothing can move")
+    below = np.zeros(skeleton.n_joints, dtype=bool)
+    below[int(main[0])] = True
+    below[skeleton.descendants(int(main[0]))] = True
+    return below[np.argmax(frame.weights, axis=1)]
+
+
+@dataclass(frozen=True)
+class Push:
+    """How to move each performer's contact target so that its deepest movable vertex leaves.
+
+    Attributes
+    ----------
+    vectors : tuple of (3,) float64
+        Per performer, added to its contact target.
+    depth : float
+        The deepest movable vertex's depth inside the other body before, metres.
+    """
+
+    vectors: tuple[np.ndarray, ...]
+    depth: float
+
+
+def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
+           interest: Sequence[np.ndarray], tolerance: float = 1e-3,
+           margin: float = 5e-4, reach: float = 0.05) -> Push:
+    """What each performer's contact target must do for the two frames to clear (module doc).
+
+    Parameters
+    ----------
+    frames : (Frame, Frame)
+    movable : ((n_0,) bool, (n_1,) bool)
+        Per frame, the vertices IK can move (:func:`movable_vertices`).
+    interest : ((n_0,) bool, (n_1,) bool)
+        Per frame, its interest volume's vertices.
+    tolerance : float, default: 1e-3
+        Metres a vertex may be inside the other before it counts.
+    margin : float, default: 5e-4
+        Metres beyond the surface a pushed vertex is sent.
+    reach : float, default: 0.05
+        Metres around the tested vertices within which the partner's faces are searched
+        (deeper penetrations are not resolved here).
+
+    Returns
+    -------
+    Push
+        Zero vectors and depth 0 when nothing movable is deeper than ``tolerance``.
+    """
+    import igl
+
+    vec = [np.zeros(3), np.zeros(3)]
+    deepest, apart = 0.0, None
+    for k in (0, 1):
+        p, q = frames[k], frames[1 - k]
+        lo, hi = q.vertices.min(0) - tolerance, q.vertices.max(0) + tolerance
+        cand = np.flatnonzero(np.asarray(movable[k])
+                              & np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1))
+        if not len(cand):
+            continue
+        inside, faces = points_inside(p.vertices[cand], q, reach)
+        cand = cand[inside]
+        if not len(cand):
+            continue
+        d2, face, C = igl.point_mesh_squared_distance(p.vertices[cand], q.vertices, faces)
+        i = int(np.argmax(d2))
+        depth = float(np.sqrt(d2[i]))
+        if depth <= tolerance:
+            continue
+        deepest = max(deepest, depth)
+        out = C[i] - p.vertices[cand[i]]
+        n = float(np.linalg.norm(out))
+        push = out / n * (n + margin) if n > 1e-12 else np.zeros(3)
+        if bool(np.asarray(interest[1 - k])[faces[int(face[i])]].any()):
+            # into the partner's hand: the two separate, half each (seen from either
+            # side it is the same overlap: the deeper view decides)
+            if apart is None or depth > apart[0]:
+                apart = (depth, k, push)
+        else:  # out of the partner's body: the contact moves, both follow
+            vec[0] = vec[0] + push
+            vec[1] = vec[1] + push
+    if apart is not None:
+        _, k, push = apart
+        vec[k] = vec[k] + 0.5 * push
+        vec[1 - k] = vec[1 - k] - 0.5 * push
+    return Push((vec[0], vec[1]), deepest)
+
+
+def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
+                 masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
+                 redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
+                 iterations: int = 3) -> tuple[list[tuple], list[np.ndarray], float]:
+    """Move the contact targets and redo the frames until the two clear (module doc).
+
+    Parameters
+    ----------
+    made : ((SurfaceFrame, residual), (SurfaceFrame, residual))
+        One disc's generated frame per performer, as surface generation gives it.
+    targets : ((3,), (3,))
+        The contact targets they were made for.
+    masks : callable
+        ``masks(k, frame)`` gives performer ``k``'s movable and interest vertex masks.
+    redo : callable
+        ``redo(k, target)`` makes performer ``k``'s disc again for a new target (IK, then
+        surface generation), returning ``(SurfaceFrame, residual)``.
+    tolerance : float, default: 1e-3
+    iterations : int, default: 3
+        At most this many rounds (0: nothing is done).
+
+    Returns
+    -------
+    made : list of (SurfaceFrame, residual)
+    targets : list of (3,) float64
+    depth : float
+        The deepest movable vertex inside the other after the last round (``nan`` when
+        ``iterations`` is 0: not measured).
+    """
+    made, targets = list(made), [np.asarray(t, dtype=np.float64) for t in targets]
+    if int(iterations) <= 0:
+        return made, targets, float("nan")
+    depth = float("inf")
+    for round_ in range(int(iterations) + 1):
+        frames = [m[0].frame for m in made]
+        mv = [masks(k, f) for k, f in enumerate(frames)]
+        push = pushes(frames, [m[0] for m in mv], [m[1] for m in mv], tolerance)
+        depth = push.depth
+        if depth <= tolerance or round_ == iterations:
+            break
+        for k in (0, 1):
+            if np.any(push.vectors[k]):
+                targets[k] = targets[k] + push.vectors[k]
+                made[k] = redo(k, targets[k])
+    return made, targets, float(depth)

@@ -1,0 +1,131 @@
+"""Clearance: hands moved out of the other body (mhvlib.editing.clearance, method §5.5)."""
+
+import numpy as np
+import pytest
+
+from data_synth.toy import box
+from mhvlib.editing import EditParams, edit_pair
+from mhvlib.editing.clearance import clear_frames, movable_vertices, pushes
+from mhvlib.errors import ParameterError
+from mhvlib.metrics import edit_report
+from mhvlib.physical import penetration
+from mhvlib.skeleton import Pose
+from mhvlib.video import Frame
+
+
+def _box_frame(centre, size=(0.1, 0.1, 0.1)):
+    V, F = box(centre, size, subdivisions=3)
+    W = np.zeros((len(V), 2))
+    W[:, 1] = 1.0
+    return Frame(V, F, W, Pose(np.zeros(3), np.zeros((2, 3))))
+
+
+def _all(frame):
+    return np.ones(frame.n_vertices, dtype=bool)
+
+
+def _none(frame):
+    return np.zeros(frame.n_vertices, dtype=bool)
+
+
+def test_a_hand_in_the_partners_hand_separates_half_each():
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.09, 0, 0))  # 1 cm overlap along x
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)])
+    assert push.depth == pytest.approx(0.01, abs=1e-6)
+    separation = push.vectors[1] - push.vectors[0]
+    assert separation[0] == pytest.approx(0.0105, abs=1e-6)  # the depth and the margin
+    np.testing.assert_allclose(push.vectors[0], -push.vectors[1], atol=1e-12)
+    np.testing.assert_allclose(separation[1:], 0.0, atol=1e-9)
+
+
+def test_a_hand_in_the_partners_body_moves_the_contact_out():
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.09, 0, 0))
+    push = pushes([a, b], [_all(a), _none(b)], [_all(a), _none(b)])  # b: a body, not a hand
+    assert push.vectors[0][0] == pytest.approx(-0.0105, abs=1e-6)
+    np.testing.assert_allclose(push.vectors[1], push.vectors[0])  # both follow: contact kept
+
+
+def test_apart_and_touching_frames_need_nothing():
+    a = _box_frame((0.0, 0, 0))
+    for x in (0.1, 0.3):
+        b = _box_frame((x, 0, 0))
+        push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)])
+        assert push.depth == 0.0 and not np.any(push.vectors[0]) and not np.any(push.vectors[1])
+
+
+def test_clearing_moves_the_frames_until_they_clear():
+    made = [(type("S", (), {"frame": _box_frame((0.0, 0, 0))})(), 0.0),
+            (type("S", (), {"frame": _box_frame((0.08, 0, 0))})(), 0.0)]
+    calls = []
+
+    def redo(k, target):
+        calls.append(k)
+        return (type("S", (), {"frame": _box_frame(target)})(), 0.0)
+
+    out, targets, depth = clear_frames(made, [np.zeros(3), np.array([0.08, 0, 0])],
+                                       lambda k, f: (_all(f), _all(f)), redo)
+    assert depth <= 1e-3 and sorted(set(calls)) == [0, 1]
+    assert penetration(out[0][0].frame, out[1][0].frame)[0] <= 1e-3
+    assert targets[1][0] - targets[0][0] == pytest.approx(0.1, abs=2e-3)
+    _, _, off = clear_frames(made, [np.zeros(3)] * 2, lambda k, f: (_all(f), _all(f)), redo,
+                             iterations=0)
+    assert np.isnan(off)
+
+
+def test_only_the_arm_ik_turns_is_movable(chain):
+    V, F = box((1.5, 0, 0), (3.0, 0.1, 0.1), subdivisions=2)
+    W = np.zeros((len(V), 4))
+    W[np.arange(len(V)), np.clip((V[:, 0] // 1).astype(int), 0, 2)] = 1.0
+    frame = Frame(V, F, W, Pose(np.zeros(3), np.zeros((4, 3))))
+    mv = movable_vertices(frame, chain, np.array([2]))
+    np.testing.assert_array_equal(mv, np.argmax(W, axis=1) >= 2)
+    with pytest.raises(ParameterError):
+        movable_vertices(frame, chain, np.array([], dtype=int))
+
+
+def test_the_handshake_hands_no_longer_pass_into_each_other(handshake_low, handshake_edit):
+    sc = handshake_low
+    cleared = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, *sc.interests, sc.lateral,
+                        params=EditParams(clearance_iter=3))
+    before = edit_report(handshake_edit)["after"]["max_penetration_mm"]
+    after = edit_report(cleared)["after"]
+    assert before > 15  # coarse hands (45 cells per stature) overlap by about 2 cm
+    assert after["max_penetration_mm"] <= 2.0
+    assert after["max_surface_gap_mm"] <= 5.0  # the surfaces still touch
+    with pytest.raises(ParameterError, match="clearance_iter"):
+        EditParams(clearance_iter=-1)
+
+
+def test_the_patch_says_inside_as_the_whole_mesh_does(handshake_edit):
+    """The decision of method §5.5: near a patch of a closed surface, the patch's winding
+    number has the whole mesh's sign (every frame of the low-resolution handshake)."""
+    import igl
+    from scipy.spatial import cKDTree
+
+    from mhvlib.editing.clearance import points_inside
+
+    ea, eb = handshake_edit.edited
+    checked = inside = 0
+    for fa, fb in zip(ea.frames, eb.frames):
+        near = np.isfinite(cKDTree(fb.vertices).query(fa.vertices, distance_upper_bound=0.05)[0])
+        pts = fa.vertices[near]
+        whole = np.abs(igl.fast_winding_number(fb.vertices, fb.faces, pts)) > 0.5
+        local, patch = points_inside(pts, fb)
+        np.testing.assert_array_equal(local, whole)
+        assert len(patch) < len(fb.faces) / 3  # a patch, not the body
+        checked += len(pts)
+        inside += int(whole.sum())
+    assert checked > 500 and inside > 20  # the hands do overlap: both answers were tested
+
+
+def test_the_verdict_judges_cleared_hands_by_their_surfaces(handshake_low):
+    from mhvlib.verdict import verdict
+
+    sc = handshake_low
+    cleared = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, *sc.interests, sc.lateral,
+                        params=EditParams(clearance_iter=3))
+    v = verdict(cleared, edit_report(cleared))
+    names = [c.name for c in v.checks]
+    assert "contact gap" not in names and "surface gap" in names  # the points moved apart...
+    assert v.notes and "clearance moved hands" in v.notes[0]  # ... and it is said
+    assert "note  the contact points end" in str(v) and v.as_dict()["notes"] == list(v.notes)
