@@ -148,7 +148,8 @@ def run_blind(name: str, seed: int, resolution: float = 45.0) -> dict:
                  f"B {s.segments[1].start}-{s.segments[1].stop} N {s.disc_count}"
                  for s in plan.steps],
         "passed": v.passed, "failed": [c.name for c in v.failed],
-        "surface_gap_mm": checks.get("surface gap"), "contact_gap_mm": round(float(result.contact_gap.max()) * 1e3, 3),
+        "surface_gap_mm": checks.get("surface gap"),
+        "contact_gap_mm": round(float(result.contact_gap.max()) * 1e3, 3),
         "penetration_mm": checks.get("penetration"), "joint_change_deg": checks["joint change"],
         "distorted_frames": checks["distorted frames"],
         "timing_frames": max((abs(x - y) for x, y in zip(out, own)), default=0),

@@ -243,8 +243,10 @@ class Editor:
                 start = [segs[i - 1 if i and j == 0 else i].start for j in range(len(sf))]
                 parts.append(EndEdit(
                     st.tracks[k], mo.discs[k], mo.targets[k], su.residuals[k],
-                    np.array([s0 + x.source for s0, x in zip(start, sf)]),
-                    tuple(tuple(s0 + r for r in x.rejected) for s0, x in zip(start, sf)),
+                    np.array([s0 + x.source if x.source_frame is None else x.source_frame
+                              for s0, x in zip(start, sf)]),
+                    tuple(tuple(s0 + r for r in x.rejected) if x.rejected_frames is None
+                          else x.rejected_frames for s0, x in zip(start, sf)),
                     np.array([x.distortion for x in sf]), np.array([x.over_threshold for x in sf]),
                     np.array([x.point for x in sf])))
             edits.append(SegmentEdit(cmd, n, tuple(e.part.disc_counts[i] for e in self._ends),

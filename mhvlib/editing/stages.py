@@ -147,8 +147,17 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         sides.append(make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
                                p.posture, prev is None and cmd.uses_start, cmd.uses_end,
                                prev is None))
-        gens.append(SurfaceSources(sk, frames, end.part.interest.point_index(sk), end.part.main,
-                                   p.distortion_threshold, tr.points))
+        video = placement.videos[end.performer]
+        before = range(max(0, seg.start - seg.n_frames), seg.start)
+        after = range(seg.stop + 1, min(len(video), seg.stop + 1 + seg.n_frames))
+        extra = [video.frames[f] for f in (*before, *after)]
+        discs = [0] * len(before) + [tr.n_discs - 1] * len(after)
+        gens.append(SurfaceSources(
+            sk, frames, end.part.interest.point_index(sk), end.part.main,
+            p.distortion_threshold, tr.points, extra,
+            np.array([attached_point(sk, f.pose, tr.bones[d], tr.local[d])
+                      for f, d in zip(extra, discs)]).reshape(-1, 3), discs,
+            [*seg.frames, *before, *after]))
         tracks.append(tr)
         originals.append(poses)
     say(f"segment {i + 1} ({cmd}): posture editing"
@@ -182,8 +191,8 @@ def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarr
     sf = st.gens[k].deform(dp.pose, first=dp.source)
     if sf.source == dp.source:
         return sf, dp.residual
-    dp = solve_disc(end.who.video.skeleton, dp.pose, st.tracks[k], sf.source, target,
-                    end.part.main, p.ik_tol, p.ik_iter)
+    dp = solve_disc(end.who.video.skeleton, dp.pose, st.tracks[k], st.gens[k].disc_of(sf.source),
+                    target, end.part.main, p.ik_tol, p.ik_iter)
     return st.gens[k].deform(dp.pose, first=sf.source), dp.residual
 
 
@@ -212,8 +221,8 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
 
     def redo(k: int, target: np.ndarray) -> tuple[SurfaceFrame, float]:
         end, sf = ends[k], made[k][0]
-        dp = solve_disc(end.who.video.skeleton, sf.frame.pose, st.tracks[k], sf.source, target,
-                        end.part.main, p.ik_tol, p.ik_iter)
+        dp = solve_disc(end.who.video.skeleton, sf.frame.pose, st.tracks[k],
+                        st.gens[k].disc_of(sf.source), target, end.part.main, p.ik_tol, p.ik_iter)
         return disc_mesh(end, k, st, dp, target, p)
 
     out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter)

@@ -17,9 +17,13 @@ for the next nearest.
   it carries), divided by that region's total edge length: a ratio that
   does not grow with the mesh resolution (``0.02`` = edges changed by 2 % of
   their length on average).  The paper's plain sum is reported too.
-* When every source frame is over the threshold the least distorted one is
-  used and the frame is flagged (:attr:`SurfaceFrame.over_threshold`): the
-  limit of docs/method.md §8 ("surface never observed").
+* When every source frame of the segment is over the threshold, the take's
+  frames next to the segment (``extra``, beyond the paper) are tried, nearest
+  first: a short segment (a shake's piece of four frames) has few poses of its
+  own, and its neighbours were captured moments away.  When those fail too,
+  the least distorted frame is used and flagged
+  (:attr:`SurfaceFrame.over_threshold`): the limit of docs/method.md §8
+  ("surface never observed").  Without over-threshold frames nothing changes.
 """
 
 from __future__ import annotations
@@ -54,7 +58,12 @@ def _local_interest(skeleton: Skeleton, pose: Pose, point: int, carrier: int) ->
 
 @dataclass(frozen=True, eq=False)
 class SurfaceFrame:
-    """One generated mesh: the frame, its source and the distortion measured."""
+    """One generated mesh: the frame, its source and the distortion measured.
+
+    ``source`` and ``rejected`` index :attr:`SurfaceSources.sources`;
+    ``source_frame`` and ``rejected_frames`` are the video frames they are, when the
+    sources know them (``video_frames``).
+    """
 
     frame: Frame
     source: int
@@ -63,6 +72,8 @@ class SurfaceFrame:
     rejected: tuple[int, ...]
     over_threshold: bool
     point: np.ndarray | None
+    source_frame: int | None = None
+    rejected_frames: tuple[int, ...] | None = None
 
 
 class SurfaceSources:
@@ -86,17 +97,38 @@ class SurfaceSources:
     points : (N_c, 3) float, optional
         One world point per source frame (e.g. its contact point) carried
         along by the skinning with the weights of its nearest vertex.
+    extra : sequence of Frame, optional
+        Frames of the take next to the segment, tried only when every segment frame is
+        over the threshold; their indices follow the segment's.
+    extra_points : (len(extra), 3) float, optional
+        Their points, as ``points``.
+    extra_discs : sequence of int, optional
+        Per extra frame, the segment disc whose contact attachment it uses (the end it
+        is next to).
+    video_frames : sequence of int, optional
+        The video frame of every source, own then extra.
     """
 
     def __init__(self, skeleton: Skeleton, sources: Sequence[Frame], point: int,
                  main: np.ndarray, threshold: float = DEFAULT_THRESHOLD,
-                 points: np.ndarray | None = None) -> None:
+                 points: np.ndarray | None = None, extra: Sequence[Frame] = (),
+                 extra_points: np.ndarray | None = None,
+                 extra_discs: Sequence[int] = (),
+                 video_frames: Sequence[int] | None = None) -> None:
         if not np.isfinite(threshold) or threshold <= 0:
             raise ParameterError(f"the distortion threshold must be positive, got {threshold!r}")
         if not sources:
             raise ParameterError("surface generation needs at least one source frame")
+        if len(extra_discs) != len(extra):
+            raise ParameterError("give one segment disc per extra source frame")
         self.skeleton = skeleton
-        self.sources = tuple(sources)
+        self.n_own = len(sources)
+        self.sources = tuple(sources) + tuple(extra)
+        self._discs = tuple(range(self.n_own)) + tuple(int(d) for d in extra_discs)
+        if video_frames is not None and len(video_frames) != len(self.sources):
+            raise ParameterError(f"{len(video_frames)} video frames for {len(self.sources)} "
+                                 "sources")
+        self.video_frames = None if video_frames is None else tuple(int(f) for f in video_frames)
         self.point = int(point)
         self.threshold = float(threshold)
         main = np.asarray(main, dtype=np.int64)
@@ -104,14 +136,26 @@ class SurfaceSources:
         self.region = region_joints(skeleton, main)
         self.local = np.array([_local_interest(skeleton, f.pose, self.point, self.carrier)
                                for f in self.sources])
-        self.points = None if points is None else np.asarray(points, dtype=np.float64)
+        if points is None:
+            self.points = None
+        else:
+            more = np.zeros((0, 3)) if not len(extra) else np.asarray(extra_points, float)
+            self.points = np.concatenate([np.asarray(points, dtype=np.float64), more])
         self._edges: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._point_weights: dict[int, np.ndarray] = {}
 
+    def disc_of(self, i: int) -> int:
+        """The segment disc whose contact attachment source ``i`` uses (itself, if its own)."""
+        return self._discs[int(i)]
+
     def order(self, pose: Pose) -> np.ndarray:
-        """Source indices, nearest interest point (in the carrier frame) first."""
+        """Source indices, nearest interest point (in the carrier frame) first: the
+        segment's own frames, then the extra ones."""
         q = _local_interest(self.skeleton, pose, self.point, self.carrier)
-        return np.argsort(np.linalg.norm(self.local - q, axis=1), kind="stable")
+        d = np.linalg.norm(self.local - q, axis=1)
+        own = np.argsort(d[:self.n_own], kind="stable")
+        more = self.n_own + np.argsort(d[self.n_own:], kind="stable")
+        return np.concatenate([own, more]).astype(np.int64)
 
     def _region_edges(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         if i not in self._edges:
@@ -151,6 +195,8 @@ class SurfaceSources:
         ok = tried[-1][0] <= self.threshold
         rel, total, i, V = tried[-1] if ok else min(tried, key=lambda t: t[0])
         f = self.sources[i]
-        return SurfaceFrame(Frame(V, f.faces, f.weights, pose), i, rel, total,
-                            tuple(t[2] for t in tried if t[2] != i), not ok,
-                            self.carried_point(i, pose))
+        rejected = tuple(t[2] for t in tried if t[2] != i)
+        vf = self.video_frames
+        return SurfaceFrame(Frame(V, f.faces, f.weights, pose), i, rel, total, rejected, not ok,
+                            self.carried_point(i, pose), None if vf is None else vf[i],
+                            None if vf is None else tuple(vf[r] for r in rejected))
