@@ -32,6 +32,7 @@ from mhvlib.errors import ParameterError
 from mhvlib.interest import Interest
 from mhvlib.meshing import submesh
 from mhvlib.physical import penetration
+from mhvlib.skinning import edges
 from mhvlib.transforms import r_to_R
 from mhvlib.video import Frame, Video3D
 
@@ -102,19 +103,82 @@ def penetration_depth(a: Frame, b: Frame, margin: float = 0.01) -> float:
 
 
 def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray) -> float:
-    """Closest distance between two interest volumes' surfaces, metres (0 when touching)."""
+    """Closest distance between two interest volumes' surfaces, metres (0 when touching).
+
+    Triangle to triangle, exactly: between two triangles that do not cross, the closest
+    points are a vertex and the other's triangle, or two edges; so the result is the
+    least of every vertex against the other surface's triangles and of the edges near
+    the other surface against each other (:func:`segment_distances`).  Vertices alone
+    would measure two surfaces touching inside their triangles as the distance from a
+    vertex to the other, centimetres on coarse meshes.
+    """
     import igl
 
     Va, Fa = submesh(a.vertices, a.faces, mask_a)
     Vb, Fb = submesh(b.vertices, b.faces, mask_b)
     if len(Fa) == 0 or len(Fb) == 0:
         return float("nan")
+    s1, _, _, _ = igl.signed_distance(Va, b.vertices, b.faces,
+                                      igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
+    if s1.min() < 0:
+        return 0.0
     d1, _, _ = igl.point_mesh_squared_distance(Va, Vb, Fb)
     d2, _, _ = igl.point_mesh_squared_distance(Vb, Va, Fa)
     gap = float(np.sqrt(min(d1.min(), d2.min())))
-    s1, _, _, _ = igl.signed_distance(Va, b.vertices, b.faces,
-                                      igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-    return 0.0 if s1.min() < 0 else gap
+    if gap == 0.0:
+        return gap
+    ea, eb = edges(Fa), edges(Fb)
+    reach = gap + max(_longest(Va, ea), _longest(Vb, eb))
+    ea = ea[(np.sqrt(d1)[ea] <= reach).any(axis=1)]  # edges that can come closer than gap
+    eb = eb[(np.sqrt(d2)[eb] <= reach).any(axis=1)]
+    if len(ea) and len(eb):
+        d = segment_distances(Va[ea[:, 0]], Va[ea[:, 1]], Vb[eb[:, 0]], Vb[eb[:, 1]])
+        gap = min(gap, float(d.min()))
+    return gap
+
+
+def _longest(V: np.ndarray, e: np.ndarray) -> float:
+    return float(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1).max())
+
+
+def segment_distances(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray
+                      ) -> np.ndarray:
+    """Closest distance between every segment ``p0 p1`` and every segment ``q0 q1``.
+
+    Parameters
+    ----------
+    p0, p1 : (n, 3) float
+    q0, q1 : (m, 3) float
+
+    Returns
+    -------
+    (n, m) float64
+
+    Examples
+    --------
+    >>> segment_distances(np.array([[-1.0, 0, 0]]), np.array([[1.0, 0, 0]]),
+    ...                   np.array([[0.0, -1, 0.5]]), np.array([[0.0, 1, 0.5]])).tolist()
+    [[0.5]]
+    """
+    d1 = (p1 - p0)[:, None, :]
+    d2 = (q1 - q0)[None, :, :]
+    r = p0[:, None, :] - q0[None, :, :]
+    shape = r.shape[:2]
+    a = np.broadcast_to(np.sum(d1 * d1, axis=2), shape)
+    e = np.broadcast_to(np.sum(d2 * d2, axis=2), shape)
+    f = np.sum(d2 * r, axis=2)
+    c = np.sum(d1 * r, axis=2)
+    b = np.sum(d1 * d2, axis=2)
+    denom = a * e - b * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(denom > 1e-18, np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        s = np.where((e <= 1e-18) & (a > 1e-18), np.clip(-c / a, 0.0, 1.0), s)  # q a point
+        t = np.where(e > 1e-18, (b * s + f) / e, 0.0)
+        s = np.where(t < 0, np.where(a > 1e-18, np.clip(-c / a, 0, 1), 0.0), s)
+        s = np.where(t > 1, np.where(a > 1e-18, np.clip((b - c) / a, 0, 1), 0.0), s)
+    t = np.clip(t, 0.0, 1.0)
+    diff = r + s[..., None] * d1 - t[..., None] * d2
+    return np.linalg.norm(diff, axis=2)
 
 
 @dataclass(frozen=True, eq=False)

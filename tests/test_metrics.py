@@ -76,3 +76,39 @@ def test_baselines_play_the_frames_they_say():
     assert played_frames(5, 3, "duration_matched").tolist() == [0, 2, 4]
     with pytest.raises(Exception, match="playback mode"):
         played_frames(3, 3, "sideways")
+
+
+def test_segment_distances_match_dense_sampling():
+    from mhvlib.metrics import segment_distances
+
+    rng = np.random.default_rng(3)
+    p0, p1, q0, q1 = (rng.normal(size=(6, 3)) for _ in range(4))
+    q1[0] = q0[0]  # a degenerate segment (a point)
+    d = segment_distances(p0, p1, q0, q1)
+    u = np.linspace(0, 1, 401)
+    for i in range(6):
+        P = p0[i] + u[:, None] * (p1[i] - p0[i])
+        for j in range(6):
+            Q = q0[j] + u[:, None] * (q1[j] - q0[j])
+            dense = np.linalg.norm(P[:, None] - Q[None], axis=2).min()
+            assert d[i, j] <= dense + 1e-12 and d[i, j] >= dense - 5e-3
+
+
+def test_crossed_bars_a_millimetre_apart_measure_a_millimetre():
+    """Two surfaces closest inside their triangles: no vertex is near the other."""
+    import trimesh
+
+    from mhvlib.metrics import surface_gap
+    from mhvlib.skeleton import Pose
+    from mhvlib.video import Frame
+
+    def bar(extents, z):
+        m = trimesh.creation.box(extents=extents)
+        V = np.asarray(m.vertices) + [0.0, 0.0, z]
+        return Frame(V, np.asarray(m.faces), np.ones((len(V), 1)), Pose(np.zeros(3),
+                                                                          np.zeros((1, 3))))
+
+    a = bar((1.0, 0.02, 0.02), 0.0)  # along x, top at z = 0.01
+    b = bar((0.02, 1.0, 0.02), 0.021)  # along y, bottom at z = 0.011
+    mask = np.ones(8, dtype=bool)
+    assert surface_gap(a, b, mask, mask) == pytest.approx(0.001, abs=1e-9)

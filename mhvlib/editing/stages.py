@@ -39,6 +39,7 @@ from mhvlib.editing.result import EditParams
 from mhvlib.editing.scene import Part, Performer
 from mhvlib.editing.surface import SurfaceFrame, SurfaceSources
 from mhvlib.editing.track import ContactTrack, attached_point, contact_track, pair_normal, reattach
+from mhvlib.meshing import submesh
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
 from mhvlib.video import Video3D
@@ -155,7 +156,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         gens.append(SurfaceSources(
             sk, frames, end.part.interest.point_index(sk), end.part.main,
             p.distortion_threshold, tr.points, extra,
-            np.array([attached_point(sk, f.pose, tr.bones[d], tr.local[d])
+            np.array([_on_interest(end, f, attached_point(sk, f.pose, tr.bones[d], tr.local[d]))
                       for f, d in zip(extra, discs)]).reshape(-1, 3), discs,
             [*seg.frames, *before, *after]))
         tracks.append(tr)
@@ -179,6 +180,18 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         starts = [meet, meet.copy()]
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t)
+
+
+def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
+    """``point`` snapped onto the frame's interest volume surface, as contact points are
+    (:func:`mhvlib.editing.track.contact_track`)."""
+    import igl
+
+    V, F = submesh(frame.vertices, frame.faces,
+                   end.part.interest.vertex_mask(frame, end.who.video.skeleton))
+    if not len(F):
+        return point
+    return igl.point_mesh_squared_distance(point[None], V, F)[2][0]
 
 
 def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarray,
