@@ -71,9 +71,15 @@ def test_pushing_through_a_handshake_fails(handshake_low):
     assert {"penetration", "joint change"} <= failed
 
 
-def test_one_lateral_vector_for_both_hands_is_refused(handshake_low):
-    """Issue 13: one vector instead of the pair put the 0 faces on the same side (19.9 mm)."""
+def test_one_lateral_vector_for_both_hands_fails(handshake_low):
+    """Issue 13: one vector instead of the pair put the 0 faces on the same side (19.9 mm):
+    the edit is refused when the faces point the same way, and otherwise judged bad."""
     from mhvlib.errors import GeometryError
 
-    with pytest.raises(GeometryError, match="point the same way"):
-        _edit(handshake_low, handshake_low.commands, lateral=np.array([0.0, 1.0, 0.0]))
+    try:
+        r = _edit(handshake_low, handshake_low.commands, lateral=np.array([0.0, 1.0, 0.0]))
+    except GeometryError as exc:
+        assert "point the same way" in str(exc)
+        return
+    failed = {c.name for c in verdict(r, edit_report(r)).failed}
+    assert {"contact gap", "joint change"} <= failed

@@ -405,7 +405,8 @@ def with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
 
 def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
                target: np.ndarray, main: np.ndarray, ik_tol: float = 1e-7,
-               ik_iter: int = 200) -> DiscPose:
+               ik_iter: int = 200,
+               attachment: tuple[int, np.ndarray] | None = None) -> DiscPose:
     """The pose of one new disc: IK of the contact point of ``disc`` onto ``target``.
 
     The one place the editors run inverse kinematics (docs/method.md §5.3 c):
@@ -426,9 +427,14 @@ def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
         ``l_main``.
     ik_tol, ik_iter : float, int
         Passed to :func:`mhvlib.ik.solve_ik`.
+    attachment : (int, (3,) float), optional
+        Drive this bone's point instead of the track's at ``disc`` (a source frame from
+        outside the segment: its own contact point on its surface).
     """
-    res = solve_ik(skeleton, init, int(track.bones[disc]), target, main, tol=ik_tol,
-                   max_iter=ik_iter, local_point=track.local[disc])
+    bone, local = ((int(track.bones[disc]), track.local[disc]) if attachment is None
+                   else (int(attachment[0]), np.asarray(attachment[1], dtype=np.float64)))
+    res = solve_ik(skeleton, init, bone, target, main, tol=ik_tol, max_iter=ik_iter,
+                   local_point=local)
     return DiscPose(res.pose, int(disc), res.residual, res.iterations)
 
 

@@ -42,6 +42,7 @@ from mhvlib.editing.track import ContactTrack, attached_point, contact_track, pa
 from mhvlib.meshing import submesh
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
+from mhvlib.transforms import T_apply_inverse
 from mhvlib.video import Video3D
 
 __all__ = [
@@ -74,6 +75,7 @@ class Placement:
     videos: tuple[Video3D, ...]  # per performer, placed
     mhvs: tuple[tuple[MHV, ...], ...]  # per end, placed
     seconds: float
+    laterals: tuple[object, ...] = ()  # per end, placed: a vector turns with its performer
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,7 +108,8 @@ class Stage:
 
 def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p: EditParams,
           say: Say) -> Placement:
-    """Position editing on the first segments (§5.1): the first end's performer is moved."""
+    """Position editing on the first segments (§5.1): the first end's performer is moved,
+    and a lateral vector of its parts turns with it (it was given in its capture's frame)."""
     t = time.perf_counter()
     say("position editing (facing, then planar ICP)")
     e0, e1 = ends
@@ -116,7 +119,10 @@ def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p:
                    for k, w in enumerate(performers))
     mhvs = tuple(tuple(m.transformed(pos.transform) for m in e.part.mhvs)
                  if e.performer == e0.performer else e.part.mhvs for e in ends)
-    return Placement(pos, videos, mhvs, time.perf_counter() - t)
+    lats = tuple(pos.transform[:3, :3] @ np.asarray(e.part.lateral, dtype=np.float64)
+                 if e.performer == e0.performer and not isinstance(e.part.lateral, str)
+                 else e.part.lateral for e in ends)
+    return Placement(pos, videos, mhvs, time.perf_counter() - t, lats)
 
 
 def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Sequence[Command],
@@ -130,13 +136,13 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
     t = time.perf_counter()
     cmd, faces = cmds[i], (cmds[i].a, cmds[i].b)
     n = pair_normal(placement.mhvs[0][i], placement.mhvs[1][i], cmd.a, cmd.b,
-                    ends[0].part.lateral, ends[1].part.lateral)
+                    placement.laterals[0], placement.laterals[1])
     tracks, originals, sides, gens = [], [], [], []
     for k, (end, normal) in enumerate(zip(ends, (n, -n))):
         sk, seg, mhv = end.who.video.skeleton, end.part.segments[i], placement.mhvs[k][i]
         frames = [placement.videos[end.performer].frames[f] for f in seg.frames]
         poses = [f.pose for f in frames]
-        tr = contact_track(sk, poses, mhv, faces[k], end.part.lateral, cmd.contact_reference,
+        tr = contact_track(sk, poses, mhv, faces[k], placement.laterals[k], cmd.contact_reference,
                            normal)
         if prev is not None and (cmds[i - 1].a, cmds[i - 1].b)[k] is faces[k]:
             old = prev.tracks[k]  # the same part keeps touching: the same point of it
@@ -153,12 +159,14 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         after = range(seg.stop + 1, min(len(video), seg.stop + 1 + seg.n_frames))
         extra = [video.frames[f] for f in (*before, *after)]
         discs = [0] * len(before) + [tr.n_discs - 1] * len(after)
+        on = [_on_interest(end, f, attached_point(sk, f.pose, tr.bones[d], tr.local[d]))
+              for f, d in zip(extra, discs)]
+        attach = [(int(tr.bones[d]), T_apply_inverse(sk.fk_pose(f.pose)[int(tr.bones[d])], q))
+                  for f, d, q in zip(extra, discs, on)]
         gens.append(SurfaceSources(
             sk, frames, end.part.interest.point_index(sk), end.part.main,
-            p.distortion_threshold, tr.points, extra,
-            np.array([_on_interest(end, f, attached_point(sk, f.pose, tr.bones[d], tr.local[d]))
-                      for f, d in zip(extra, discs)]).reshape(-1, 3), discs,
-            [*seg.frames, *before, *after]))
+            p.distortion_threshold, tr.points, extra, np.array(on).reshape(-1, 3), discs,
+            [*seg.frames, *before, *after], attach))
         tracks.append(tr)
         originals.append(poses)
     say(f"segment {i + 1} ({cmd}): posture editing"
@@ -195,18 +203,24 @@ def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
 
 
 def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarray,
-              p: EditParams) -> tuple[SurfaceFrame, float]:
+              p: EditParams, rounds: int = 3) -> tuple[SurfaceFrame, float]:
     """The mesh of one disc of end ``k``, and the IK residual of its contact point.
 
-    If surface generation takes another source frame than the one IK started
-    from (distortion), the contact point of that frame is aimed again.
+    If surface generation takes another source frame than the one IK aimed (distortion),
+    that frame's contact point is aimed again, until the two agree (``rounds`` at most):
+    the contact point carried by the mesh is then the one IK placed on the target.
     """
-    sf = st.gens[k].deform(dp.pose, first=dp.source)
-    if sf.source == dp.source:
-        return sf, dp.residual
-    dp = solve_disc(end.who.video.skeleton, dp.pose, st.tracks[k], st.gens[k].disc_of(sf.source),
-                    target, end.part.main, p.ik_tol, p.ik_iter)
-    return st.gens[k].deform(dp.pose, first=sf.source), dp.residual
+    gens = st.gens[k]
+    aimed = dp.source
+    sf = gens.deform(dp.pose, first=aimed)
+    for _ in range(rounds):
+        if sf.source == aimed:
+            break
+        aimed = sf.source
+        dp = solve_disc(end.who.video.skeleton, dp.pose, st.tracks[k], gens.disc_of(aimed),
+                        target, end.part.main, p.ik_tol, p.ik_iter, gens.attachment(aimed))
+        sf = gens.deform(dp.pose, first=aimed)
+    return sf, dp.residual
 
 
 def boundary_stage(ends: Sequence[End], st: PostureStage, p: EditParams) -> Stage:
@@ -235,7 +249,8 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
     def redo(k: int, target: np.ndarray) -> tuple[SurfaceFrame, float]:
         end, sf = ends[k], made[k][0]
         dp = solve_disc(end.who.video.skeleton, sf.frame.pose, st.tracks[k],
-                        st.gens[k].disc_of(sf.source), target, end.part.main, p.ik_tol, p.ik_iter)
+                        st.gens[k].disc_of(sf.source), target, end.part.main, p.ik_tol, p.ik_iter,
+                        st.gens[k].attachment(sf.source))
         return disc_mesh(end, k, st, dp, target, p)
 
     out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter)

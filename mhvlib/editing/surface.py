@@ -103,8 +103,10 @@ class SurfaceSources:
     extra_points : (len(extra), 3) float, optional
         Their points, as ``points``.
     extra_discs : sequence of int, optional
-        Per extra frame, the segment disc whose contact attachment it uses (the end it
-        is next to).
+        Per extra frame, the segment disc it stands for (the end it is next to).
+    extra_attachments : sequence of (int, (3,) float), optional
+        Per extra frame, the bone and the bone-frame point of its own contact point (for
+        IK aimed from it).
     video_frames : sequence of int, optional
         The video frame of every source, own then extra.
     """
@@ -114,13 +116,15 @@ class SurfaceSources:
                  points: np.ndarray | None = None, extra: Sequence[Frame] = (),
                  extra_points: np.ndarray | None = None,
                  extra_discs: Sequence[int] = (),
-                 video_frames: Sequence[int] | None = None) -> None:
+                 video_frames: Sequence[int] | None = None,
+                 extra_attachments: Sequence[tuple[int, np.ndarray]] = ()) -> None:
         if not np.isfinite(threshold) or threshold <= 0:
             raise ParameterError(f"the distortion threshold must be positive, got {threshold!r}")
         if not sources:
             raise ParameterError("surface generation needs at least one source frame")
-        if len(extra_discs) != len(extra):
-            raise ParameterError("give one segment disc per extra source frame")
+        if len(extra_discs) != len(extra) or len(extra_attachments) not in (0, len(extra)):
+            raise ParameterError("give one segment disc (and attachment) per extra source frame")
+        self._attachments = tuple(extra_attachments)
         self.skeleton = skeleton
         self.n_own = len(sources)
         self.sources = tuple(sources) + tuple(extra)
@@ -145,8 +149,16 @@ class SurfaceSources:
         self._point_weights: dict[int, np.ndarray] = {}
 
     def disc_of(self, i: int) -> int:
-        """The segment disc whose contact attachment source ``i`` uses (itself, if its own)."""
+        """The segment disc source ``i`` stands for (itself, if its own)."""
         return self._discs[int(i)]
+
+    def attachment(self, i: int) -> tuple[int, np.ndarray] | None:
+        """Bone and bone-frame contact point of an extra source (None for the segment's own:
+        the contact track has them)."""
+        i = int(i)
+        if i < self.n_own or not self._attachments:
+            return None
+        return self._attachments[i - self.n_own]
 
     def order(self, pose: Pose) -> np.ndarray:
         """Source indices, nearest interest point (in the carrier frame) first: the
