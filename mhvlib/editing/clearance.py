@@ -23,8 +23,11 @@ leave:
 
 IK runs again on the moved targets and the frame is re-meshed, up to
 ``EditParams.clearance_iter`` times, until no movable vertex is deeper than
-``EditParams.clearance`` inside the other (:func:`clear_frames`).  Parts IK
-cannot move (a torso in a torso) are left, and the verdict reports them.
+``EditParams.clearance`` inside the other; then the last move is bisected back
+towards where the two still passed through, keeping the closest targets that
+clear (:func:`clear_frames`), so the surfaces end touching rather than apart.
+Parts IK cannot move (a torso in a torso) are left, and the verdict reports
+them.
 """
 
 from __future__ import annotations
@@ -183,7 +186,8 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
 def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
-                 iterations: int = 3) -> tuple[list[tuple], list[np.ndarray], float]:
+                 iterations: int = 3, refine: int = 3
+                 ) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
     Parameters
@@ -200,6 +204,10 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     tolerance : float, default: 1e-3
     iterations : int, default: 3
         At most this many rounds (0: nothing is done).
+    refine : int, default: 3
+        Bisection steps back from the last move towards where the two still passed
+        through, keeping the closest targets that clear: the deepest vertex decides a
+        move, which may leave the rest of the surfaces apart.
 
     Returns
     -------
@@ -212,16 +220,36 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     made, targets = list(made), [np.asarray(t, dtype=np.float64) for t in targets]
     if int(iterations) <= 0:
         return made, targets, float("nan")
-    depth = float("inf")
-    for round_ in range(int(iterations) + 1):
-        frames = [m[0].frame for m in made]
+
+    def test(m: list[tuple]) -> Push:
+        frames = [x[0].frame for x in m]
         mv = [masks(k, f) for k, f in enumerate(frames)]
-        push = pushes(frames, [m[0] for m in mv], [m[1] for m in mv], tolerance)
-        depth = push.depth
-        if depth <= tolerance or round_ == iterations:
+        return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance)
+
+    push = test(made)
+    last = None  # the targets before the last move, which still passed through
+    for _ in range(int(iterations)):
+        if push.depth <= tolerance:
             break
+        last = [t.copy() for t in targets]
+        moved = list(made)
         for k in (0, 1):
             if np.any(push.vectors[k]):
                 targets[k] = targets[k] + push.vectors[k]
-                made[k] = redo(k, targets[k])
-    return made, targets, float(depth)
+                moved[k] = redo(k, targets[k])
+        made = moved
+        push = test(made)
+    if last is not None and push.depth <= tolerance:
+        # the deepest vertex decided the move, and the rest may now stand apart: back
+        # off towards where the two still passed through, as far as they stay clear
+        lo, hi = last, targets
+        for _ in range(refine):
+            mid = [0.5 * (x + y) for x, y in zip(lo, hi)]
+            trial = [redo(k, mid[k]) if not np.allclose(mid[k], targets[k]) else made[k]
+                     for k in (0, 1)]
+            p = test(trial)
+            if p.depth <= tolerance:
+                hi, made, targets, push = mid, trial, mid, p
+            else:
+                lo = mid
+    return made, targets, float(push.depth)
