@@ -59,6 +59,10 @@ __all__ = [
 
 Say = Callable[[str], None]
 
+NEIGHBOURS_S = 0.5
+"""Seconds of the take on either side of a segment (at least its own length) whose frames
+surface generation may borrow when all of the segment's are over the distortion threshold."""
+
 
 @dataclass(frozen=True, eq=False)
 class End:
@@ -155,8 +159,9 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
                                p.posture, prev is None and cmd.uses_start, cmd.uses_end,
                                prev is None))
         video = placement.videos[end.performer]
-        before = range(max(0, seg.start - seg.n_frames), seg.start)
-        after = range(seg.stop + 1, min(len(video), seg.stop + 1 + seg.n_frames))
+        w = max(seg.n_frames, round(NEIGHBOURS_S * video.fps))
+        before = range(max(0, seg.start - w), seg.start)
+        after = range(seg.stop + 1, min(len(video), seg.stop + 1 + w))
         extra = [video.frames[f] for f in (*before, *after)]
         discs = [0] * len(before) + [tr.n_discs - 1] * len(after)
         on = [_on_interest(end, f, attached_point(sk, f.pose, tr.bones[d], tr.local[d]))
