@@ -21,6 +21,7 @@ from mhvlib.viz.render import (
     render_frames,
     save_image,
     show,
+    side_view,
     skeleton_lines,
 )
 
@@ -42,5 +43,6 @@ __all__ = [
     "save_image",
     "save_mp4",
     "show",
+    "side_view",
     "skeleton_lines",
 ]

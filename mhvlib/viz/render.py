@@ -17,7 +17,8 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["bone_colours", "frame_strip", "render_frames", "save_image", "skeleton_lines"]
+__all__ = ["bone_colours", "frame_strip", "render_frames", "save_image", "side_view",
+           "skeleton_lines"]
 
 PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
 HIGHLIGHT = "#e03c31"
@@ -157,6 +158,44 @@ def render_frames(
     return np.asarray(img)[..., :3]
 
 
+def side_view(videos: Sequence[Video3D], frames: Sequence[Sequence[int]] | None = None,
+              highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
+              elevation: float = 0.3) -> tuple[float, float, float]:
+    """A camera direction that puts the line between two performers across the picture.
+
+    Horizontal and square to the line between the two roots (over the frames shown), on
+    the side where the highlighted vertices (the interest volumes: the hands) lie, so
+    they are in front of the bodies rather than behind them; raised by ``elevation``.
+    One video, or two standing on one spot: the default view.
+
+    Returns
+    -------
+    (3,) float
+        Direction from the scene centre to the camera (:func:`render_frames` ``view``).
+    """
+    default = (0.35, -1.0, 0.3)
+    if len(videos) != 2:
+        return default
+    picks = frames or [[0, 0]]
+    roots = [np.mean([v.joint_positions()[min(f[k], len(v) - 1), 0] for f in picks], axis=0)
+             for k, v in enumerate(videos)]
+    line = roots[1] - roots[0]
+    line[2] = 0.0
+    if np.linalg.norm(line) < 1e-6:
+        return default
+    side = np.array([-line[1], line[0], 0.0]) / np.linalg.norm(line)
+    if highlight is not None:
+        pts = [v.frames[min(f[k], len(v) - 1)].vertices[
+                   np.asarray(highlight[k][min(f[k], len(highlight[k]) - 1)], bool)]
+               for f in picks for k, v in enumerate(videos) if highlight[k] is not None]
+        pts = [p for p in pts if len(p)]
+        if pts:
+            hands = np.concatenate(pts).mean(axis=0)
+            if np.dot(hands - 0.5 * (roots[0] + roots[1]), side) < 0:
+                side = -side
+    return (float(side[0]), float(side[1]), float(elevation))
+
+
 def frame_strip(
     videos: Sequence[Video3D],
     frames: Sequence[Sequence[int]] | None = None,
@@ -179,7 +218,8 @@ def frame_strip(
     labels : sequence of str, optional
         A caption per picture; default: the frame numbers.
     **kwargs
-        Passed to :func:`render_frames`.
+        Passed to :func:`render_frames`; without ``view``, two videos are seen from
+        the side (:func:`side_view`).
 
     Returns
     -------
@@ -191,6 +231,8 @@ def frame_strip(
         frames = [[int(p)] * len(videos) for p in picks]
     idx_per_video = [[min(f[k], len(v) - 1) for f in frames] for k, v in enumerate(videos)]
     bounds = _bounds(videos, idx_per_video)
+    if "view" not in kwargs:
+        kwargs = {**kwargs, "view": side_view(videos, frames, highlight)}
     pictures = []
     for j, f in enumerate(frames):
         hl = None

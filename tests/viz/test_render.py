@@ -68,3 +68,19 @@ def test_strips_show_the_touching_frame_of_an_instantaneous_contact():
     picks = strip_frames(r, 4)
     assert touch in picks.tolist() and len(picks) == 4
     assert picks[0] == 0 and picks[-1] == r.n_output_frames - 1
+
+
+def test_the_side_view_looks_across_the_pair_towards_the_hands():
+    from data_synth.toy import ARM, arm_swing
+    from mhvlib.transforms import Rt_to_T, rotation_z
+    from mhvlib.viz import side_view
+
+    a = arm_swing([30.0, 40.0])
+    b = arm_swing([30.0, 40.0]).transformed(Rt_to_T(np.eye(3), np.array([1.2, 0.0, 0.0])))
+    hands = [[ARM.vertex_mask(f, v.skeleton) for f in v.frames] for v in (a, b)]
+    view = side_view([a, b], [[0, 0], [1, 1]], hands)  # the hands hang at y = -0.2
+    np.testing.assert_allclose(view, (0.0, -1.0, 0.3), atol=1e-12)
+    turned = [x.transformed(Rt_to_T(rotation_z(np.pi), np.zeros(3))) for x in (a, b)]
+    hands = [[ARM.vertex_mask(f, x.skeleton) for f in x.frames] for x in turned]
+    np.testing.assert_allclose(side_view(turned, [[0, 0]], hands), (0.0, 1.0, 0.3), atol=1e-9)
+    assert side_view([a]) == (0.35, -1.0, 0.3)  # one video: the default view
