@@ -311,7 +311,7 @@ class EditorPanel:
 
     def _draw_frame(self, _change=None) -> None:
         from mhvlib.viz.edit_view import interest_masks
-        from mhvlib.viz.render import _bounds, render_frames
+        from mhvlib.viz.render import _bounds, render_frames, side_view
 
         r = self.state.result
         if r is None:
@@ -322,8 +322,12 @@ class EditorPanel:
             self._bounds_key = key
             self._scene_bounds = _bounds([r.a, r.b], [list(range(len(r.a)))] * 2)
             self._masks = [interest_masks(r.a, r.interests[0]), interest_masks(r.b, r.interests[1])]
+            step = max(1, len(r.a) // 8)  # across the pair, hands in front (one camera per edit)
+            self._view = side_view([r.a, r.b], [[j, j] for j in range(0, len(r.a), step)],
+                                   self._masks)
         img = render_frames([r.a, r.b], [k, k], highlight=[m[k] for m in self._masks],
-                            bounds=self._scene_bounds, size=self.size, title=f"frame {k}")
+                            bounds=self._scene_bounds, size=self.size, title=f"frame {k}",
+                            view=self._view)
         import matplotlib.image
 
         buf = io.BytesIO()
