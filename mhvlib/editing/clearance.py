@@ -80,7 +80,11 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     inside = np.zeros(len(points), dtype=bool)
     if not len(points):
         return inside, frame.faces[:0]
-    d, _ = cKDTree(frame.vertices).query(points, distance_upper_bound=reach)
+    box = np.all((frame.vertices >= points.min(0) - reach)
+                 & (frame.vertices <= points.max(0) + reach), axis=1)
+    if not box.any():
+        return inside, frame.faces[:0]
+    d, _ = cKDTree(frame.vertices[box]).query(points, distance_upper_bound=reach)
     near = np.flatnonzero(np.isfinite(d))
     if not len(near):
         return inside, frame.faces[:0]
