@@ -367,11 +367,29 @@ def _second_difference_error(result: EditResult) -> float:
     return float(np.sqrt(np.mean(np.concatenate(errs) ** 2))) if errs else 0.0
 
 
+def retimed_input(result: EditResult, end: int) -> Video3D:
+    """The captured frames each output frame of contact end ``end`` was made from, in
+    output order: the input as the edit retimed it, with the captured poses.
+
+    Foot skating is measured per frame step, so a take played faster slides its swing
+    foot further per step near the floor without any edit; this is what to compare.
+    """
+    perf, _ = result.end_parts()[end]
+    original = result.originals[perf]
+    frames = []
+    for i, e in enumerate(result.segment_edits):
+        src = e.ends[end].sources.tolist()
+        frames += src if i == 0 else src[1:]  # the shared frame once
+    return original.with_frames([original.frames[int(f)] for f in frames],
+                                name=f"{original.name} (retimed)")
+
+
 def motion_report(result: EditResult) -> dict:
     """Foot skating and boundary jerk of an edit, per performer, against its input.
 
     Both are measured on the edit and on the input over the edited frames
-    (what the capture itself does) (:mod:`mhvlib.physical`); no surface
+    (what the capture itself does) (:mod:`mhvlib.physical`); foot skating also on
+    the input as the edit retimed it (:func:`retimed_input`); no surface
     queries, so cheap enough for an interactive view.
     """
     from mhvlib.physical import boundary_jerk, video_foot_skate
@@ -384,10 +402,12 @@ def motion_report(result: EditResult) -> dict:
         used = original[segs[0].start:segs[-1].stop + 1]
         captured = video_foot_skate(used)
         edited = video_foot_skate(video, captured.floor)
+        retimed = video_foot_skate(retimed_input(result, k), captured.floor)
         skate.append({"performer": original.name, "edited_ratio": round(edited.ratio, 4),
                       "edited_max_slide_mm": round(edited.max_slide * 1e3, 3),
                       "input_ratio": round(captured.ratio, 4),
-                      "input_max_slide_mm": round(captured.max_slide * 1e3, 3)})
+                      "input_max_slide_mm": round(captured.max_slide * 1e3, 3),
+                      "retimed_input_ratio": round(retimed.ratio, 4)})
         out_b = [s.start for s in result.segments[1:]]
         in_b = [s.start - segs[0].start for s in segs[1:]]
         entry = {"performer": original.name}

@@ -220,12 +220,16 @@ def verdict(result: EditResult, report: dict | None = None,
     phys = None if report is None else report.get("physical")
     phys = phys or motion_report(result)
     skate, jerk = phys["foot_skate"], phys["boundary_jerk_mm_per_frame2"]
-    worst = max(skate, key=lambda s: s["edited_ratio"] - s["input_ratio"])
-    limit = worst["input_ratio"] + t.foot_skate_extra
+    def own(s: dict) -> float:  # what the capture does, at its tempo or at the edit's
+        return max(s["input_ratio"], s.get("retimed_input_ratio", 0.0))
+
+    worst = max(skate, key=lambda s: s["edited_ratio"] - own(s))
+    limit = own(worst) + t.foot_skate_extra
     checks.append(Check("foot skating", worst["edited_ratio"], limit, "of the steps",
                         worst["edited_ratio"] <= limit + 1e-12,
-                        f"{worst['performer']}: a planted foot slides > 2.5 cm; the input's "
-                        f"own ratio is {worst['input_ratio']:.3g}"))
+                        f"{worst['performer']}: a foot near the floor slides > 2.5 cm in a "
+                        f"step; the input's own ratio is {worst['input_ratio']:.3g}, "
+                        f"{worst.get('retimed_input_ratio', 0.0):.3g} retimed as the edit"))
     ratios = [j["interest"]["at_boundaries_mm"] / max(j["interest"]["inside_mm"], 1e-9)
               for j in jerk]
     checks.append(Check("boundary jerk", max(ratios, default=0.0), t.boundary_jerk_ratio,

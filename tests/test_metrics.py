@@ -112,3 +112,18 @@ def test_crossed_bars_a_millimetre_apart_measure_a_millimetre():
     b = bar((0.02, 1.0, 0.02), 0.021)  # along y, bottom at z = 0.011
     mask = np.ones(8, dtype=bool)
     assert surface_gap(a, b, mask, mask) == pytest.approx(0.001, abs=1e-9)
+
+
+def test_the_retimed_input_is_the_captured_frames_in_output_order(handshake_edit):
+    from mhvlib.metrics import motion_report, retimed_input
+
+    r = handshake_edit
+    for end in (0, 1):
+        perf, part = r.end_parts()[end]
+        v = retimed_input(r, end)
+        assert len(v) == len(r.videos[perf])  # one captured frame per output frame
+        first, last = part.segments[0].start, part.segments[-1].stop
+        assert v.frames[0].pose == r.originals[perf].frames[first].pose
+        assert v.frames[-1].pose == r.originals[perf].frames[last].pose
+    rows = motion_report(r)["foot_skate"]
+    assert all(0.0 <= row["retimed_input_ratio"] <= 1.0 for row in rows)
