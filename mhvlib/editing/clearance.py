@@ -231,6 +231,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance)
 
     push = test(made)
+    best = (push.depth, list(made), [t.copy() for t in targets], push)
     last = None  # the targets before the last move, which still passed through
     for _ in range(int(iterations)):
         if push.depth <= tolerance:
@@ -243,6 +244,11 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                 moved[k] = redo(k, targets[k])
         made = moved
         push = test(made)
+        if push.depth < best[0]:
+            best = (push.depth, list(made), [t.copy() for t in targets], push)
+    if push.depth > tolerance:  # out of rounds: the shallowest state met
+        _, made, targets, push = best
+        last = None
     if last is not None and push.depth <= tolerance:
         # the deepest vertex decided the move, and the rest may now stand apart: back
         # off towards where the two still passed through, as far as they stay clear
