@@ -209,3 +209,20 @@ def test_edit_needs_one_way_to_say_what_to_edit(tmp_path, capsys):
                  "--out", str(tmp_path / "x")]) == 2
     assert "no such plan" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+
+
+def test_plan_two_saved_video_folders(tmp_path, capsys, handshake_low):
+    """`mhv plan` reads video folders too and finds the paper's handshake segments."""
+    from mhvlib.io import save_video
+
+    save_video(handshake_low.a, tmp_path / "a")
+    save_video(handshake_low.b, tmp_path / "b")
+    out = tmp_path / "plan.json"
+    assert main(["plan", str(tmp_path / "a"), str(tmp_path / "b"), "--interaction", "handshake",
+                 "--out", str(out), "--palm-normal", "0,0.978,-0.208",
+                 "--interest", "r_elbow,r_wrist"]) == 0
+    plan = json.loads(out.read_text())
+    assert [s["command"] for s in plan["steps"]] == ["C0,0", "C0,0"]
+    assert [s["segments"] for s in plan["steps"]] == [[[0, 11], [0, 15]], [[11, 21], [15, 26]]]
+    assert plan["lateral"] == ["palm", "palm"]
+    assert "merged" not in capsys.readouterr().err
