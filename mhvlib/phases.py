@@ -15,17 +15,24 @@ hand rises from rest, stays up or turns at the top, and falls back.
 
 1. **Rest and excursion.**  The rest level is the raise's 5th percentile,
    at most :data:`REST_RAISE` (a take already raised from its first frame
-   still has its arm *up*); the excursion is the run of frames above the
-   rest band (``rest + REST_BAND * (peak − rest)``) that holds the highest
-   raise, and the hand is *up* from its first to its last frame above
-   ``rest + ACTIVE * (peak − rest)`` (a shake that dips between does not end
-   it).  The excursion starts at the last frame before that still at rest,
-   or the lowest frame before it, and ends likewise after it.
+   still has its arm *up*).  Every run of frames more than 0.1 arm lengths
+   above rest is a gesture; the interaction is the highest one whose top lies
+   in the template's ``raise_range`` (a wave over the head is not a handshake),
+   or the highest of all when none does.  Around its top, the excursion is the
+   run above the rest band (``rest + REST_BAND * (peak − rest)``), and the hand
+   is *up* from its first to its last frame above ``rest + ACTIVE * (peak −
+   rest)`` (a shake that dips between does not end it).  The excursion starts
+   at the last frame before that still at rest, or the lowest frame before
+   it, and ends likewise after it.
 2. **Contact marks.**  An interaction whose contact lasts (a continuous
-   command, table 1: the shake, the rest on a shoulder) touches from the first
-   top of the raise in the run (a local maximum with at least
-   ``PROMINENCE`` of the span) to the last top; an interaction with one
-   instant of contact (the slap of a high five) touches at the highest raise.
+   command, table 1: the shake, the rest on a shoulder) touches from where the
+   rise ends (the raise moves slower than ``SETTLE`` of its fastest rise) to
+   where the final fall begins (the same, backwards); an interaction with one
+   instant of contact (a slap) touches where the raise first reaches
+   ``CONTACT_LEVEL`` of its span: on the way up, as captured high fives do
+   (CMU 20/21: both hands at 93 % when they meet), leaving the arm some reach
+   for the edit; a take that ends at the top of its reach was cut at the
+   contact, which is its last frame.
 3. **Phases.**  The template's phases fall on that timeline by their
    command: an instantaneous command touching at its end (``C+,+``,
    ``C+,0``) is the approach, from the excursion's start to the contact; a
@@ -191,6 +198,26 @@ def smoothed_raise(video: Video3D, interest: Interest) -> np.ndarray:
     return gaussian_filter1d(r, sigma, mode="nearest") if sigma >= 0.3 else r
 
 
+def _gesture_top(r: np.ndarray, rest: float, wanted: tuple[float, float]) -> int:
+    """The frame of the highest top among the gestures (runs over ``rest + 0.1``) whose
+    top lies in ``wanted``; the highest of all when none does."""
+    up = r > rest + 0.1
+    tops = []
+    k = 0
+    while k < len(r):
+        if up[k]:
+            j = k
+            while j + 1 < len(r) and up[j + 1]:
+                j += 1
+            tops.append(k + int(np.argmax(r[k:j + 1])))
+            k = j + 1
+        else:
+            k += 1
+    fitting = [t for t in tops if wanted[0] <= r[t] <= wanted[1]]
+    pool = fitting or tops or [int(np.argmax(r))]
+    return max(pool, key=lambda t: r[t])
+
+
 def find_phases(video: Video3D, interest: Interest, template: Template,
                 frames: tuple[int, int] | None = None) -> TakePhases:
     """The template's phases in one take, from its own arm raise (rule in the module doc).
@@ -221,9 +248,9 @@ def find_phases(video: Video3D, interest: Interest, template: Template,
     r_all = smoothed_raise(video, interest)
     r = r_all[lo:hi + 1]
     n = len(r)
-    peak_i = int(np.argmax(r))
-    peak = float(r[peak_i])
     rest = float(min(np.percentile(r, 5), REST_RAISE))
+    peak_i = _gesture_top(r, rest, template.raise_range)
+    peak = float(r[peak_i])
     span = peak - rest
     if span < 0.1:
         raise VideoError(

@@ -56,12 +56,17 @@ class Template:
         The body part of A and of B that touch (``"right hand"``, ``"left shoulder"``).
     contact : str
         What "in contact" means for it, in words (palms against each other ...).
+    raise_range : (float, float), default: (0, 2)
+        Where the touching hand's arm raise tops out in it (arm lengths above hanging:
+        1 horizontal, 2 straight up; :func:`mhvlib.phases.arm_raise`), so that another
+        gesture of the take (a wave over the head before a handshake) is not taken for it.
     """
 
     name: str
     phases: tuple[Phase, ...]
     parts: tuple[str, str] = ("right hand", "right hand")
     contact: str = ""
+    raise_range: tuple[float, float] = (0.0, 2.0)
 
     def __post_init__(self) -> None:
         phases = tuple(p if isinstance(p, Phase) else Phase(*p) for p in self.phases)
@@ -72,6 +77,11 @@ class Template:
             raise ParameterError(f"template {self.name!r} repeats a phase name: {names}")
         object.__setattr__(self, "phases", phases)
         object.__setattr__(self, "parts", tuple(self.parts))
+        lo, hi = (float(x) for x in self.raise_range)
+        if not 0.0 <= lo < hi:
+            raise ParameterError(f"template {self.name!r}: raise_range must be 0 <= low < high, "
+                                 f"got {self.raise_range}")
+        object.__setattr__(self, "raise_range", (lo, hi))
 
     def commands(self, pieces: Mapping[str, int] | Sequence[int]) -> tuple[Command, ...]:
         """One command per motion segment, for ``pieces`` segments per phase.
@@ -118,6 +128,7 @@ class Template:
     def as_dict(self) -> dict:
         """JSON-ready: ``{"name", "parts", "contact", "phases": [{"name", "command", ...}]}``."""
         return {"name": self.name, "parts": list(self.parts), "contact": self.contact,
+                "raise_range": list(self.raise_range),
                 "phases": [{"name": p.name, "command": str(p.command), "optional": p.optional}
                            for p in self.phases]}
 
@@ -128,32 +139,40 @@ class Template:
             phases = tuple(Phase(p["name"], p["command"], bool(p.get("optional", False)))
                            for p in data["phases"])
             return cls(str(data["name"]), phases, tuple(data.get("parts", ("right hand",) * 2)),
-                       str(data.get("contact", "")))
+                       str(data.get("contact", "")),
+                       tuple(data.get("raise_range", (0.0, 2.0))))
         except (KeyError, TypeError) as exc:
             raise ParameterError(f"a template needs a name and phases with a name and a "
                                  f"command each ({exc})") from None
 
 
-def _t(name: str, phases: Sequence[tuple], parts: tuple[str, str], contact: str) -> Template:
-    return Template(name, tuple(Phase(*p) for p in phases), parts, contact)
+def _t(name: str, phases: Sequence[tuple], parts: tuple[str, str], contact: str,
+       raise_range: tuple[float, float]) -> Template:
+    return Template(name, tuple(Phase(*p) for p in phases), parts, contact, raise_range)
 
 
 TEMPLATES: dict[str, Template] = {t.name: t for t in (
     _t("handshake", [("reach", "C+,+", True), ("shake", "C0,0"), ("release", "C-,-", True)],
-       ("right hand", "right hand"), "the palms against each other while they shake"),
+       ("right hand", "right hand"), "the palms against each other while they shake",
+       (0.2, 1.2)),
     _t("high five", [("reach", "C+,+"), ("withdraw", "C-,-", True)],
-       ("right hand", "right hand"), "the palms meet flat at the top of the reach"),
+       ("right hand", "right hand"), "the palms meet flat at the top of the reach",
+       (0.9, 2.0)),
     _t("low five", [("reach", "C+,+"), ("withdraw", "C-,-", True)],
-       ("right hand", "right hand"), "the palms meet flat low, one from above"),
+       ("right hand", "right hand"), "the palms meet flat low, one from above",
+       (0.0, 0.9)),
     _t("fist bump", [("reach", "C+,+"), ("withdraw", "C-,-", True)],
-       ("right hand", "right hand"), "the knuckles meet at the end of the reach"),
+       ("right hand", "right hand"), "the knuckles meet at the end of the reach",
+       (0.3, 1.3)),
     _t("push", [("push", "C+,-")], ("right hand", "chest"),
-       "A's palm on B, B yielding as A pushes"),
+       "A's palm on B, B yielding as A pushes", (0.4, 1.4)),
     _t("punch", [("strike", "C+,0"), ("withdraw", "C0,-", True)],
-       ("right hand", "right forearm"), "A's fist reaches the side of B's guard"),
+       ("right hand", "right forearm"), "A's fist reaches the side of B's guard",
+       (0.4, 1.6)),
     _t("hand on shoulder", [("reach", "C+,0"), ("rest", "C0,0", True),
                             ("release", "C0,-", True)],
-       ("right hand", "left shoulder"), "A's palm on top of B's shoulder"),
+       ("right hand", "left shoulder"), "A's palm on top of B's shoulder",
+       (0.3, 1.3)),
 )}
 """The vocabulary: the paper's handshake and high five, and the other common contacts."""
 

@@ -148,3 +148,21 @@ def test_merge_joins_the_straightest_neighbours_first():
     assert merge_pieces(P, pieces, 3) == pieces
     with pytest.raises(ParameterError):
         merge_pieces(P, pieces, 0)
+
+
+def test_the_template_picks_its_gesture_among_others():
+    """A wave over the head, then a handshake: each template finds its own gesture."""
+    t = np.arange(0.0, 5.0, 1 / 30)
+    wave = 5 + 150 * np.exp(-((t - 0.8) / 0.25) ** 2)
+    shake = np.where((t > 2.6) & (t < 4.4), 50.0, 5.0)
+    angle = np.maximum(wave, 5 + (shake - 5) * np.clip(np.minimum(t - 2.6, 4.4 - t) / 0.4, 0, 1))
+    v = arm_swing(angle, 30.0)
+    hs = find_phases(v, ARM, template("handshake"))
+    assert 2.6 <= hs.contact[0] / 30 and hs.contact[1] / 30 <= 4.4  # the handshake, not the wave
+    hf = find_phases(v, ARM, template("high five"))
+    assert abs(hf.contact[0] / 30 - 0.8) < 0.2  # the high five is the wave
+    from mhvlib.templates import Template
+
+    with pytest.raises(ParameterError, match="raise_range"):
+        Template("x", template("handshake").phases, raise_range=(1.0, 0.5))
+    assert Template.from_dict(template("handshake").as_dict()).raise_range == (0.2, 1.2)
