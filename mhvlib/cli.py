@@ -325,7 +325,11 @@ def _takes(args: argparse.Namespace) -> list:
 def _interests(args: argparse.Namespace, videos: list) -> list | None:
     """The interests the flags name, or None when none does (the template's parts then)."""
     if not (args.interest or args.interest_a or args.interest_b or args.palm_normal):
-        return None
+        if args.hand is None:
+            return None
+        from mhvlib.interest import find_hand
+
+        return [find_hand(v.skeleton, args.hand) for v in videos]
     return [_interest(v, bones or args.interest, args.palm_bone, args.palm_normal)
             for v, bones in zip(videos, (args.interest_a, args.interest_b))]
 
@@ -473,6 +477,9 @@ def _take_arguments(e: argparse.ArgumentParser, resolution: float = 60.0) -> Non
     e.add_argument("--interest", default=None,
                    help="interest bones of both takes, e.g. r_elbow,r_wrist (default: each "
                         "take's right forearm and hand, found by name)")
+    e.add_argument("--hand", default=None, choices=("right", "left"),
+                   help="the hand that touches in both takes, found by name (default: the "
+                        "interaction's, the right)")
     e.add_argument("--interest-a", default=None, help="interest bones of A only")
     e.add_argument("--interest-b", default=None, help="interest bones of B only")
     e.add_argument("--palm-bone", default=None, help="bone of the palm (default: last interest "

@@ -256,7 +256,8 @@ def find_phases(video: Video3D, interest: Interest, template: Template,
         raise VideoError(
             f"{video.name!r}: the hand ({interest.point or interest.bones[-1]}) rises only "
             f"{span:.2f} arm lengths above rest in frames {lo}..{hi}; no {template.name} found. "
-            "Check the interest (--interest) or give the frame range of the interaction")
+            "Check which hand touches (--hand or --interest on the command line) or give "
+            "the frame range of the interaction")
     thr = rest + ACTIVE * span
     low = rest + REST_BAND * span
     x0 = x1 = peak_i  # the excursion: frames above the rest band around the peak ...

@@ -101,6 +101,9 @@ class Plan:
     notes : tuple of str
         What the planner decided that a user should know (dropped phases,
         merged pieces, boundaries that cannot touch).
+    lengths : tuple of int
+        Per take, its number of frames when planned (checked by :func:`edit_plan`:
+        a plan's frames mean nothing on a take cut differently); empty: not checked.
     """
 
     interaction: Template
@@ -110,6 +113,7 @@ class Plan:
     interests: tuple[Interest, ...]
     lateral: tuple[object, ...]
     notes: tuple[str, ...] = ()
+    lengths: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "steps", tuple(self.steps))
@@ -185,6 +189,7 @@ class Plan:
                        "segments": [[g.start, g.stop] for g in s.segments],
                        "disc_count": s.disc_count} for s in self.steps],
             "notes": list(self.notes),
+            "lengths": list(self.lengths),
         }
 
     @classmethod
@@ -200,7 +205,8 @@ class Plan:
             return cls(inter, steps, tuple(str(t) for t in data["takes"]), float(data["fps"]),
                        interests, tuple(x if isinstance(x, str) else tuple(x)
                                         for x in data["lateral"]),
-                       tuple(str(n) for n in data.get("notes", ())))
+                       tuple(str(n) for n in data.get("notes", ())),
+                       tuple(int(n) for n in data.get("lengths", ())))
         except (KeyError, TypeError, ValueError) as exc:
             raise ParameterError(f"not a plan: {type(exc).__name__} {exc}; a plan has "
                                  "interaction, takes, fps, interests, lateral and steps "
@@ -351,7 +357,7 @@ def make_plan(videos: Sequence[Video3D], interaction: str | Template = "handshak
         lats = (lateral, lateral)
     notes += list(boundary_warnings([s.command for s in steps]))
     return Plan(tmpl, tuple(steps), tuple(v.name for v in videos), float(videos[0].fps), ints,
-                lats, tuple(notes))
+                lats, tuple(notes), tuple(len(v) for v in videos))
 
 
 def edit_plan(videos: Sequence[Video3D], plan: Plan, params: EditParams | None = None,
@@ -369,10 +375,14 @@ def edit_plan(videos: Sequence[Video3D], plan: Plan, params: EditParams | None =
     videos = list(videos)
     if len(videos) != len(plan.takes):
         raise ParameterError(f"the plan is for {len(plan.takes)} takes, got {len(videos)}")
-    for v, (first, last), name in zip(videos, plan.frames, plan.takes):
+    for k, (v, (first, last), name) in enumerate(zip(videos, plan.frames, plan.takes)):
         if abs(v.fps - plan.fps) > 1e-6 * plan.fps:
             raise VideoError(f"{v.name!r} runs at {v.fps:g} fps, the plan at {plan.fps:g}: "
                              "resample it (mhvlib.plan.common_rate)")
+        if plan.lengths and len(v) != plan.lengths[k]:
+            raise VideoError(f"the plan was made for {name!r} with {plan.lengths[k]} frames; "
+                             f"{v.name!r} has {len(v)}: cut it as when planning (the same "
+                             "--range-a / --range-b and --fps)")
         if last >= len(v):
             raise VideoError(f"the plan edits frames {first}..{last} of {name!r} but "
                              f"{v.name!r} has {len(v)}; is it the take the plan was made for?")

@@ -226,3 +226,10 @@ def test_plan_two_saved_video_folders(tmp_path, capsys, handshake_low):
     assert [s["segments"] for s in plan["steps"]] == [[[0, 11], [0, 15]], [[11, 21], [15, 26]]]
     assert plan["lateral"] == ["palm", "palm"]
     assert "merged" not in capsys.readouterr().err
+
+
+def test_plan_with_the_other_hand_says_it_never_rises(tmp_path, capsys):
+    a, b = str(CMU_DIR / "18_01.bvh"), str(CMU_DIR / "19_01.bvh")
+    assert main(["plan", a, b, "--interaction", "handshake", "--hand", "left"]) == 2
+    err = capsys.readouterr().err
+    assert "rises only" in err and "--hand" in err and "Traceback" not in err

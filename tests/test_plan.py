@@ -139,8 +139,12 @@ def test_bad_plans_say_what_is_wrong(tmp_path, handshake_low):
         load_plan(bad)
     with pytest.raises(FormatError, match="no such plan"):
         load_plan(tmp_path / "missing.json")
-    with pytest.raises(VideoError, match="has 10"):
+    with pytest.raises(VideoError, match="22 frames.*has 10.*cut it as when planning"):
         edit_plan([sc.a[:10], sc.b], plan)
+    longer = Plan(plan.interaction, plan.steps, plan.takes, plan.fps, plan.interests,
+                  plan.lateral, lengths=(30, 27))  # frames fit, but not the take planned
+    with pytest.raises(VideoError, match="30 frames"):
+        edit_plan(sc.videos, longer)
 
 
 def test_parts_other_than_hands_need_their_interest(handshake_low):
