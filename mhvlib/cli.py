@@ -24,6 +24,10 @@ as captured, or with B first moved, turned and time-warped (issue 6).
 the same for any two takes: saved video folders or BVH files (dressed with a
 procedural body on the fly), each with an optional frame range
 (``--range-a 120:420``) and its hand found by name unless ``--interest`` says.
+``mhv plan A B --interaction handshake --out plan.json`` finds the phases, commands
+and ``N_i`` of two takes from their own motion (docs/method.md §7.2); ``mhv edit A B
+--interaction handshake`` edits by that plan, ``mhv edit A B --plan plan.json`` by a
+saved (and perhaps changed) one.
 ``mhv import TAKE.bvh --out DIR [--fps 30] [--frames 120:420]`` turns a BVH
 take into a video folder; ``mhv info DIR_OR_BVH`` summarises either.  Every
 result folder is written to a temporary folder and renamed into place when
