@@ -190,7 +190,7 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
 def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
-                 iterations: int = 3, refine: int = 3
+                 iterations: int = 3, refine: int = 5
                  ) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
@@ -208,7 +208,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     tolerance : float, default: 1e-3
     iterations : int, default: 3
         At most this many rounds (0: nothing is done).
-    refine : int, default: 3
+    refine : int, default: 5
         Bisection steps back from the last move towards where the two still passed
         through, keeping the closest targets that clear: the deepest vertex decides a
         move, which may leave the rest of the surfaces apart.
