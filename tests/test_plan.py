@@ -150,3 +150,15 @@ def test_bad_plans_say_what_is_wrong(tmp_path, handshake_low):
 def test_parts_other_than_hands_need_their_interest(handshake_low):
     with pytest.raises(ParameterError, match="left shoulder"):
         part_interest(handshake_low.a, "left shoulder")
+
+
+def test_a_phase_one_take_lacks_is_left_out_of_both_and_said():
+    a = arm_swing(_pumps(2), 30.0, name="A")
+    angles = _pumps(2)
+    start = int(1.2 * 30)  # B starts with the hands already joined: no reach of its own
+    b = arm_swing(angles[start:], 30.0, name="B").transformed(
+        Rt_to_T(rotation_z(np.pi), np.array([1.2, -0.4, 0.0])))
+    plan = make_plan([a, b], "handshake", interests=[ARM, ARM])
+    assert plan.steps[0].phase == "shake"  # the reach is in A only
+    assert any(n.startswith("reach left out: not in B") for n in plan.notes)
+    assert plan.frames[0][0] > 0 and plan.frames[1][0] == 0  # A's plan starts at its shake
