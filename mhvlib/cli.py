@@ -339,12 +339,10 @@ def _interests(args: argparse.Namespace, videos: list) -> list | None:
 
 
 def _lateral(args: argparse.Namespace, videos: list, interests: list) -> object:
-    from mhvlib.editing.scene import towards_partner
+    from mhvlib.editing.scene import auto_laterals
 
     if args.lateral == "auto":  # the palm where the interest knows it, else towards the partner
-        towards = towards_partner(videos)
-        return tuple("palm" if it.palm_normal is not None else d
-                     for it, d in zip(interests, towards))
+        return auto_laterals(videos, interests)
     if args.lateral == "palm":
         return "palm"
     return np.array(_floats(args.lateral, "--lateral", 3))

@@ -34,7 +34,7 @@ from mhvlib.contact import Command
 from mhvlib.editing.motion import check_disc_count
 from mhvlib.editing.pipeline import Editor, EditParams, EditResult
 from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
-from mhvlib.editing.scene import towards_partner
+from mhvlib.editing.scene import auto_laterals
 from mhvlib.errors import FormatError, ParameterError, VideoError
 from mhvlib.interest import Interest, find_hand
 from mhvlib.phases import TakePhases, find_phases, merge_pieces
@@ -348,9 +348,7 @@ def make_plan(videos: Sequence[Video3D], interaction: str | Template = "handshak
         want = {"a": n[0], "b": n[1], "mean": round(float(np.mean(n)))}[tempo]
         steps.append(PlanStep(name, cmd, segs, want))
     if isinstance(lateral, str) and lateral == "auto":
-        towards = towards_partner(videos)
-        lats = tuple("palm" if it.palm_normal is not None else tuple(d)
-                     for it, d in zip(ints, towards))
+        lats = auto_laterals(videos, ints)
     elif isinstance(lateral, tuple) and len(lateral) == 2:
         lats = lateral
     else:

@@ -28,6 +28,7 @@ __all__ = [
     "ContactEnd",
     "Part",
     "Performer",
+    "auto_laterals",
     "laterals",
     "make_performer",
     "resolve_segments",
@@ -80,6 +81,15 @@ def towards_partner(videos: Sequence[Video3D]) -> tuple[np.ndarray, np.ndarray]:
         raise ParameterError("the two performers stand at one place on average; give the "
                              "lateral direction as a vector")
     return d / n, -d / n
+
+
+def auto_laterals(videos: Sequence[Video3D], interests: Sequence[Interest]
+                  ) -> tuple[object, ...]:
+    """Per performer of a pair, ``"palm"`` where its interest knows the palm normal, else
+    the horizontal direction towards the partner (:func:`towards_partner`)."""
+    towards = towards_partner(videos)
+    return tuple("palm" if it.palm_normal is not None else d
+                 for it, d in zip(interests, towards))
 
 
 def laterals(lateral: object, n: int = 2) -> tuple[object, ...]:
