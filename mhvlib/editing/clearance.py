@@ -10,9 +10,9 @@ libigl on the patch of the partner's surface within ``reach`` of them: inside
 where the patch's winding number is positive (it jumps by one across a closed
 surface, so near the patch its sign is the whole mesh's: checked against the
 whole mesh's in the tests), how deep and which way out by the patch's closest
-point.  A patch is small, so this costs a few milliseconds a frame.  The deepest one inside
-says how far, and which way, the contact target must move for that vertex to
-leave:
+point.  A patch is small, so this costs a few milliseconds a frame.  The
+deepest one inside says how far, and which way, the contact target must move
+for that vertex to leave:
 
 * inside the partner's **interest volume** (hand into hand): the two targets
   move apart, half the depth each, so the hands separate until they just touch

@@ -236,17 +236,13 @@ class Editor:
             for name, sec in seg_rt.items():
                 rt[name] += sec
             parts = []
-            for k, end in enumerate(self._ends):
-                sf, segs = su.frames[k], end.part.segments
+            for k in range(len(self._ends)):
+                sf = su.frames[k]
                 frames[k] += sf[0 if i == 0 else 1:]  # a shared frame is the previous segment's
-                # source indices count from the segment that made the mesh
-                start = [segs[i - 1 if i and j == 0 else i].start for j in range(len(sf))]
-                parts.append(EndEdit(
+                parts.append(EndEdit(  # the stages' sources know their video frames
                     st.tracks[k], mo.discs[k], mo.targets[k], su.residuals[k],
-                    np.array([s0 + x.source if x.source_frame is None else x.source_frame
-                              for s0, x in zip(start, sf)]),
-                    tuple(tuple(s0 + r for r in x.rejected) if x.rejected_frames is None
-                          else x.rejected_frames for s0, x in zip(start, sf)),
+                    np.array([x.source_frame for x in sf]),
+                    tuple(x.rejected_frames for x in sf),
                     np.array([x.distortion for x in sf]), np.array([x.over_threshold for x in sf]),
                     np.array([x.point for x in sf])))
             edits.append(SegmentEdit(cmd, n, tuple(e.part.disc_counts[i] for e in self._ends),
