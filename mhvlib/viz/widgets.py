@@ -240,6 +240,9 @@ class EditorPanel:
         self.view = w.Image(format="png")
         self.gap_plot = w.Image(format="png")
         self.disc_plot = w.Image(format="png")
+        for widget, css in ((self.text, "mhv-panel-text"), (self.view, "mhv-frame-view"),
+                            (self.gap_plot, "mhv-gap-plot"), (self.disc_plot, "mhv-disc-plot")):
+            widget.add_class(css)  # for a page's style sheet and for the browser test
         weights = w.Accordion(children=[w.VBox([w.HBox(self.lambdas),
                                                 w.HBox([self.motion_lambda, self.skip])])])
         weights.set_title(0, "weights (posture λ1-λ4, motion λ)")
