@@ -121,8 +121,11 @@ class MHV:
     volume_bones : tuple of (n_k,) int64
         Dominant bone of every interest-volume vertex (empty when unknown).
     palm_bone : int or None
-        Index of the bone that carries the palm: the ``"palm"`` lateral
-        direction looks for contact points on that bone's vertices.
+        Index of the bone that carries the palm (with a palm normal: the ``"palm"`` lateral).
+    hand_bones : tuple of int
+        The interest's palm bone and the bones it carries (the fingers): where a ``0``
+        (side) face's contact points are sought when the interest names its palm bone
+        (empty: the whole volume).
     """
 
     origin: np.ndarray
@@ -138,6 +141,7 @@ class MHV:
     body_centre: np.ndarray | None = None
     volume_bones: tuple[np.ndarray, ...] = ()
     palm_bone: int | None = None
+    hand_bones: tuple[int, ...] = ()
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -267,14 +271,17 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
         faces.append(frozen(F))
         bones.append(frozen(np.argmax(f.weights[mask], axis=1)))
     palm = palm_bone = None
-    if interest.palm_bone is not None and interest.palm_normal is not None:
-        palm = frozen(interest.palm_direction(sk, T))
-        palm_bone = sk.index(interest.palm_bone)
+    hand: tuple[int, ...] = ()
+    if interest.palm_bone is not None:
+        h = sk.index(interest.palm_bone)
+        hand = (h, *(int(j) for j in sk.descendants(h)))
+        if interest.palm_normal is not None:
+            palm, palm_bone = frozen(interest.palm_direction(sk, T)), h
     origin = c + t[0] * d
     centre = frozen(T[:, 0, :3, 3].mean(axis=0))
     return MHV(frozen(origin), frozen(d), frozen(u), frozen(v), frozen(t - t[0]), frozen(P),
                tuple(volumes), tuple(faces), frozen(np.arange(seg.start, seg.stop + 1)), palm,
-               centre, tuple(bones), palm_bone)
+               centre, tuple(bones), palm_bone, hand)
 
 
 def build_mhvs(video: Video3D, interest: Interest, segments: Sequence[Segment]
@@ -378,10 +385,11 @@ def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
     mhv : MHV
     face : Face or str
     lateral : "palm" or (3,) or (N, 3) float, optional
-        Required for the ``0`` face: ``"palm"`` (the palm normal; the point
-        is then sought on the palm bone's vertices, so a forearm that juts
-        out further in that direction is not mistaken for the palm) or
-        vectors, e.g. towards the partner (:func:`towards`).
+        Required for the ``0`` face: ``"palm"`` (the palm normal) or vectors, e.g.
+        towards the partner (:func:`towards`).  When the interest names its palm bone
+        (``MHV.hand_bones``), a ``0`` face's point is sought on the hand's vertices (palm
+        bone and fingers), so a forearm that juts out further in that direction is not
+        mistaken for the hand (docs/method.md §3).
     band : float, default: 0.005
     direction : (3,) or (N, 3) float, optional
         The outward direction to take the support point in, used as given
@@ -405,10 +413,10 @@ def contact_points(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         sign = 1.0 if face is Face.PLUS else -1.0
         dirs = np.tile(sign * mhv.direction, (mhv.n_discs, 1))
     volumes = mhv.volumes
-    if (face is Face.ZERO and isinstance(lateral, str) and mhv.palm_bone is not None
-            and mhv.volume_bones):
-        volumes = tuple(V[b == mhv.palm_bone] if np.any(b == mhv.palm_bone) else V
-                        for V, b in zip(mhv.volumes, mhv.volume_bones))
+    hand = mhv.hand_bones or (() if mhv.palm_bone is None else (mhv.palm_bone,))
+    if face is Face.ZERO and hand and mhv.volume_bones:
+        on = [np.isin(b, hand) for b in mhv.volume_bones]
+        volumes = tuple(V[m] if m.any() else V for V, m in zip(mhv.volumes, on))
     pts = np.empty((mhv.n_discs, 3))
     for k, (V, e) in enumerate(zip(volumes, dirs)):
         h = V @ e

@@ -144,3 +144,41 @@ def test_degenerate_input():
         build_mhv(moving_hand(PATH), Interest(("tip",)))
     with pytest.raises(VideoError, match="exceeds"):
         build_mhv(moving_hand(PATH), INTEREST, Segment(0, 20))
+
+
+def test_a_side_contact_is_sought_on_the_hand_when_the_interest_names_it():
+    """A forearm that juts out further towards the partner than the hand (a bent wrist, a
+    fused mesh) is not taken for the contact: with a lateral *vector* too (takes without a
+    palm normal), a 0 face's point lies on the palm bone and its fingers."""
+    from data_synth.toy import box
+    from mhvlib.skeleton import Pose, Skeleton
+    from mhvlib.video import Frame, Video3D
+
+    sk = Skeleton(("root", "forearm", "hand", "finger"), np.array([-1, 0, 1, 2]),
+                  np.array([[0.0, 0, 0], [0, 0, 0], [0.25, 0, 0], [0.08, 0, 0]]))
+    frames = []
+    for z in np.linspace(1.0, 1.3, 7):
+        parts = [(box([0.125, 0.02, z], (0.25, 0.1, 0.05), 1), 1),  # forearm: reaches y 0.07
+                 (box([0.29, 0.0, z], (0.08, 0.04, 0.02), 1), 2),  # palm: y 0.02
+                 (box([0.36, 0.0, z], (0.06, 0.03, 0.02), 1), 3)]  # fingers: y 0.015
+        V = np.concatenate([p[0][0] for p in parts])
+        offs = np.cumsum([0] + [len(p[0][0]) for p in parts[:-1]])
+        F = np.concatenate([p[0][1] + o for p, o in zip(parts, offs)])
+        W = np.zeros((len(V), 4))
+        for (mesh, j), o in zip(parts, offs):
+            W[o:o + len(mesh[0]), j] = 1.0
+        frames.append(Frame(V, F, W, Pose(np.array([0.0, 0, z]), np.zeros((4, 3)))))
+    video = Video3D(tuple(frames), sk, fps=10.0)
+    lateral = np.array([0.0, 1.0, 0.0])
+    named = build_mhv(video, Interest(("forearm", "hand", "finger"), palm_bone="hand"))
+    assert named.hand_bones == (2, 3) and named.palm is None
+    side = contact_points(named, "0", lateral=lateral).points
+    np.testing.assert_allclose(side[:, 1], 0.02, atol=1e-9)  # the palm's side, not the forearm's
+    assert np.all((side[:, 0] >= 0.25 - 1e-9) & (side[:, 0] <= 0.39 + 1e-9))
+    whole = build_mhv(video, Interest(("forearm", "hand", "finger")))
+    assert whole.hand_bones == ()
+    np.testing.assert_allclose(contact_points(whole, "0", lateral=lateral).points[:, 1], 0.07,
+                               atol=1e-9)
+    # the leading face is the whole volume's, palm bone named or not
+    np.testing.assert_allclose(contact_points(named, "+").points,
+                               contact_points(whole, "+").points, atol=1e-12)
