@@ -108,7 +108,7 @@ def _dressed(files: str, fps: float, resolution: float, seed: int,
     return v.transformed(Rt_to_T(R, c - R @ c + np.array([*p.shift, 0.0])))
 
 
-def blind_pair(name: str, seed: int, resolution: float = 45.0
+def blind_pair(name: str, seed: int, resolution: float = 60.0
                ) -> tuple[Video3D, Video3D, Perturbation]:
     """A (as captured, 30 fps) and B (perturbed by ``Perturbation.random(seed)``)."""
     files = PAIRS[name][0]
@@ -117,7 +117,7 @@ def blind_pair(name: str, seed: int, resolution: float = 45.0
             _dressed(files[1], 30.0, resolution, seed + 1, p), p)
 
 
-def run_blind(name: str, seed: int, resolution: float = 45.0) -> dict:
+def run_blind(name: str, seed: int, resolution: float = 60.0) -> dict:
     """One blind edit of a real pair and its baseline; every measure the issue asks for."""
     from mhvlib.baseline import dtw_baseline
     from mhvlib.metrics import edit_report
@@ -170,7 +170,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "\n\n")[0])
     ap.add_argument("--pairs", nargs="+", default=list(PAIRS), choices=list(PAIRS))
     ap.add_argument("--seeds", type=int, default=5, help="seeds 0..N-1 (default: 5)")
-    ap.add_argument("--resolution", type=float, default=45.0)
+    ap.add_argument("--resolution", type=float, default=60.0,
+                    help="cells per stature of the dressed meshes (default: 60, as in the CMU "
+                    "scenarios)")
     ap.add_argument("--out", default=None, help="write every row as JSON")
     args = ap.parse_args(argv)
     rows = []
