@@ -21,6 +21,7 @@ dependencies:
   - ruff>=0.5
   - pyyaml>=6.0
   - ipykernel>=6.0
+  - playwright>=1.40  # the browser test; it drives the system chromium (apt-get install chromium)
   - pip
   - pip:
       - libigl>=2.6

@@ -71,9 +71,13 @@ def test_pushing_through_a_handshake_fails(handshake_low):
     assert {"penetration", "joint change"} <= failed
 
 
-def test_one_lateral_vector_for_both_hands_fails(handshake_low):
-    """Issue 13: one vector instead of the pair put the 0 faces on the same side (19.9 mm):
-    the edit is refused when the faces point the same way, and otherwise judged bad."""
+def test_one_lateral_vector_for_both_hands_is_refused_or_still_meets_on_the_hands(handshake_low):
+    """Issue 13: one vector instead of the pair left the hands 19.9 mm apart, because the side
+    face's point was sought over the whole forearm.  Now it is refused when the two faces point
+    the same way; otherwise the pair's shared normal and the hands' own vertices (the interest
+    names its palm bone) give contact points on both hands, and the verdict judges the edit as
+    it judges the right one at this coarse resolution: in contact, only the penetration of the
+    two-cell-thick hands failed."""
     from mhvlib.errors import GeometryError
 
     try:
@@ -81,5 +85,9 @@ def test_one_lateral_vector_for_both_hands_fails(handshake_low):
     except GeometryError as exc:
         assert "point the same way" in str(exc)
         return
-    failed = {c.name for c in verdict(r, edit_report(r)).failed}
-    assert {"contact gap", "joint change"} <= failed
+    v = verdict(r, edit_report(r))
+    assert [c.name for c in v.failed] == ["penetration"], str(v)
+    assert float(r.contact_gap.max()) <= 5e-3
+    for k, video in enumerate(r.videos):
+        wrist = video.skeleton.index(r.interests[k].palm_bone)
+        assert all(set(e.ends[k].track.bones.tolist()) == {wrist} for e in r.segment_edits)
