@@ -426,13 +426,15 @@ def motion_report(result: EditResult) -> dict:
 
 
 def physical_report(result: EditResult, after: PairMetrics | None = None) -> dict:
-    """:func:`motion_report`, plus contact area and penetrating fraction per contact frame.
+    """:func:`motion_report`, plus contact area, penetrating fraction and the angle between
+    the contact normals per contact frame.
 
     Contact area: cm², both surfaces within 2 mm of the other; the
     penetrating vertex fraction is taken from ``after``, the edit's
-    :func:`pair_metrics`, when given (:mod:`mhvlib.physical`).
+    :func:`pair_metrics`, when given; the normal angle: 0° when the surfaces face
+    each other squarely at the contact points (:mod:`mhvlib.physical`).
     """
-    from mhvlib.physical import contact_area, penetrating_fraction
+    from mhvlib.physical import contact_area, contact_normal_angle, penetrating_fraction
 
     ea, eb = result.edited
     cf = result.contact_frames
@@ -443,6 +445,9 @@ def physical_report(result: EditResult, after: PairMetrics | None = None) -> dic
         "penetrating_fraction": (after.penetrating.round(6).tolist() if after is not None else
                                  [round(penetrating_fraction(ea.frames[k], eb.frames[k]), 6)
                                   for k in cf]),
+        "contact_normal_angle_deg": [
+            round(contact_normal_angle(ea.frames[k], eb.frames[k], result.points[0][k],
+                                       result.points[1][k]), 2) for k in cf],
     }
 
 

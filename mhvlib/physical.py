@@ -24,8 +24,9 @@ from mhvlib.naming import find_joint
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["FootSkate", "boundary_jerk", "contact_area", "foot_joints", "foot_skate",
-           "penetrating_fraction", "penetration", "video_foot_skate"]
+__all__ = ["FootSkate", "boundary_jerk", "contact_area", "contact_normal_angle", "foot_joints",
+           "foot_skate", "penetrating_fraction", "penetration", "surface_normal",
+           "video_foot_skate"]
 
 FLOOR_BAND = 0.05
 """Metres above the floor within which a foot is planted."""
@@ -169,6 +170,38 @@ def contact_area(a: Frame, b: Frame, within: float = 0.002) -> float:
         close[np.flatnonzero(near)[np.sqrt(d) <= within]] = True
         total += float(_vertex_areas(p.vertices, p.faces)[close].sum())
     return total
+
+
+def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: float = 0.015
+                   ) -> np.ndarray:
+    """Outward unit normal of a closed mesh around ``point``, ``(3,)``.
+
+    The area-weighted mean of the normals of the triangles with a corner within
+    ``radius`` of the point's nearest surface point (the nearest triangle alone if
+    none): one facet of a coarse mesh would tilt the normal by its own angle.
+    """
+    import igl
+
+    _, i, c = igl.point_mesh_squared_distance(np.asarray(point, float)[None], V, F)
+    T = V[F]
+    n = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])  # length: twice the area
+    near = np.any(np.linalg.norm(T - c[0], axis=2) <= radius, axis=1)
+    near[int(i[0])] = True
+    m = n[near].sum(axis=0)
+    return m / np.linalg.norm(m)
+
+
+def contact_normal_angle(a: Frame, b: Frame, point_a: np.ndarray, point_b: np.ndarray,
+                         radius: float = 0.015) -> float:
+    """Angle between A's surface normal at its contact point and B's, reversed, degrees.
+
+    0° when the two surfaces face each other squarely (palms flat against each
+    other); docs/method.md §5.5 and issue 14 ask a handshake's palms to be opposed
+    within 20°.  Normals from :func:`surface_normal`.
+    """
+    na = surface_normal(a.vertices, a.faces, point_a, radius)
+    nb = surface_normal(b.vertices, b.faces, point_b, radius)
+    return float(np.degrees(np.arccos(np.clip(-na @ nb, -1.0, 1.0))))
 
 
 def penetration(a: Frame, b: Frame, margin: float = 0.01) -> tuple[float, float]:

@@ -7,9 +7,11 @@ import trimesh
 from mhvlib.physical import (
     boundary_jerk,
     contact_area,
+    contact_normal_angle,
     foot_joints,
     foot_skate,
     penetrating_fraction,
+    surface_normal,
     video_foot_skate,
 )
 from mhvlib.skeleton import Pose
@@ -75,3 +77,21 @@ def test_the_feet_of_a_performer_stay_put_in_the_paper_handshake(handshake_edit)
     a = handshake_edit.a
     assert [a.skeleton.names[j] for j in foot_joints(a.skeleton)] == ["r_ankle", "l_ankle"]
     assert video_foot_skate(a).ratio == 0.0
+
+
+def test_contact_normals_of_facing_and_tilted_boxes():
+    """Two boxes face to face: 0°; the second turned 30° about an axis in the contact plane:
+    30°; on a box's corner the normal is the mean of its faces' (coarse mesh, one facet
+    would be 0° or 90°)."""
+    from mhvlib.transforms import rotation_z
+
+    a = _box((0, 0, 0), (0.2, 0.2, 0.2), 3)
+    b = _box((0.2, 0, 0), (0.4, 0.2, 0.2), 3)
+    p = np.array([0.2, 0.1, 0.1])
+    np.testing.assert_allclose(surface_normal(a.vertices, a.faces, p), [1, 0, 0], atol=1e-12)
+    assert contact_normal_angle(a, b, p, p) == pytest.approx(0.0, abs=1e-6)
+    R = rotation_z(np.deg2rad(30.0))
+    turned = Frame((b.vertices - p) @ R.T + p, b.faces, b.weights, b.pose)
+    assert contact_normal_angle(a, turned, p, p) == pytest.approx(30.0, abs=1e-6)
+    corner = surface_normal(a.vertices, a.faces, np.array([0.2, 0.2, 0.1]), radius=0.03)
+    np.testing.assert_allclose(corner, [2 ** -0.5, 2 ** -0.5, 0.0], atol=1e-9)

@@ -16,6 +16,7 @@ reason, only where chromium is absent outside CI; under ``CI`` (set by
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -69,7 +70,15 @@ def lab(tmp_path_factory):
     work = tmp_path_factory.mktemp("lab")
     shutil.copy(ROOT / "notebooks" / NOTEBOOK, work / NOTEBOOK)
     port, token = _free_port(), "mhvlib-browser-test"
-    env = dict(os.environ, MPLBACKEND="Agg",
+    # user settings of this run only: every cell in the page (no windowing), no news toast
+    settings = work / "settings"
+    for plugin, value in (("notebook-extension/tracker", '{"windowingMode": "none"}'),
+                          ("apputils-extension/notification", '{"fetchNews": "false"}')):
+        f = settings / "@jupyterlab" / f"{plugin}.jupyterlab-settings"
+        f.parent.mkdir(parents=True, exist_ok=True)
+        f.write_text(value)
+    env = dict(os.environ, MPLBACKEND="Agg", JUPYTERLAB_SETTINGS_DIR=str(settings),
+               JUPYTERLAB_WORKSPACES_DIR=str(work / "workspaces"),
                VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow",
                JUPYTER_CONFIG_DIR=str(work / "config"), JUPYTER_RUNTIME_DIR=str(work / "rt"))
     log = open(work / "lab.log", "w")
@@ -145,6 +154,41 @@ def _wait_image_change(page, image, old: bytes, timeout_ms: int = EDIT_TIMEOUT_M
     raise AssertionError(f"the image did not change in {timeout_ms / 1000:.0f} s")
 
 
+def _cell_errors(page) -> list[str]:
+    texts = page.locator(".jp-OutputArea-output[data-mime-type="
+                         "'application/vnd.jupyter.stderr']").all_inner_texts()
+    return [t for t in texts if "Traceback" in t or "Error" in t]
+
+
+def _run_all_cells(page) -> None:
+    """Run > Run All Cells once the kernel is idle, and wait until every cell has run.
+
+    A click while the kernel is still connecting can be dropped without a word, so the
+    click is repeated (3 times at most) until the first code cell shows it ran or runs.
+    """
+    page.get_by_text("Python 3 (ipykernel) | Idle").first.wait_for(timeout=180_000)
+    prompts = page.locator(".jp-CodeCell .jp-InputPrompt")
+    for _ in range(3):
+        page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+        page.locator(".lm-Menu-itemLabel").get_by_text("Run All Cells", exact=True).click()
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not re.search(r"\[(\*|\d+)\]",
+                                                             prompts.first.inner_text()):
+            page.wait_for_timeout(250)
+        if re.search(r"\[(\*|\d+)\]", prompts.first.inner_text()):
+            break
+    else:
+        raise AssertionError("Run All Cells did not start the notebook (3 tries)")
+    deadline = time.monotonic() + RUN_TIMEOUT_MS / 1000
+    while time.monotonic() < deadline:
+        assert not _cell_errors(page), f"a cell failed:\n{_cell_errors(page)[0][-3000:]}"
+        texts = prompts.all_inner_texts()
+        if all(re.search(r"\[\d+\]", t) for t in texts):
+            return
+        page.wait_for_timeout(500)
+    raise AssertionError(f"the notebook did not finish in {RUN_TIMEOUT_MS / 1000:.0f} s")
+
+
 def test_editor_panel_in_jupyterlab(lab, artifacts):
     from playwright.sync_api import sync_playwright
 
@@ -159,23 +203,7 @@ def test_editor_panel_in_jupyterlab(lab, artifacts):
         try:
             page.goto(f"{url}/lab/tree/{NOTEBOOK}?token={token}")
             page.locator(".jp-NotebookPanel").first.wait_for(timeout=120_000)
-            page.locator(".jp-Notebook-ExecutionIndicator[data-status='idle']").first.wait_for(
-                timeout=120_000)
-            page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
-            page.locator(".lm-Menu-itemLabel").get_by_text("Run All Cells", exact=True).click()
-
-            # the panel appears, then the last cell (the notebook's claims) runs
-            page.locator(".mhv-panel-text").first.wait_for(timeout=RUN_TIMEOUT_MS)
-            deadline = time.monotonic() + RUN_TIMEOUT_MS / 1000
-            while page.locator(".jp-InputPrompt", has_text="[*]").count() and \
-                    time.monotonic() < deadline:
-                page.wait_for_timeout(500)
-            assert page.locator(".jp-InputPrompt", has_text="[*]").count() == 0, \
-                "cells still running"
-            errors = page.locator(".jp-OutputArea-output[data-mime-type="
-                                  "'application/vnd.jupyter.stderr']").all_inner_texts()
-            tracebacks = [e for e in errors if "Traceback" in e or "Error" in e]
-            assert not tracebacks, f"a cell failed:\n{tracebacks[0][-3000:]}"
+            _run_all_cells(page)
             page.screenshot(path=str(artifacts / "01_all_cells_run.png"), full_page=False)
 
             panel = page.locator(".widget-vbox").filter(has=page.locator(".mhv-panel-text")).last
