@@ -30,7 +30,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOK = "04_handshake_C00.ipynb"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-RUN_TIMEOUT_MS = 600_000  # the whole notebook on a slow 2-core machine
+RUN_TIMEOUT_MS = 300_000  # the whole notebook (about 25 s here) on a slow, busy machine
 EDIT_TIMEOUT_MS = 120_000
 
 
