@@ -172,18 +172,24 @@ def contact_area(a: Frame, b: Frame, within: float = 0.002) -> float:
     return total
 
 
-def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: float = 0.015
-                   ) -> np.ndarray:
+def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: float = 0.015,
+                   reach: float = 0.05) -> np.ndarray:
     """Outward unit normal of a closed mesh around ``point``, ``(3,)``.
 
     The area-weighted mean of the normals of the triangles with a corner within
     ``radius`` of the point's nearest surface point (the nearest triangle alone if
-    none): one facet of a coarse mesh would tilt the normal by its own angle.
+    none): one facet of a coarse mesh would tilt the normal by its own angle.  Only
+    the triangles with a corner within ``radius + reach`` of ``point`` are searched
+    (all of them when there are none): a contact point lies on its surface, and a
+    whole body's search tree costs more than the answer.
     """
     import igl
 
-    _, i, c = igl.point_mesh_squared_distance(np.asarray(point, float)[None], V, F)
-    T = V[F]
+    point = np.asarray(point, dtype=np.float64)
+    close = np.sum((V - point) ** 2, axis=1) <= (radius + reach) ** 2
+    sel = F[close[F].any(axis=1)] if close.any() else F
+    _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
+    T = V[sel]
     n = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])  # length: twice the area
     near = np.any(np.linalg.norm(T - c[0], axis=2) <= radius, axis=1)
     near[int(i[0])] = True
