@@ -24,7 +24,7 @@ from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.errors import MHVError, ParameterError
 
 __all__ = ["Controls", "EditorPanel", "PanelState", "apply_controls", "command_text",
-           "contact_picker", "controls_for"]
+           "contact_picker", "controls_for", "frame_text"]
 
 FACES = [("+ (leading)", "+"), ("− (trailing)", "-"), ("0 (side)", "0")]
 
@@ -238,17 +238,19 @@ class EditorPanel:
         self.frame = w.IntSlider(value=0, min=0, max=1, description="frame",
                                  continuous_update=False)
         self.view = w.Image(format="png")
+        self.frame_text = w.HTML(layout={"width": f"{size[0]}px"})  # wraps under the view
         self.gap_plot = w.Image(format="png")
         self.disc_plot = w.Image(format="png")
         for widget, css in ((self.text, "mhv-panel-text"), (self.view, "mhv-frame-view"),
-                            (self.gap_plot, "mhv-gap-plot"), (self.disc_plot, "mhv-disc-plot")):
+                            (self.gap_plot, "mhv-gap-plot"), (self.disc_plot, "mhv-disc-plot"),
+                            (self.frame_text, "mhv-frame-text")):
             widget.add_class(css)  # for a page's style sheet and for the browser test
         weights = w.Accordion(children=[w.VBox([w.HBox(self.lambdas),
                                                 w.HBox([self.motion_lambda, self.skip])])])
         weights.set_title(0, "weights (posture λ1-λ4, motion λ)")
         per_segment = [w.HBox([s, *f]) for s, *f in zip(self.sliders, *self.faces)]
         self.widget = w.VBox([*per_segment, weights, self.text,
-                              w.HBox([w.VBox([self.frame, self.view]),
+                              w.HBox([w.VBox([self.frame, self.view, self.frame_text]),
                                       w.VBox([self.gap_plot, self.disc_plot])])])
         for c in (*self.sliders, *(d for f in self.faces for d in f), *self.lambdas,
                   self.motion_lambda, self.skip):
@@ -336,3 +338,28 @@ class EditorPanel:
         buf = io.BytesIO()
         matplotlib.image.imsave(buf, img, format="png")
         self.view.value = buf.getvalue()
+        self.frame_text.value = text_html(frame_text(r, k))
+
+
+def frame_text(result: EditResult, k: int, limit_mm: float = 5.0) -> str:
+    """What the shown frame measures: the deepest vertex of either body inside the other and,
+    on a contact frame, the contact gap and the angle between the contact normals.
+
+    One frame's queries (tens of milliseconds), so the panel can say it for every frame a
+    reader looks at; the whole-edit figures are the report's (:func:`mhvlib.verdict.verdict`).
+    """
+    from mhvlib.physical import contact_normal_angle, penetration
+
+    fa, fb = result.a.frames[k], result.b.frames[k]
+    depth = penetration(fa, fb)[0] * 1000
+    mark = "FAIL" if depth > limit_mm else "pass"
+    parts = [f"{mark}  frame {k}: bodies {depth:.1f} mm into each other (at most {limit_mm:g})"]
+    where = np.flatnonzero(result.contact_frames == k)
+    if len(where):
+        gap = float(result.contact_gap[where[0]]) * 1000
+        angle = contact_normal_angle(fa, fb, result.points[0][k], result.points[1][k])
+        parts.append(f"contact frame: contact points {gap:.2f} mm apart, surface normals "
+                     f"{angle:.0f}° from facing squarely")
+    else:
+        parts.append("not a contact frame")
+    return "\n".join(parts)

@@ -216,6 +216,8 @@ def test_editor_panel_in_jupyterlab(lab, artifacts):
             view, gap_plot = panel.locator(".mhv-frame-view"), panel.locator(".mhv-gap-plot")
             page.wait_for_timeout(3000)
             view_before, gap_before = view.screenshot(), gap_plot.screenshot()
+            shown = panel.locator(".mhv-frame-text").inner_text()
+            assert "frame 10:" in shown and "mm into each other" in shown, shown
             panel.screenshot(path=str(artifacts / "02_panel_before.png"))
 
             # N_1: 13 -> 14; the text says it, the frame count is Σ N_i − shared

@@ -1,5 +1,6 @@
 """The editor panel's update logic, driven through every control without a browser."""
 
+import numpy as np
 import pytest
 
 from mhvlib.editing import Editor
@@ -85,3 +86,25 @@ def test_the_panel_colours_what_fails(editor, handshake_low):
     bad = apply_controls(editor, Controls((15, 12), (("0", "0"), ("-", "0"))))  # C0,−; C0,0
     assert bad.verdict is not None and bad.verdict.warnings  # C0,− then C0,0: apart at frame 14
     assert "WARNING" in bad.text and "#c62828" in text_html(bad.text)
+
+
+def test_the_panel_says_what_the_shown_frame_measures(handshake_low):
+    """Under the 3D view: the frame's penetration, judged against 5 mm, and on a contact frame
+    the contact gap and the angle between the contact normals; it follows the frame slider."""
+    from mhvlib.physical import penetration
+    from mhvlib.viz.widgets import frame_text
+
+    sc = handshake_low
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100))
+    r = panel.state.result
+    assert "frame 0:" in panel.frame_text.value and "contact frame" in panel.frame_text.value
+    depths = [penetration(r.a.frames[k], r.b.frames[k])[0] for k in range(len(r.a))]
+    deep = int(np.argmax(depths))
+    assert depths[deep] > 0.005  # the test resolution's two-cell-thick hands
+    panel.frame.value = deep
+    assert f"frame {deep}:" in panel.frame_text.value and "c62828" in panel.frame_text.value
+    text = frame_text(r, deep)
+    assert text.startswith("FAIL") and f"{depths[deep] * 1000:.1f} mm" in text
+    gap = float(r.contact_gap[list(r.contact_frames).index(deep)]) * 1000
+    assert f"{gap:.2f} mm apart" in text and "° from facing squarely" in text
