@@ -17,6 +17,7 @@ from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, render_mhv
 from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
 from mhvlib.viz.render import (
     bone_colours,
+    bone_palette,
     frame_strip,
     render_frames,
     save_image,
@@ -29,6 +30,7 @@ __all__ = [
     "FACE_COLOURS",
     "PHASE_COLOURS",
     "bone_colours",
+    "bone_palette",
     "comparison_strip",
     "frame_strip",
     "interest_masks",

@@ -17,7 +17,8 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["bone_colours", "frame_strip", "render_frames", "save_image", "side_view",
+__all__ = ["bone_colours", "bone_palette", "frame_strip", "render_frames", "save_image",
+           "side_view",
            "skeleton_lines"]
 
 PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
@@ -49,6 +50,15 @@ def place_camera(pl, lo: np.ndarray, hi: np.ndarray, view: Sequence[float]) -> N
     pl.camera.view_angle = 30.0
 
 
+def bone_palette(n_joints: int, cmap: str = "tab20") -> np.ndarray:
+    """The colour of each joint's bone in :func:`bone_colours`, ``(n_joints, 3)`` floats in
+    [0, 1] (for a legend: joint ``j`` of a skeleton is drawn in row ``j``)."""
+    import matplotlib
+
+    lut = matplotlib.colormaps[cmap]
+    return np.asarray([lut(i % lut.N)[:3] for i in range(int(n_joints))])
+
+
 def bone_colours(frame: Frame, cmap: str = "tab20") -> np.ndarray:
     """RGB colour per vertex from its dominant bone (the paper's figure 3).
 
@@ -56,12 +66,8 @@ def bone_colours(frame: Frame, cmap: str = "tab20") -> np.ndarray:
     -------
     colours : (n, 3) uint8
     """
-    import matplotlib
-
-    lut = matplotlib.colormaps[cmap]
-    labels = frame.bone_labels()
-    rgb = np.asarray([lut(i % lut.N)[:3] for i in range(frame.weights.shape[1])])
-    return (rgb[labels] * 255).astype(np.uint8)
+    rgb = bone_palette(frame.weights.shape[1], cmap)
+    return (rgb[frame.bone_labels()] * 255).astype(np.uint8)
 
 
 def skeleton_lines(video: Video3D, index: int):
