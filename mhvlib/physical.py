@@ -202,8 +202,8 @@ def contact_normal_angle(a: Frame, b: Frame, point_a: np.ndarray, point_b: np.nd
     """Angle between A's surface normal at its contact point and B's, reversed, degrees.
 
     0° when the two surfaces face each other squarely (palms flat against each
-    other); docs/method.md §5.5 and issue 14 ask a handshake's palms to be opposed
-    within 20°.  Normals from :func:`surface_normal`.
+    other); reported, not judged (docs/method.md §6, the measures).  Normals from
+    :func:`surface_normal`.
     """
     na = surface_normal(a.vertices, a.faces, point_a, radius)
     nb = surface_normal(b.vertices, b.faces, point_b, radius)

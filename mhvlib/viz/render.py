@@ -18,8 +18,7 @@ from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
 
 __all__ = ["bone_colours", "bone_palette", "frame_strip", "render_frames", "save_image",
-           "side_view",
-           "skeleton_lines"]
+           "side_view", "skeleton_lines"]
 
 PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
 HIGHLIGHT = "#e03c31"
