@@ -13,7 +13,7 @@ from mhvlib.viz.edit_view import (
     save_gif,
     save_mp4,
 )
-from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, render_mhv
+from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, plot_mhv, render_mhv
 from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
 from mhvlib.viz.render import (
     bone_colours,
@@ -37,6 +37,7 @@ __all__ = [
     "plot_contact_gap",
     "plot_disc_positions",
     "plot_disc_spacing",
+    "plot_mhv",
     "plot_plan",
     "render_animation",
     "render_frames",

@@ -9,7 +9,7 @@ import numpy as np
 from mhvlib.mhv import MHV, ContactPoints, Envelope, disc_outline
 from mhvlib.viz.render import _polydata, _pv, place_camera
 
-__all__ = ["FACE_COLOURS", "plot_disc_spacing", "render_mhv"]
+__all__ = ["FACE_COLOURS", "plot_disc_spacing", "plot_mhv", "render_mhv"]
 
 FACE_COLOURS = {"+": "#d62728", "\u2212": "#1f77b4", "0": "#bbbbbb"}
 """Envelope face colours: + red, − blue, 0 grey."""
@@ -85,6 +85,59 @@ def render_mhv(
     img = pl.screenshot(return_img=True)
     pl.close()
     return np.asarray(img)[..., :3]
+
+
+def plot_mhv(mhv: MHV, env: Envelope, contacts: Sequence[ContactPoints] = (),
+             view: tuple[float, float, float] = (1.0, -1.2, 0.4), size: int = 440,
+             title: str | None = None):
+    """One MHV in two pictures from one camera, with a legend (the paper's figures 5-6).
+
+    Left: what it is made of — every frame's interest volume coloured by time
+    (viridis, first frame dark), the axis (arrow: first frame to last) and the disc
+    outlines, each frame's volume projected on the plane across the axis at its
+    interest point. Right: the envelope coloured by face label (``+`` red, ``−``
+    blue, ``0`` grey) and the contact points (green on a ``0`` face). Apart, the
+    time colours and the face colours do not blend.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    left = render_mhv(mhv, None, (), True, True, view, (size, size))
+    right = render_mhv(mhv, env, contacts, False, False, view, (size, size))
+    # one crop for both (the same camera): the white margin around what either shows
+    ink = np.any(np.concatenate([left, right], axis=1).reshape(size, 2, size, 3) < 245,
+                 axis=(1, 3))
+    rows, cols = np.flatnonzero(ink.any(axis=1)), np.flatnonzero(ink.any(axis=0))
+    if len(rows) and len(cols):
+        r0, r1 = max(rows[0] - 10, 0), min(rows[-1] + 11, size)
+        c0, c1 = max(cols[0] - 10, 0), min(cols[-1] + 11, size)
+        left, right = left[r0:r1, c0:c1], right[r0:r1, c0:c1]
+    fig, axes = plt.subplots(1, 2, figsize=(2 * size / 100 + 1.6, size / 100 + 0.5))
+    for ax, img, name in zip(axes, (left, right), ("volumes over time, axis, discs",
+                                                    "envelope faces, contact points")):
+        ax.imshow(img)
+        ax.set_title(name, fontsize=10)
+        ax.axis("off")
+    cmap = plt.get_cmap("viridis")
+    handles = [Patch(color=cmap(0.0), alpha=0.6, label=f"frame {int(mhv.frames[0])} (first)"),
+               Patch(color=cmap(1.0), alpha=0.6, label=f"frame {int(mhv.frames[-1])} (last)"),
+               Line2D([], [], color="black", lw=2, label="axis, first to last frame"),
+               Line2D([], [], color="#444444", lw=1, label="disc outlines"),
+               *(Patch(color=c, alpha=0.6, label=f"{k} face") for k, c in FACE_COLOURS.items())]
+    for c in contacts:
+        colour = FACE_COLOURS[c.face.value] if c.face.value != "0" else "#2ca02c"
+        handles.append(Line2D([], [], color=colour, marker="o", lw=1,
+                              label=f"contact points ({c.face.value} face)"))
+    fig.legend(handles=handles, loc="center right", fontsize=8, frameon=False)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 0.8, 1))
+    return fig
 
 
 def plot_disc_spacing(mhvs: Sequence[MHV], labels: Sequence[str] | None = None, ax=None):

@@ -84,3 +84,21 @@ def test_the_side_view_looks_across_the_pair_towards_the_hands():
     hands = [[ARM.vertex_mask(f, x.skeleton) for f in x.frames] for x in turned]
     np.testing.assert_allclose(side_view(turned, [[0, 0]], hands), (0.0, 1.0, 0.3), atol=1e-9)
     assert side_view([a]) == (0.35, -1.0, 0.3)  # one video: the default view
+
+
+def test_plot_mhv_shows_the_volumes_and_the_faces_apart_with_a_legend():
+    import matplotlib.pyplot as plt
+
+    from mhvlib.viz import plot_mhv
+
+    m = _mhv()
+    fig = plot_mhv(m, envelope(m, spacing=0.01), [contact_points(m, "0", lateral="palm")],
+                   size=200)
+    left, right = (ax.images[0].get_array() for ax in fig.axes[:2])
+    assert left.shape == right.shape and min(left.shape[:2]) < 200  # one crop of the margin
+    for img in (left, right):
+        assert (np.asarray(img) < 245).any(axis=2).mean() > 0.05
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert labels[:2] == ["frame 0 (first)", "frame 5 (last)"]
+    assert {"+ face", "\u2212 face", "0 face", "contact points (0 face)"} <= set(labels)
+    plt.close(fig)
