@@ -39,3 +39,13 @@ def test_no_path_relative_to_the_working_directory(path):
         src = "".join(cell["source"])
         assert not re.search(r"""["'](\.\./|\./)?(data|notebooks|results)/""", src), \
             f"{path.name}: a path relative to the working directory:\n{src}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_is_valid_with_unique_cell_ids(path):
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    nbformat.validate(nb)
+    ids = [c.get("id") for c in nb.cells]
+    assert all(ids) and len(set(ids)) == len(ids), f"{path.name}: missing or repeated cell ids"

@@ -75,16 +75,53 @@ class End:
 
 @dataclass(frozen=True, eq=False)
 class Placement:
+    """Position editing's outcome (docs/method.md §5.1): the scene every later stage works in.
+
+    Attributes
+    ----------
+    result : PositionResult
+        The planar motion of the moved performer and its ICP.
+    videos : tuple of Video3D
+        Per performer, placed (the moved one transformed, the others as captured).
+    mhvs : tuple of tuple of MHV
+        Per contact end, its segments' MHVs, placed.
+    seconds : float
+    laterals : tuple
+        Per end, its lateral direction, placed (a vector turns with its performer).
+    """
+
     result: PositionResult
-    videos: tuple[Video3D, ...]  # per performer, placed
-    mhvs: tuple[tuple[MHV, ...], ...]  # per end, placed
+    videos: tuple[Video3D, ...]
+    mhvs: tuple[tuple[MHV, ...], ...]
     seconds: float
-    laterals: tuple[object, ...] = ()  # per end, placed: a vector turns with its performer
+    laterals: tuple[object, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)
 class PostureStage:
-    """Segment i after posture editing: what motion editing of any N_i starts from."""
+    """Segment i after posture editing (docs/method.md §5.2): what motion editing of any
+    ``N_i`` starts from.
+
+    Attributes
+    ----------
+    tracks : tuple of ContactTrack
+        Per end, the contact point of every original disc, attached to its bone.
+    normal : (3,) float64
+        The pair's contact normal, from the first end towards the second.
+    posture : PostureResult
+        The edited start and end postures, the objective per CG iteration, the gaps.
+    deltas : tuple of ((3,), (J, 3)) float64
+        Per end, the ``l_sub`` change applied to every frame of the segment.
+    starts, ends : tuple of (3,) float64
+        Per end, the edited contact points at the segment's start and end.
+    gens : tuple of SurfaceSources
+        Per end, the source frames surface generation may deform.
+    originals : tuple of list of Pose
+        Per end, the segment's captured poses, placed.
+    first : bool
+        Segment 1 (the only one whose start posture is free).
+    seconds : float
+    """
 
     tracks: tuple[ContactTrack, ...]
     normal: np.ndarray
@@ -100,7 +137,22 @@ class PostureStage:
 
 @dataclass(frozen=True, eq=False)
 class Stage:
-    """Motion (discs, targets, poses) or surface (frames, residuals) of one segment, per end."""
+    """Motion (discs, targets, poses) or surface (frames, residuals) of one segment, per end.
+
+    Attributes
+    ----------
+    discs : tuple of DiscResult
+        Motion editing: the new disc positions (docs/method.md §5.3, eq. 14-19).
+    targets : tuple of (N_i, 3) float64
+        Motion editing: the contact target of every new disc.
+    poses : tuple of list of DiscPose
+        Motion editing: every new disc's pose by IK, and the captured frame IK started from.
+    frames : tuple of list of SurfaceFrame
+        Surface generation: every new disc's mesh, its source frame and distortion (§5.4).
+    residuals : tuple of (N_i,) float64
+        Surface generation: the IK residual of every disc's contact point, metres.
+    seconds : float
+    """
 
     discs: tuple[DiscResult, ...] = ()
     targets: tuple[np.ndarray, ...] = ()

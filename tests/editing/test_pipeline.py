@@ -126,6 +126,34 @@ def test_editor_reruns_only_what_a_change_invalidates(handshake_low, handshake_e
     assert "posture 1" in ed.ran and "posture 2" in ed.ran and "position" not in ed.ran
 
 
+def test_the_stages_one_at_a_time_are_the_edit_s(handshake_low, handshake_edit):
+    """What a notebook does: run position, then per segment posture, motion and surface by
+    their own methods; the whole edit afterwards reuses every one of them and runs nothing."""
+    from mhvlib.editing import Editor
+
+    sc = handshake_low
+    ed = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    place = ed.position(sc.commands)
+    stages = [(ed.posture(i, sc.commands), ed.motion(i, sc.commands, n),
+               ed.surface(i, sc.commands, n)) for i, n in enumerate(sc.disc_counts)]
+    assert ed.ran == ["position", "posture 1", "motion 1", "surface 1", "posture 2", "motion 2",
+                      "surface 2"]
+    result = ed.edit(sc.commands, sc.disc_counts)
+    assert ed.ran == []  # all reused
+    assert result.position is place.result and result.segment_edits[0].posture is \
+        stages[0][0].posture
+    np.testing.assert_array_equal(result.segment_edits[1].ends[0].discs.s,
+                                  stages[1][1].discs[0].s)
+    assert result.a.frames[0] is stages[0][2].frames[0][0].frame
+    np.testing.assert_allclose(result.a.frames[5].vertices, handshake_edit.a.frames[5].vertices)
+    with pytest.raises(ParameterError, match="segment index 2"):
+        ed.posture(2, sc.commands)
+    with pytest.raises(ParameterError, match="12, 16"):
+        ed.motion(0, sc.commands, 20)
+    with pytest.raises(ParameterError, match="3 commands"):
+        ed.position(["C0,0"] * 3)
+
+
 def test_non_integer_disc_counts_are_refused_not_rounded(handshake_low, handshake_edit):
     sc = handshake_low
     with pytest.raises(ParameterError, match=r"integers.*13\.7"):
