@@ -54,11 +54,10 @@ class Editor:
     * surface generation of segment ``i``: its motion key.
 
     So changing ``N_2`` re-runs motion editing and surface generation of
-    segment 2 only (:attr:`ran` lists what the last :meth:`edit` ran; the stage
-    methods :meth:`position`, :meth:`posture`, :meth:`motion` and :meth:`surface`
-    run one stage, through the same cache, and add to it); this is what lets the
-    notebook widgets answer while a slider moves, and the notebooks run the
-    stages one at a time before the whole edit reuses them.
+    segment 2 only (:attr:`ran` lists what the last :meth:`edit` ran); this is what
+    lets the notebook widgets answer while a slider moves. :meth:`position`,
+    :meth:`posture`, :meth:`motion` and :meth:`surface` run one stage through the same
+    cache (and add to :attr:`ran`), so a later :meth:`edit` reuses them.
 
     Parameters
     ----------
@@ -201,50 +200,38 @@ class Editor:
     # ------------------------------------------------------------------ one stage at a time
     def position(self, commands: Sequence[str | Command] | str,
                  params: EditParams | None = None) -> Placement:
-        """Position editing (docs/method.md §5.1) for these commands: the placed scene.
-
-        The same cached stage :meth:`edit` runs (only the first command's faces matter);
-        calling the stages one by one, then :meth:`edit`, runs nothing twice.
-        """
-        cmds = self._commands(commands)
-        return self._position(cmds[0], EditParams() if params is None else params)
+        """Position editing (docs/method.md §5.1): the placed scene (the first command's
+        faces decide it), the very stage :meth:`edit` runs and caches."""
+        return self._position(self._commands(commands)[0], params or EditParams())
 
     def posture(self, i: int, commands: Sequence[str | Command] | str,
                 params: EditParams | None = None) -> PostureStage:
-        """Posture editing of segment ``i`` (0-based; docs/method.md §5.2), after position
-        editing and the segments before it (run, or taken from the cache)."""
-        cmds = self._commands(commands)
-        return self._posture(self._segment(i), cmds, EditParams() if params is None else params)
+        """Posture editing of segment ``i`` (0-based, docs/method.md §5.2), after those before."""
+        return self._posture(*self._stage(i, commands)[:2], params or EditParams())
 
     def motion(self, i: int, commands: Sequence[str | Command] | str, n: int,
                params: EditParams | None = None) -> Stage:
-        """Motion editing of segment ``i`` with ``N_i = n`` discs (docs/method.md §5.3): new
-        disc positions, contact targets and IK poses."""
-        cmds, i = self._commands(commands), self._segment(i)
-        n = check_disc_counts([n], [tuple(e.part.disc_counts[i] for e in self._ends)])[0]
-        return self._motion(i, cmds, n, EditParams() if params is None else params)
+        """Motion editing of segment ``i``, ``N_i = n`` (§5.3): discs, targets, IK poses."""
+        return self._motion(*self._stage(i, commands, n), params or EditParams())
 
     def surface(self, i: int, commands: Sequence[str | Command] | str, n: int,
                 params: EditParams | None = None) -> Stage:
-        """Surface generation of segment ``i`` with ``N_i = n`` (docs/method.md §5.4): a mesh
-        for every new disc from its nearest captured frame."""
-        cmds, i = self._commands(commands), self._segment(i)
-        n = check_disc_counts([n], [tuple(e.part.disc_counts[i] for e in self._ends)])[0]
-        return self._surface(i, cmds, n, EditParams() if params is None else params)
+        """Surface generation of segment ``i``, ``N_i = n`` (docs/method.md §5.4)."""
+        return self._surface(*self._stage(i, commands, n), params or EditParams())
+
+    def _stage(self, i: int, commands, n: int | None = None) -> tuple:
+        if not isinstance(i, (int, np.integer)) or not 0 <= i < self.n_segments:
+            raise ParameterError(f"segment index {i!r} is not in 0..{self.n_segments - 1}")
+        cmds, ranges = self._commands(commands), [tuple(e.part.disc_counts[i] for e in self._ends)]
+        return int(i), cmds, None if n is None else check_disc_counts([n], ranges)[0]
 
     def _commands(self, commands: Sequence[str | Command] | str) -> tuple[Command, ...]:
         cmds = parse_commands(commands)
         if len(cmds) != self.n_segments:
             raise ParameterError(
                 f"A and B have {self.n_segments} motion segments, but {len(cmds)} commands were "
-                "given; give one command per segment, or segment boundaries "
-                "(segments_a / segments_b) that make as many segments as commands")
+                "given; give one per segment, or boundaries (segments_a / segments_b) for as many")
         return cmds
-
-    def _segment(self, i: int) -> int:
-        if not isinstance(i, (int, np.integer)) or not 0 <= int(i) < self.n_segments:
-            raise ParameterError(f"segment index {i!r} is not in 0..{self.n_segments - 1}")
-        return int(i)
 
     # ------------------------------------------------------------------ the edit
     def edit(self, commands: Sequence[str | Command] | str, disc_counts: Sequence[int],

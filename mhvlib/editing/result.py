@@ -93,7 +93,7 @@ class EditParams:
                                  f"{self.clearance_iter!r}")
 
 
-PHYSICAL_CLEARANCE_ITER = 6
+PHYSICAL_CLEARANCE_ITER = 12
 """Rounds of clearance (docs/method.md §5.5) that plans and ``mhv edit`` run by default."""
 
 
