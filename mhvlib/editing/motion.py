@@ -390,12 +390,16 @@ class DiscPose:
     residual : float
         Distance of the contact point from its target after IK, metres.
     iterations : int
+    start : Pose or None
+        The pose IK started from (the original at ``source`` with the posture edit's
+        changes blended in; None when not recorded).
     """
 
     pose: Pose
     source: int
     residual: float
     iterations: int
+    start: Pose | None = None
 
 
 def with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
@@ -435,7 +439,7 @@ def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
                    else (int(attachment[0]), np.asarray(attachment[1], dtype=np.float64)))
     res = solve_ik(skeleton, init, bone, target, main, tol=ik_tol, max_iter=ik_iter,
                    local_point=local)
-    return DiscPose(res.pose, int(disc), res.residual, res.iterations)
+    return DiscPose(res.pose, int(disc), res.residual, res.iterations, init)
 
 
 def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
@@ -476,7 +480,7 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
     for k in range(n):
         j = track.nearest_disc(s[k])
         if k == 0 and fixed_start:
-            out.append(DiscPose(start, 0, 0.0, 0))
+            out.append(DiscPose(start, 0, 0.0, 0, start))
             continue
         if k == 0:
             init, j = start, 0

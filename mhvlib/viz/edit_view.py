@@ -16,7 +16,7 @@ from mhvlib.video import Video3D
 from mhvlib.viz.render import _bounds, frame_strip, render_frames
 
 __all__ = ["comparison_strip", "interest_masks", "plot_contact_gap", "plot_disc_positions",
-           "render_animation", "save_gif", "save_mp4", "strip_frames"]
+           "plot_ik_disc", "render_animation", "save_gif", "save_mp4", "strip_frames"]
 
 BASELINE_STYLE = {
     "after": ("edited", "#2ca02c", "-"),
@@ -165,6 +165,49 @@ def plot_disc_positions(result: EditResult, segment: int = 0, ax=None):
     ax.set_xlabel("normalised axis position")
     ax.set_title(f"segment {segment + 1} ({e.command}): disc positions")
     fig.tight_layout()
+    return fig
+
+
+def plot_ik_disc(skeleton, start, pose, track, disc: int, target: np.ndarray,
+                 main: np.ndarray, ax=None):
+    """One new disc's inverse kinematics (docs/method.md §5.3 c), seen from the side.
+
+    The ``l_main`` chain in the pose IK started from (``start``, grey:
+    :attr:`~mhvlib.editing.motion.DiscPose.start`) and in the pose it found (``pose``,
+    blue), the contact point fixed to ``track``'s bone at original disc ``disc`` in both
+    (squares), and its ``target`` (star): IK moves the bone's point, not the interest
+    point, onto the target. Drawn in the vertical plane that holds the chain's largest
+    horizontal extent.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    from mhvlib.editing.track import attached_point
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(4.5, 4))
+    else:
+        fig = ax.figure
+    main = np.asarray(main, dtype=np.int64)
+    chain = np.concatenate([main, [int(track.bones[disc])]])
+    chain = chain[np.unique(chain, return_index=True)[1]]
+    poses = ((start, "#999999", "where IK started"), (pose, "#1f77b4", "after IK"))
+    P = [skeleton.fk_pose(q)[chain][:, :3, 3] for q, _, _ in poses]
+    pts = [attached_point(skeleton, q, track.bones[disc], track.local[disc]) for q, _, _ in poses]
+    span = np.concatenate([*P, np.asarray(target, float)[None]])
+    h = span[:, :2] - span[:, :2].mean(axis=0)
+    u = np.linalg.svd(h, full_matrices=False)[2][0]  # the horizontal direction of most extent
+    for (_, colour, label), chain_p, c in zip(poses, P, pts):
+        ax.plot(chain_p[:, :2] @ u, chain_p[:, 2], "o-", color=colour, lw=2, label=label)
+        ax.plot(c[:2] @ u, c[2], "s", color=colour, ms=7)
+    ax.plot(np.asarray(target)[:2] @ u, target[2], "*", color="#d62728", ms=14,
+            label="contact target")
+    ax.plot([], [], "s", color="black", label="contact point (on its bone)")
+    ax.set(aspect="equal", xlabel="horizontal, m", ylabel="height, m")
+    ax.legend(fontsize=7)
     return fig
 
 

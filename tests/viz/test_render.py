@@ -102,3 +102,26 @@ def test_plot_mhv_shows_the_volumes_and_the_faces_apart_with_a_legend():
     assert labels[:2] == ["frame 0 (first)", "frame 5 (last)"]
     assert {"+ face", "\u2212 face", "0 face", "contact points (0 face)"} <= set(labels)
     plt.close(fig)
+
+
+def test_plot_ik_disc_puts_the_solved_contact_point_on_its_target(handshake_low):
+    import matplotlib.pyplot as plt
+
+    from mhvlib.editing import Editor
+    from mhvlib.viz import plot_ik_disc
+
+    sc = handshake_low
+    ed = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    st, mo = ed.posture(0, sc.commands), ed.motion(0, sc.commands, 13)
+    dp = mo.poses[0][6]
+    assert dp.start is not None and dp.residual < 1e-6
+    fig = plot_ik_disc(sc.a.skeleton, dp.start, dp.pose, st.tracks[0], dp.source,
+                       mo.targets[0][6], sc.interests[0].main_indices(sc.a.skeleton))
+    lines = {ln.get_label(): ln for ln in fig.axes[0].lines}
+    star = np.array(lines["contact target"].get_xydata())[0]
+    squares = [np.array(ln.get_xydata())[0] for ln in fig.axes[0].lines
+               if ln.get_marker() == "s" and len(ln.get_xdata())]
+    assert len(squares) == 2
+    np.testing.assert_allclose(squares[1], star, atol=1e-6)  # after IK: on the target
+    assert np.linalg.norm(squares[0] - star) > 1e-3  # where it started: elsewhere
+    plt.close(fig)
