@@ -6,6 +6,7 @@ them only when a function that needs them runs.
 
 from mhvlib.viz.edit_view import (
     comparison_strip,
+    contact_closeups,
     interest_masks,
     plot_contact_gap,
     plot_disc_positions,
@@ -33,6 +34,7 @@ __all__ = [
     "bone_colours",
     "bone_palette",
     "comparison_strip",
+    "contact_closeups",
     "frame_strip",
     "interest_masks",
     "plot_contact_gap",

@@ -15,8 +15,18 @@ from mhvlib.metrics import baseline_frames
 from mhvlib.video import Video3D
 from mhvlib.viz.render import _bounds, frame_strip, render_frames
 
-__all__ = ["comparison_strip", "interest_masks", "plot_contact_gap", "plot_disc_positions",
-           "plot_ik_disc", "render_animation", "save_gif", "save_mp4", "strip_frames"]
+__all__ = [
+    "comparison_strip",
+    "contact_closeups",
+    "interest_masks",
+    "plot_contact_gap",
+    "plot_disc_positions",
+    "plot_ik_disc",
+    "render_animation",
+    "save_gif",
+    "save_mp4",
+    "strip_frames",
+]
 
 BASELINE_STYLE = {
     "after": ("edited", "#2ca02c", "-"),
@@ -79,6 +89,46 @@ def comparison_strip(result: EditResult, n: int = 6, **kwargs) -> np.ndarray:
                    interest_masks(result.b, result.interests[1])],
         labels=[f"edited, frame {k}" for k in picks], **kwargs)
     return np.concatenate([top, bottom], axis=0)
+
+
+def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
+                     size: tuple[int, int] = (260, 260)) -> np.ndarray:
+    """Close views of the hands at ``n`` contact frames, side by side: what a strip of whole
+    bodies shows too small to judge.
+
+    Each picture frames a cube of ``2 · radius`` around the midpoint of the two contact
+    points, seen across the line between the performers (:func:`side_view`, the same
+    camera for every picture); the interest volumes are highlighted. The frames are the
+    instantaneous contacts and contact frames spread evenly over the rest.
+
+    Returns
+    -------
+    image : (height, n · width, 3) uint8
+    """
+    from mhvlib.viz.render import side_view
+
+    cf = result.contact_frames
+    if not len(cf):
+        raise ParameterError("this edit has no contact frame to show")
+    picks = [int(k) for k in strip_frames(result, max(1, int(n))) if k in set(cf.tolist())]
+    for k in cf[np.unique(np.linspace(0, len(cf) - 1, int(n)).round().astype(int))]:
+        if len(picks) >= int(n):
+            break
+        if int(k) not in picks:
+            picks.append(int(k))
+    picks = sorted(picks)[:max(1, int(n))]
+    masks = [interest_masks(result.a, result.interests[0]),
+             interest_masks(result.b, result.interests[1])]
+    view = side_view([result.a, result.b], [[k, k] for k in picks], masks)
+    pictures = []
+    for k in picks:
+        mid = 0.5 * (result.points[0][k] + result.points[1][k])
+        gap = float(np.linalg.norm(result.points[0][k] - result.points[1][k])) * 1000
+        pictures.append(render_frames([result.a, result.b], [k, k],
+                                      highlight=[m[k] for m in masks],
+                                      bounds=np.stack([mid - radius, mid + radius]), view=view,
+                                      size=size, title=f"frame {k}: points {gap:.1f} mm apart"))
+    return np.concatenate(pictures, axis=1)
 
 
 def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):

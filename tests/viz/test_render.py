@@ -125,3 +125,14 @@ def test_plot_ik_disc_puts_the_solved_contact_point_on_its_target(handshake_low)
     np.testing.assert_allclose(squares[1], star, atol=1e-6)  # after IK: on the target
     assert np.linalg.norm(squares[0] - star) > 1e-3  # where it started: elsewhere
     plt.close(fig)
+
+
+def test_contact_closeups_frame_the_hands_at_contact_frames(handshake_edit):
+    from mhvlib.viz import contact_closeups
+
+    img = contact_closeups(handshake_edit, n=3, size=(120, 100))
+    assert img.shape == (100, 360, 3)
+    for k in range(3):  # the highlighted hands fill a good part of every close view
+        pic = img[:, 120 * k:120 * (k + 1)].astype(int)
+        red = (pic[..., 0] > pic[..., 1] + 50) & (pic[..., 0] > pic[..., 2] + 50)  # shaded red
+        assert red.mean() > 0.05
