@@ -14,6 +14,7 @@ from mhvlib.viz.edit_view import (
     render_animation,
     save_gif,
     save_mp4,
+    surface_source_view,
 )
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, plot_mhv, render_mhv
 from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
@@ -52,4 +53,5 @@ __all__ = [
     "show",
     "side_view",
     "skeleton_lines",
+    "surface_source_view",
 ]

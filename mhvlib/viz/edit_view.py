@@ -26,6 +26,7 @@ __all__ = [
     "save_gif",
     "save_mp4",
     "strip_frames",
+    "surface_source_view",
 ]
 
 BASELINE_STYLE = {
@@ -129,6 +130,42 @@ def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
                                       bounds=np.stack([mid - radius, mid + radius]), view=view,
                                       size=size, title=f"frame {k}: points {gap:.1f} mm apart"))
     return np.concatenate(pictures, axis=1)
+
+
+def surface_source_view(video: Video3D, made, interest, margin: float = 0.1,
+                        size: tuple[int, int] = (300, 340)) -> np.ndarray:
+    """A generated surface beside the captured frame it was deformed from (docs/method.md
+    §5.4), both framed on the interest volume with one camera.
+
+    Parameters
+    ----------
+    video : Video3D
+        The performer's video in the edit's placement (``Editor.position(...).videos[k]``):
+        ``made.source_frame`` indexes it.
+    made : SurfaceFrame
+        One generated mesh (``Editor.surface(...).frames[k][j]``).
+    interest : Interest
+        Highlighted in both pictures.
+    margin : float, default: 0.1
+        Metres around the two interest volumes.
+
+    Returns
+    -------
+    image : (height, 2 · width, 3) uint8
+    """
+    if made.source_frame is None:
+        raise ParameterError("this generated frame does not know its source frame")
+    src = video.frames[int(made.source_frame)]
+    pair = [video.with_frames([src]), video.with_frames([made.frame])]
+    masks = [interest.vertex_mask(f, video.skeleton) for f in (src, made.frame)]
+    pts = np.concatenate([f.vertices[m] for f, m in zip((src, made.frame), masks)])
+    bounds = np.stack([pts.min(axis=0) - margin, pts.max(axis=0) + margin])
+    titles = (f"captured frame {made.source_frame}",
+              f"generated: edges {made.distortion * 100:.2f} % changed"
+              + (" (over the threshold)" if made.over_threshold else ""))
+    return np.concatenate([render_frames([v], [0], highlight=[m], bounds=bounds, size=size,
+                                         title=t) for v, m, t in zip(pair, masks, titles)],
+                          axis=1)
 
 
 def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):

@@ -136,3 +136,19 @@ def test_contact_closeups_frame_the_hands_at_contact_frames(handshake_edit):
         pic = img[:, 120 * k:120 * (k + 1)].astype(int)
         red = (pic[..., 0] > pic[..., 1] + 50) & (pic[..., 0] > pic[..., 2] + 50)  # shaded red
         assert red.mean() > 0.05
+
+
+def test_surface_source_view_shows_the_source_beside_the_generated_mesh(handshake_low):
+    from mhvlib.editing import Editor
+    from mhvlib.viz import surface_source_view
+
+    sc = handshake_low
+    ed = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    made = ed.surface(0, sc.commands, 13).frames[1][6]
+    img = surface_source_view(ed.position(sc.commands).videos[1], made, sc.interests[1],
+                              size=(120, 100))
+    assert img.shape == (100, 240, 3)
+    for pic in (img[:, :120], img[:, 120:]):  # the highlighted arm in both
+        pic = pic.astype(int)
+        assert ((pic[..., 0] > pic[..., 1] + 50) & (pic[..., 0] > pic[..., 2] + 50)).mean() > 0.01
+    assert np.abs(img[:, :120].astype(int) - img[:, 120:]).mean() > 1  # another pose
