@@ -90,14 +90,17 @@ def render_mhv(
 def plot_mhv(mhv: MHV, env: Envelope, contacts: Sequence[ContactPoints] = (),
              view: tuple[float, float, float] = (1.0, -1.2, 0.4), size: int = 440,
              title: str | None = None):
-    """One MHV in two pictures from one camera, with a legend (the paper's figures 5-6).
+    """One MHV in two pictures from one camera and its discs seen along the axis, with a
+    legend (the paper's figures 5-6).
 
     Left: what it is made of — every frame's interest volume coloured by time
     (viridis, first frame dark), the axis (arrow: first frame to last) and the disc
     outlines, each frame's volume projected on the plane across the axis at its
-    interest point. Right: the envelope coloured by face label (``+`` red, ``−``
+    interest point. Middle: the envelope coloured by face label (``+`` red, ``−``
     blue, ``0`` grey) and the contact points (green on a ``0`` face). Apart, the
-    time colours and the face colours do not blend.
+    time colours and the face colours do not blend. Right: the disc outlines looking
+    down the axis (in the disc plane's ``u, v``), coloured by time, with the contact
+    points projected.
 
     Returns
     -------
@@ -117,13 +120,27 @@ def plot_mhv(mhv: MHV, env: Envelope, contacts: Sequence[ContactPoints] = (),
         r0, r1 = max(rows[0] - 10, 0), min(rows[-1] + 11, size)
         c0, c1 = max(cols[0] - 10, 0), min(cols[-1] + 11, size)
         left, right = left[r0:r1, c0:c1], right[r0:r1, c0:c1]
-    fig, axes = plt.subplots(1, 2, figsize=(2 * size / 100 + 1.6, size / 100 + 0.5))
+    fig, axes = plt.subplots(1, 3, figsize=(3 * size / 100 + 1.6, size / 100 + 0.5),
+                             gridspec_kw={"width_ratios": [1, 1, 0.8]})
     for ax, img, name in zip(axes, (left, right), ("volumes over time, axis, discs",
                                                     "envelope faces, contact points")):
         ax.imshow(img)
         ax.set_title(name, fontsize=10)
         ax.axis("off")
     cmap = plt.get_cmap("viridis")
+    along = axes[2]
+    for k, d in enumerate(mhv.discs()):
+        o = disc_outline(d)
+        if len(o) >= 3:
+            o = np.vstack([o, o[:1]])
+            along.plot(o[:, 0] * 100, o[:, 1] * 100, color=cmap(k / max(mhv.n_discs - 1, 1)),
+                       lw=1.2)
+    for c in contacts:
+        colour = FACE_COLOURS[c.face.value] if c.face.value != "0" else "#2ca02c"
+        q = c.points - mhv.origin
+        along.plot(q @ mhv.u * 100, q @ mhv.v * 100, "o", color=colour, ms=4)
+    along.set(aspect="equal", xlabel="u, cm", ylabel="v, cm")
+    along.set_title("discs, looking down the axis", fontsize=10)
     handles = [Patch(color=cmap(0.0), alpha=0.6, label=f"frame {int(mhv.frames[0])} (first)"),
                Patch(color=cmap(1.0), alpha=0.6, label=f"frame {int(mhv.frames[-1])} (last)"),
                Line2D([], [], color="black", lw=2, label="axis, first to last frame"),
@@ -136,7 +153,7 @@ def plot_mhv(mhv: MHV, env: Envelope, contacts: Sequence[ContactPoints] = (),
     fig.legend(handles=handles, loc="center right", fontsize=8, frameon=False)
     if title:
         fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0, 0.8, 1))
+    fig.tight_layout(rect=(0, 0, 0.84, 1))
     return fig
 
 

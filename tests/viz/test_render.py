@@ -98,6 +98,7 @@ def test_plot_mhv_shows_the_volumes_and_the_faces_apart_with_a_legend():
     assert left.shape == right.shape and min(left.shape[:2]) < 200  # one crop of the margin
     for img in (left, right):
         assert (np.asarray(img) < 245).any(axis=2).mean() > 0.05
+    assert len(fig.axes[2].lines) >= m.n_discs  # every disc's outline, looking down the axis
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert labels[:2] == ["frame 0 (first)", "frame 5 (last)"]
     assert {"+ face", "\u2212 face", "0 face", "contact points (0 face)"} <= set(labels)
