@@ -58,6 +58,7 @@ __all__ = [
     "make_side",
     "pose_change",
     "posture_energy",
+    "posture_terms",
     "skip_posture",
     "smoothed_norm",
     "torso_joints",
@@ -319,8 +320,8 @@ def smoothed_norm(d: np.ndarray, epsilon: float, weight: float = 1.0
 
 
 def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command | str,
-                   weights: PostureWeights, epsilon: float | None = None
-                   ) -> tuple[float, np.ndarray]:
+                   weights: PostureWeights, epsilon: float | None = None,
+                   terms: dict | None = None) -> tuple[float, np.ndarray]:
     """The posture objective of eq. 7-9 (continuous) or 11-12 (instantaneous), and its gradient.
 
     ``E = Σ_c λ_c e_c + Σ_c P_c + λ3 ρ(v^A_st − v^B_st) + λ4 ρ(v^A_end − v^B_end)``
@@ -343,12 +344,16 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
         start and end contact weights.
     epsilon : float, optional
         Smoothing of ``ρ``; default: ``weights.epsilon``.
+    terms : dict, optional
+        Filled with each term's value: ``"pose 0"``, ``"pose 1"`` (``λ_c e_c``),
+        ``"limits"``, ``"contact start"``, ``"contact end"`` (the used ones), summing to E.
 
     Returns
     -------
     E : float
     gradient : (Σ n_vars,) float64
     """
+    terms = {} if terms is None else terms
     if len(sides) != 2:
         raise ParameterError(f"a contact has two ends, got {len(sides)} posture sides")
     cmd = Command.parse(command)
@@ -358,13 +363,16 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
     xs = [x[cuts[k]:cuts[k + 1]] for k in range(len(sides))]
     f = 0.0
     grads = []
-    for side, xc, lam in zip(sides, xs, lam_pose):
+    for k, (side, xc, lam) in enumerate(zip(sides, xs, lam_pose)):
         e, g = pose_change(side, xc, weights.w_sub, weights.w_main)
         f += lam * e
+        terms[f"pose {k}"] = lam * e
         grads.append(lam * g)
+    terms["limits"] = 0.0
     for k, (side, xc) in enumerate(zip(sides, xs)):
         p, gp = limit_penalty(side, xc, weights.limit_penalty)
         f += p
+        terms["limits"] += p
         grads[k] = grads[k] + gp
     for use, lam, which in ((cmd.uses_start, lam_contact[0], "start"),
                             (cmd.uses_end, lam_contact[1], "end")):
@@ -373,6 +381,7 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
         (va, Ja), (vb, Jb) = (side.contact(xc, which) for side, xc in zip(sides, xs))
         value, gd = smoothed_norm(va - vb, eps, lam)
         f += value
+        terms[f"contact {which}"] = value
         grads[0] += gd @ Ja
         grads[1] += -gd @ Jb
     return f, np.concatenate(grads)
@@ -395,6 +404,9 @@ class PostureResult:
         The same before editing.
     history : (k,) float64
         Objective value per CG iteration (the first before any step).
+    path : (k, n_vars) float64
+        The variables at each of those iterations (:func:`posture_terms` splits the
+        objective along it).
     iterations : int
     converged : bool
     skipped : bool
@@ -409,6 +421,7 @@ class PostureResult:
     gap_start_before: float
     gap_end_before: float
     history: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    path: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     iterations: int = 0
     converged: bool = True
     skipped: bool = False
@@ -480,10 +493,11 @@ def edit_posture(sides: Sequence[PostureSide], command: Command | str,
     if len(sides) != 2:
         raise ParameterError(f"a contact has two ends, got {len(sides)} posture sides")
     gap0 = _gaps(sides, _split(sides, x0))
-    history = [objective(x0)[0]]
+    history, path = [objective(x0)[0]], [x0.copy()]
     if len(x0):
         def record(intermediate_result) -> None:
             history.append(float(intermediate_result.fun))
+            path.append(np.array(intermediate_result.x))
 
         # continuation: the contact norm smoothed over 1 cm first (well conditioned: CG
         # travels far in few steps), then over epsilon from there (exact contact)
@@ -506,7 +520,29 @@ def edit_posture(sides: Sequence[PostureSide], command: Command | str,
            float(np.linalg.norm(_point(sides[0], ends[0], -1) - _point(sides[1], ends[1], -1))))
     deltas = tuple(side.unpack(xc)[:2] for side, xc in zip(sides, xs))
     return PostureResult(tuple(starts), tuple(ends), deltas, gap[0], gap[1], gap0[0], gap0[1],
-                         np.array(history), iterations, converged)
+                         np.array(history), np.array(path), iterations, converged)
+
+
+def posture_terms(result: PostureResult, sides: Sequence[PostureSide], command: Command | str,
+                  weights: PostureWeights | None = None) -> dict[str, np.ndarray]:
+    """The objective of :func:`edit_posture` split into its terms at every iteration.
+
+    Evaluated with the final smoothing ``ε`` (the first pass minimised a norm smoothed
+    over ``max(10 ε, 1 cm)``, so there the terms sum to slightly more than its history).
+
+    Returns
+    -------
+    dict of str -> (k,) float64
+        ``"pose 0"``, ``"pose 1"`` (``λ1 e_A``, ``λ2 e_B``), ``"limits"`` and the contact
+        terms the command uses (``"contact start"``, ``"contact end"``).
+    """
+    w = PostureWeights() if weights is None else weights
+    rows = []
+    for x in result.path:
+        t: dict = {}
+        posture_energy(x, sides, command, w, w.epsilon, t)
+        rows.append(t)
+    return {k: np.array([r[k] for r in rows]) for k in (rows[0] if rows else {})}
 
 
 def skip_posture(sides: Sequence[PostureSide]) -> PostureResult:

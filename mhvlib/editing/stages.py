@@ -121,6 +121,8 @@ class PostureStage:
     first : bool
         Segment 1 (the only one whose start posture is free).
     seconds : float
+    sides : tuple of PostureSide
+        Per end, what posture editing varied (for :func:`~mhvlib.editing.posture.posture_terms`).
     """
 
     tracks: tuple[ContactTrack, ...]
@@ -133,6 +135,7 @@ class PostureStage:
     originals: tuple[list[Pose], ...]
     first: bool
     seconds: float
+    sides: tuple = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -244,7 +247,8 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         meet = 0.5 * (starts[0] + starts[1])
         starts = [meet, meet.copy()]
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
-                        tuple(gens), tuple(originals), prev is None, time.perf_counter() - t)
+                        tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
+                        tuple(sides))
 
 
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:

@@ -55,6 +55,25 @@ def test_posture_editing_brings_the_contact_points_together(handshake_parts):
     assert res.starts[0].root_translation[2] == a.start.root_translation[2]
 
 
+def test_the_objective_splits_into_its_terms_along_the_iterations(handshake_parts):
+    """posture_terms: at every iterate the terms sum to the objective at the final smoothing
+    (the second pass's history exactly); the contact terms fall to nearly nothing."""
+    from mhvlib.editing.posture import posture_energy, posture_terms
+
+    a, b = _sides(handshake_parts)
+    w = PostureWeights()
+    res = edit_posture([a, b], "C0,0", w)
+    assert res.path.shape == (len(res.history), a.n_vars + b.n_vars)
+    terms = posture_terms(res, [a, b], "C0,0", w)
+    assert set(terms) == {"pose 0", "pose 1", "limits", "contact start", "contact end"}
+    total = sum(terms.values())
+    for k in (0, len(total) // 2, len(total) - 1):
+        np.testing.assert_allclose(total[k], posture_energy(res.path[k], [a, b], "C0,0", w)[0])
+    np.testing.assert_allclose(total[-1], res.history[-1], rtol=1e-9)  # the last pass's ε
+    assert terms["contact start"][-1] < 1e-3 * terms["contact start"][0]
+    assert terms["pose 0"][0] == 0.0 and terms["pose 0"][-1] > 0  # poses change to meet
+
+
 def test_instantaneous_posture_leaves_the_start_alone(handshake_parts):
     a, b = _sides(handshake_parts, "C+,+", vary_start=False)
     res = edit_posture([a, b], "C+,+")
