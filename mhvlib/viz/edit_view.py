@@ -280,7 +280,7 @@ def plot_ik_disc(skeleton, start, pose, track, disc: int, target: np.ndarray,
         fig = ax.figure
     main = np.asarray(main, dtype=np.int64)
     chain = np.concatenate([main, [int(track.bones[disc])]])
-    chain = chain[np.unique(chain, return_index=True)[1]]
+    chain = chain[np.sort(np.unique(chain, return_index=True)[1])]  # first occurrences, in order
     poses = ((start, "#999999", "where IK started"), (pose, "#1f77b4", "after IK"))
     P = [skeleton.fk_pose(q)[chain][:, :3, 3] for q, _, _ in poses]
     pts = [attached_point(skeleton, q, track.bones[disc], track.local[disc]) for q, _, _ in poses]
