@@ -13,7 +13,7 @@ and twist helpers out.
 Conventions recognised (see ``tests/test_naming.py``): CMU, Mixamo, this
 project's, LAFAN1 / Ubisoft, Bandai Namco, Axis Neuron, 3ds Max Biped
 (``Bip01 R Hand``, ``Bip001_R_Hand``), Kinect (``HandRight``), Daz
-(``rForearmBend``, ``rHand``), Poser (``rForeArm``), OptiTrack / Motive
+(``rForearmBend``, ``rHand``), Poser (``rForeArm``), MakeHuman (``LoArm_R``), OptiTrack / Motive
 (``RFArm``, ``RHand``), Biovision (``RightLowArm``), ASF/AMC (``rradius``,
 ``rwrist``, ``rhand``), SMPL (``right_wrist``), mocapbank (``RightElbow``),
 Unreal (``lowerarm_r``).
@@ -29,7 +29,8 @@ from mhvlib.errors import ParameterError
 __all__ = ["ROLES", "SIDES", "find_joint", "joint_role", "normalise"]
 
 ROLES: dict[str, tuple[str, ...]] = {
-    "forearm": ("forearm", "forearmbend", "lowerarm", "lowarm", "farm", "radius", "elbow"),
+    "forearm": ("forearm", "forearmbend", "lowerarm", "lowarm", "loarm", "farm", "radius",
+                "elbow"),
     "hand": ("wrist", "hand"),
     "upperarm": ("upperarm", "uparm", "uarm", "arm", "humerus", "shoulder"),
     "shoulder": ("shoulder", "collar", "clavicle", "clav"),

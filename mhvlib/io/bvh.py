@@ -19,13 +19,19 @@ where common exporters differ.  What it reads:
 * units: ``scale`` metres per file unit, or inferred from the legs when
   ``None``: the candidate among m, cm, mm, inch and the CMU unit 0.056444 m
   that makes hips to feet (from the joint where the legs branch) nearest an
-  adult's 0.86 m;
+  adult's 0.86 m (decimetres too: MakeHuman writes them);
 * the up axis: ``up="y"`` or ``"z"``, or inferred when ``None`` from how the
   take stands (the axis from the feet to the head over a few frames; some
   exporters write a y-up skeleton turned to z up by the root's rotation, so
   the rest pose alone can mislead); y-up files are turned to this
   project's z-up by conjugating every frame with the quarter turn about x
   (``x' = x, y' = -z, z' = y``), local frames included;
+* the floor: this project stands takes on ``z = 0``.  A file whose lowest
+  joint (the median over frames of each frame's lowest, so that a calibration
+  frame does not count) is more than 5 cm below it or 20 cm above it (a root with rotation
+  channels only hangs from the origin: three.js's pirouette, MakeHuman's
+  walks) is moved up or down onto it, and the reader says so;
+  ``floor="file"`` keeps the file's heights;
 * leniencies of real files: a UTF-8 byte-order mark, Latin-1 joint names,
   ``Frames:75`` without a space, ``End Site`` followed by a name, a take of 0
   frames, and a frame count that disagrees with the data (read as the data
@@ -53,9 +59,14 @@ from mhvlib.skeleton import Skeleton
 
 __all__ = ["BVHMotion", "read_bvh", "write_bvh"]
 
-UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "inch": 0.0254, "cmu": 0.056444}
+UNITS = {"m": 1.0, "dm": 0.1, "cm": 0.01, "mm": 0.001, "inch": 0.0254, "cmu": 0.056444}
 LEG_M = 0.86
 """Hip-to-ankle length of an adult, metres (Winter: 0.491 x stature, for 1.75 m)."""
+
+FLOOR_BELOW_M = 0.05
+"""How far below ``z = 0`` a take's lowest joint may be before the reader lifts it onto the floor."""
+FLOOR_ABOVE_M = 0.20
+"""How far above ``z = 0`` it may float (an ankle without a toe joint stands ~8 cm up)."""
 
 _Y_TO_Z = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])  # x' = x, y' = -z, z' = y
 
@@ -227,7 +238,10 @@ def _legs(names: list[str], parents: list[int], offsets: np.ndarray) -> float | 
     common = set(_ancestors(parents, feet[0]))
     for f in feet[1:]:
         common &= set(_ancestors(parents, f))
-    hips = max(common, key=lambda j: len(_ancestors(parents, j))) if common else 0
+    common -= set(feet)  # a foot below a foot (ankle, then foot) does not branch
+    # one leg only: from the root; otherwise from the deepest joint above every foot
+    hips = max(common, key=lambda j: len(_ancestors(parents, j))) \
+        if common and len(feet) > 1 else 0
     lengths = []
     for f in feet:
         chain = _ancestors(parents, f)
@@ -271,13 +285,16 @@ def _infer_up(names: list[str], parents: list[int], offsets: np.ndarray, root: n
         P, where = _posed(parents, offsets, root[pick], R[pick]), "in the take"
     else:
         P, where = _rest_positions(parents, offsets)[None], "in the rest pose"
-    head, feet = _named(names, ("head",)), _named(names, ("foot", "ankle", "toe"))
-    if head and feet:
-        v = (P[:, head].mean(axis=1) - P[:, feet].mean(axis=1)).mean(axis=0)
+    feet = _named(names, ("foot", "ankle", "toe"))
+    top, word = _named(names, ("head",)), "head"
+    if not top:  # Poser-style rigs end the spine at the neck
+        top, word = _named(names, ("neck",)), "neck"
+    if top and feet:
+        v = (P[:, top].mean(axis=1) - P[:, feet].mean(axis=1)).mean(axis=0)
         k = int(np.argmax(np.abs(v)))
         if k in (1, 2) and v[k] > 0.8 * np.linalg.norm(v):
             axis = "yz"[k - 1]
-            return axis, f"{axis} (the head is above the feet along +{axis} {where})"
+            return axis, f"{axis} (the {word} is above the feet along +{axis} {where})"
     ext = np.ptp(_rest_positions(parents, offsets), axis=0)
     if ext[2] > 1.5 * ext[1]:
         return "z", "z (a guess: no head above the feet; the rest pose is longest along z)"
@@ -438,7 +455,7 @@ def calibration_jump(rotations: np.ndarray) -> tuple[float, float]:
 
 
 def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str | None = None,
-             drop_tpose: bool | None = False) -> BVHMotion:
+             drop_tpose: bool | None = False, floor: str | None = None) -> BVHMotion:
     """Read a BVH file.
 
     Parameters
@@ -456,6 +473,12 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         files).  ``None`` drops it when it is one (:func:`calibration_jump`:
         some joint turns over 30° to frame 1, over ten times the take's median
         step) and says so in ``assumed``.
+    floor : {None, "file", "lowest"}, default: None
+        ``None`` puts the take's lowest joint (its median over frames) on ``z = 0``
+        when the skeleton has feet (a foot or ankle joint) and it is more than :data:`FLOOR_BELOW_M` below or
+        :data:`FLOOR_ABOVE_M` above it, and says so;
+        ``"lowest"`` always does; ``"file"``
+        keeps the file's heights.
 
     Raises
     ------
@@ -464,6 +487,8 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         joint whose position channels vary.
     """
     path = Path(path)
+    if floor not in (None, "file", "lowest"):
+        raise ParameterError(f"floor must be None (infer), 'file' or 'lowest', got {floor!r}")
     if up not in (None, "y", "z"):
         raise ParameterError(f"up must be 'y', 'z' or None (infer), got {up!r}")
     tk = _Tokens(_read_text(path), path)
@@ -553,12 +578,23 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         sk = Skeleton(tuple(names), np.array(parents), off)
     except MHVError as exc:
         raise FormatError(f"{path}: {exc}") from None
+    root = root - off[0]
+    person = bool(_named(names, ("foot", "ankle")))  # no feet: no floor to stand on
+    if (floor == "lowest" or (floor is None and person)) and len(root):
+        # the median over frames of the lowest joint: a calibration frame does not move it
+        low = float(np.median(sk.joint_positions(root, rot)[..., 2].min(axis=1)))
+        if floor == "lowest" or low < -FLOOR_BELOW_M or low > FLOOR_ABOVE_M:
+            root = root - np.array([0.0, 0.0, low])
+            if floor is None:
+                where = "below" if low < 0 else "above"
+                assumed["floor"] = (f"the take's lowest joint is {abs(low):.2f} m {where} z = 0 "
+                                    "in the file (median over frames): moved onto the floor")
     if assumed:
         said = "; ".join(f"{k}: {v}" for k, v in assumed.items())
-        warnings.warn(f"{path.name}: {said}. Pass scale=, up= (and drop_tpose=) to read_bvh "
-                      "to state the unit, the up axis (and the calibration frame)", MHVWarning,
-                      stacklevel=2)
-    return BVHMotion(sk, root - off[0], rot, 1.0 / dt, s, tuple(channels), up, assumed)
+        warnings.warn(f"{path.name}: {said}. Pass scale=, up= (and drop_tpose=, floor=) to "
+                      "read_bvh to state the unit, the up axis (the calibration frame, the "
+                      "floor)", MHVWarning, stacklevel=2)
+    return BVHMotion(sk, root, rot, 1.0 / dt, s, tuple(channels), up, assumed)
 
 
 def write_bvh(path: str | os.PathLike, skeleton: Skeleton, root_positions: np.ndarray,

@@ -6,7 +6,10 @@ be ``i``, ``i/t``, ``i//n`` or ``i/t/n``, with **negative indices** counted
 back from the vertices read so far (the OBJ rule, which holds per position in
 the file, across ``o`` and ``g`` blocks).  Polygons are fan-triangulated;
 texture coordinates, normals, groups, materials, lines and points are
-skipped.  Every malformed line is a :class:`~mhvlib.errors.FormatError`
+skipped.  A face of fewer than three corners (a line written as ``f``, as in
+trimesh's ``notenoughindices.obj``) is skipped with an
+:class:`~mhvlib.errors.MHVWarning` naming the lines, as trimesh and Blender
+skip it.  Every other malformed line is a :class:`~mhvlib.errors.FormatError`
 naming the file and the line.
 
 Why our own reader: trimesh 5.2 resolves negative indices against the wrong
@@ -17,11 +20,12 @@ shows it), which silently joins one object's faces to another's vertices.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from mhvlib.errors import FormatError
+from mhvlib.errors import FormatError, MHVWarning
 
 __all__ = ["read_obj"]
 
@@ -59,6 +63,7 @@ def read_obj(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
         text = raw.decode("latin-1")
     vertices: list[list[float]] = []
     tris: list[tuple[int, int, int]] = []
+    degenerate: list[int] = []
     pending = ""
     for lineno, line in enumerate(text.splitlines(), start=1):
         line = pending + line.split("#", 1)[0]
@@ -82,9 +87,13 @@ def read_obj(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
         elif words[0] == "f":
             corners = [_index(w, len(vertices), path, lineno) for w in words[1:]]
             if len(corners) < 3:
-                raise FormatError(f"{path}, line {lineno}: a face needs 3 corners, has "
-                                  f"{len(corners)}")
+                degenerate.append(lineno)
+                continue
             tris += [(corners[0], corners[i], corners[i + 1]) for i in range(1, len(corners) - 1)]
+    if degenerate:
+        lines = ", ".join(map(str, degenerate[:5])) + (" …" if len(degenerate) > 5 else "")
+        warnings.warn(f"{path.name}: {len(degenerate)} face(s) of fewer than 3 corners skipped "
+                      f"(line {lines})", MHVWarning, stacklevel=2)
     if not tris:
         raise FormatError(f"{path} has no faces")
     return np.array(vertices, dtype=np.float64), np.array(tris, dtype=np.int64)

@@ -452,3 +452,68 @@ def test_a_calibration_first_frame_is_found_and_said(tmp_path):
     kept = read_bvh(path, scale="m", up="y", drop_tpose=None)
     assert kept.n_frames == 303 and "first frame" not in kept.assumed
     assert calibration_jump(moving[:3]) == (0.0, 0.0)
+
+
+LEGS = """HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine { OFFSET 0 20 0 CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Neck { OFFSET 0 45 0 CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site { OFFSET 0 15 0 } } }
+  JOINT LeftUpLeg { OFFSET 10 0 0 CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftLeg { OFFSET 0 -45 0 CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftFoot { OFFSET 0 -42 0 CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site { OFFSET 0 -5 10 } } } }
+}
+MOTION
+Frames: 3
+Frame Time: 0.033333
+"""
+
+
+def test_a_take_hanging_from_the_origin_is_stood_on_the_floor_and_said(tmp_path):
+    """three.js's pirouette, MakeHuman's walks: the hips at the origin, the feet 0.92 m below."""
+    path = tmp_path / "hang.bvh"
+    path.write_text(LEGS + "0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n" * 3)
+    with pytest.warns(MHVWarning, match=r"floor: the take's lowest joint is 0.92 m below z = 0"):
+        m = read_bvh(path, scale="cm", up="y")
+    np.testing.assert_allclose(m.joint_positions()[..., 2].min(axis=1), 0.0, atol=1e-12)
+    kept = read_bvh(path, scale="cm", up="y", floor="file")
+    assert kept.assumed == {}
+    np.testing.assert_allclose(kept.joint_positions()[..., 2].min(), -0.92, atol=1e-12)
+    # a take already on the floor (within 5 cm below, 20 cm above: an ankle without toes)
+    path.write_text(LEGS + "0 90 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n" * 3)
+    on = read_bvh(path, scale="cm", up="y")
+    assert "floor" not in on.assumed
+    assert on.joint_positions()[..., 2].min() == pytest.approx(-0.02)
+    lowest = read_bvh(path, scale="cm", up="y", floor="lowest")
+    assert lowest.joint_positions()[..., 2].min() == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ParameterError, match="floor must be"):
+        read_bvh(path, floor="ground")
+
+
+def test_a_calibration_frame_does_not_move_the_floor(tmp_path):
+    """The median over frames of the lowest joint: CMU's first frame stands elsewhere."""
+    path = tmp_path / "calib.bvh"
+    frames = ["0 -40 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0"] + \
+        ["0 92 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0"] * 2
+    path.write_text(LEGS + "\n".join(frames) + "\n")
+    m = read_bvh(path, scale="cm", up="y")
+    assert "floor" not in m.assumed
+    np.testing.assert_allclose(m.joint_positions()[1:, :, 2].min(axis=1), 0.0, atol=1e-12)
+
+
+def test_up_from_the_neck_and_units_in_decimetres(tmp_path):
+    """No head joint (Poser ends the spine at the neck); MakeHuman writes decimetres."""
+    path = tmp_path / "neck.bvh"
+    path.write_text(LEGS + "0 92 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n" * 3)
+    with pytest.warns(MHVWarning, match=r"up: y \(the neck is above the feet along \+y"):
+        m = read_bvh(path, scale="cm")
+    assert m.up == "y"
+    dm = LEGS.replace("-45", "-4.5").replace("-42", "-4.2").replace("OFFSET 10 0", "OFFSET 1 0")
+    path.write_text(dm + ("0 9.2 0" + " 0" * 18 + "\n") * 3)
+    with pytest.warns(MHVWarning, match=r"scale: dm \(hips to feet 0.97 m\)"):
+        d = read_bvh(path, up="y")
+    assert d.scale == 0.1

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mhvlib.interest import find_hand
 from mhvlib.io import read_bvh
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "bvh"
@@ -88,10 +89,62 @@ def reference_fk(path: Path) -> tuple[list[str], np.ndarray]:
     return [j[0] for j in joints], out
 
 
-FILES = sorted(DATA.glob("*.bvh")) + [CMU / "18_01.bvh", CMU / "20_11.bvh"]
-UP = {"pybvh_standard_skeleton": "z"}
-UNIT = {"pybvh_standard_skeleton": 0.0254, "bvhio_example": 0.0254, "18_01": 0.056444,
-        "20_11": 0.056444}
+FILES = sorted(DATA.glob("*.bvh")) + sorted(CMU.glob("*.bvh"))
+
+# What each file is, as measured by hand on it (tests/data/bvh/README.md says where each
+# comes from): the exporter, its up axis and unit, and its right forearm and hand joints.
+FACTS = {
+    "assimp_01_01": ("CMU conversion (cgspeed), assimp's copy", "y", 0.056444,
+                     "RightForeArm", "RightHand"),
+    "axisneuron_goldnotch": ("Axis Neuron (CRLF, a blank line after MOTION)", "y", 0.01,
+                             "RightForeArm", "RightHand"),
+    "makehuman_cs_10_01": ("3ds Max Character Studio (CS_BVH, root OFFSET, e-014)", "y",
+                           0.0254, "RightElbow", "RightWrist"),
+    "makehuman_daz_02_02": ("Daz / Poser (rShldr, rForeArm, rHand, fingers)", "y", 0.01,
+                            "rForeArm", "rHand"),
+    "makehuman_daz_03_03": ("Daz / Poser, tab-separated frames, E-015", "y", 0.01,
+                            "rForeArm", "rHand"),
+    "assimp_01_03": ("CMU conversion (cgspeed); a root turning through 180 degrees", "y",
+                     0.056444, "RightForeArm", "RightHand"),
+    "makehuman_cs_debug": ("3ds Max Character Studio; the hips at the origin", "y", 0.0254,
+                           "RightElbow", "RightWrist"),
+    "makehuman_dance1": ("MakeHuman rig (ZYX), decimetres, z up", "z", 0.1, "LoArm_R", "Hand_R"),
+    "makehuman_zombiewalk1": ("MakeHuman rig, decimetres, z up, on the floor", "z", 0.1,
+                              "LoArm_R", "Hand_R"),
+    "mixamo_bvhpython_freebvh": ("Mixamo (mixamorig: namespace, HeadTop_End)", "y", 0.01,
+                                 "mixamorig:RightForeArm", "mixamorig:RightHand"),
+    "pybvh_example": ("z up, inches, ZYX", "z", 0.0254, "RightForeArm", "RightHand"),
+    "pybvh_test1": ("y up, inches, the hips at the origin", "y", 0.0254,
+                    "RightForeArm", "RightHand"),
+    "pybvh_test2": ("Chest2..Chest4, cm, 1-space indentation", "y", 0.01,
+                    "RightElbow", "RightWrist"),
+    "assimp_boxing_toes": ("Character Studio-style (Ab, LeftWrist)", "y", 0.01,
+                           "RightElbow", "RightWrist"),
+    "biovision_example1": ("Biovision Example1 (MakeHuman's copy)", "y", 0.0254,
+                           "RightLowArm", "RightHand"),
+    "bvhio_example": ("Biovision names", "y", 0.0254, "RightLowArm", "RightHand"),
+    "bvhpython_mocapbank": ("mocapbank", "y", 0.01, "RightElbow", "RightWrist"),
+    "makehuman_cmu_12_03": ("CMU conversion, MakeHuman's copy", "y", 0.056444,
+                            "RightForeArm", "RightHand"),
+    "makehuman_walk1": ("MakeHuman rig, decimetres, z up", "z", 0.1, "LoArm_R", "Hand_R"),
+    "pybvh_standard_skeleton": ("z-up rest skeleton, inches", "z", 0.0254,
+                                "RightForeArm", "RightHand"),
+    "pybvh_test4": ("z-up, inches, a rotation order per joint", "z", 0.0254,
+                    "RightForeArm", "RightHand"),
+    "threejs_pirouette": ("Poser (rforearm, rhand), root rotation only", "y", 0.01,
+                          "rforearm", "rhand"),
+    "18_01": ("CMU (cgspeed)", "y", 0.056444, "RightForeArm", "RightHand"),
+    "19_01": ("CMU (cgspeed)", "y", 0.056444, "RightForeArm", "RightHand"),
+    "20_11": ("CMU (cgspeed)", "y", 0.056444, "RightForeArm", "RightHand"),
+    "21_11": ("CMU (cgspeed)", "y", 0.056444, "RightForeArm", "RightHand"),
+    "22_09": ("CMU (cgspeed)", "y", 0.056444, "RightForeArm", "RightHand"),
+    "23_09": ("CMU (cgspeed)", "y", 0.056444, "RightForeArm", "RightHand"),
+}
+NOT_PEOPLE = {"pybvh_full_precision_frame_time", "pybvh_rotation_first_root"}  # writer fixtures
+
+
+def test_every_corpus_file_has_its_facts():
+    assert {p.stem for p in FILES} == set(FACTS) | NOT_PEOPLE
 
 
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
@@ -105,15 +158,21 @@ def test_real_files_read_as_an_independent_reader_reads_them(path):
     world = ref[:, drop:] * m.scale
     if m.up == "y":
         world = np.stack([world[..., 0], -world[..., 2], world[..., 1]], axis=-1)
+    low = np.median(world[..., 2].min(axis=1))
+    if "floor" in m.assumed:  # stood on z = 0, and only when the file was off it
+        assert low < -0.05 or low > 0.20
+        world[..., 2] -= low
+    else:
+        assert path.stem in NOT_PEOPLE or -0.05 <= low <= 0.20
     np.testing.assert_allclose(ours, world, atol=1e-9)
-    assert m.up == UP.get(path.stem, "y")
-    if path.stem in UNIT:
-        assert m.scale == UNIT[path.stem]
-    names = names[drop:]
-    if "head" in " ".join(names).lower() and any("foot" in n.lower() for n in names):
-        head = max(j for j, n in enumerate(names) if n.lower().startswith("head"))
-        foot = [j for j, n in enumerate(names) if "foot" in n.lower()]
-        assert np.all(ours[:, head, 2] > ours[:, foot, 2].max(axis=1) + 0.5)  # upright
+    if path.stem in NOT_PEOPLE:
+        return
+    _, up, unit, fore, hand = FACTS[path.stem]
+    assert (m.up, m.scale) == (up, unit)
+    top = ours[..., 2].max(axis=1)
+    assert 1.1 < np.median(top) < 2.1  # an adult standing on the floor (23_09 sits: 1.2 m)
+    interest = find_hand(m.skeleton)
+    assert interest.bones[:2] == (fore, hand) and interest.palm_bone == hand
 
 
 def test_frame_rates_and_root_channel_orders_of_real_files():

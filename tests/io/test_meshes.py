@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mhvlib.errors import FormatError
+from mhvlib.errors import FormatError, MHVWarning
 from mhvlib.io import read_mesh, read_obj, read_ply
 
 QUAD = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]])
@@ -101,7 +101,7 @@ def test_obj_negative_indices_count_back_from_where_they_stand(tmp_path):
     ("v 0 0 0\nv 1 0 0\nf 1 2 3\n", "line 3: face corner '3' refers to vertex 3, but 2"),
     ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 1 2\n", "refers to vertex -4"),
     ("v 0 0\n", "line 1: vertex"),
-    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "a face needs 3 corners"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "has no faces"),  # its one face skipped
     ("v 0 0 0\n", "no faces"),
     ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 2\n", "'x' is not an index"),
 ])
@@ -127,6 +127,9 @@ REAL = {
     "plane.ply": (4, 2, None),
     "plane_tri.ply": (4, 2, None),
     "cube_blender_uv.ply": (24, 12, None),
+    "BoxTextured.ply": (24, 12, None),
+    "obj_with_no_face_in_chunk.obj": (3, 1, None),
+    "notenoughindices.obj": (3, 1, None),
 }
 
 
@@ -144,6 +147,13 @@ def test_real_meshes_read_with_their_counts_and_volumes(name):
     other = trimesh.load(DATA / name, force="mesh", process=False)
     if name != "negative_indices.obj":
         assert trimesh.Trimesh(V, F, process=False).area == pytest.approx(other.area)
+
+
+def test_a_two_corner_face_is_skipped_and_said():
+    """trimesh's notenoughindices.obj: ``f 1// 2//`` is a line, not a face."""
+    with pytest.warns(MHVWarning, match=r"1 face\(s\) of fewer than 3 corners skipped \(line 9\)"):
+        V, F = read_obj(DATA / "notenoughindices.obj")
+    assert F.tolist() == [[0, 1, 2]] and V[2].tolist() == [500.0, 500.0, 500.0]
 
 
 def test_negative_indices_are_the_same_box():
