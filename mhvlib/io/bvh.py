@@ -64,7 +64,7 @@ LEG_M = 0.86
 """Hip-to-ankle length of an adult, metres (Winter: 0.491 x stature, for 1.75 m)."""
 
 FLOOR_BELOW_M = 0.05
-"""How far below ``z = 0`` a take's lowest joint may be before the reader lifts it onto the floor."""
+"""How far below ``z = 0`` a take's lowest joint may be before the reader lifts it."""
 FLOOR_ABOVE_M = 0.20
 """How far above ``z = 0`` it may float (an ankle without a toe joint stands ~8 cm up)."""
 
@@ -474,10 +474,10 @@ def read_bvh(path: str | os.PathLike, scale: float | str | None = None, up: str 
         some joint turns over 30° to frame 1, over ten times the take's median
         step) and says so in ``assumed``.
     floor : {None, "file", "lowest"}, default: None
-        ``None`` puts the take's lowest joint (its median over frames) on ``z = 0``
-        when the skeleton has feet (a foot or ankle joint) and it is more than :data:`FLOOR_BELOW_M` below or
-        :data:`FLOOR_ABOVE_M` above it, and says so;
-        ``"lowest"`` always does; ``"file"``
+        ``None`` puts the take's lowest joint (its median over frames) on
+        ``z = 0`` when the skeleton has feet (a foot or ankle joint) and it is
+        more than :data:`FLOOR_BELOW_M` below or :data:`FLOOR_ABOVE_M` above
+        it, and says so; ``"lowest"`` always does; ``"file"``
         keeps the file's heights.
 
     Raises
