@@ -9,6 +9,7 @@ dependencies:
   - numpy>=1.24
   - scipy>=1.11
   - trimesh>=4.0
+  - numba>=0.68
   - pyvista>=0.43
   - matplotlib>=3.7
   - imageio>=2.30

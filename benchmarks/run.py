@@ -79,7 +79,7 @@ def bench_skinning(n: int, repeat: int) -> None:
     t_dense = median_time(lambda: skin(V, W.toarray(), M), repeat) if n <= 200_000 else np.nan
     product = median_time(lambda: W @ M[:, :3, :].reshape(J, 12), repeat)
     row(f"skinning {n // 1000}k vertices, 4 influences (sparse)", t_sparse, t_sparse / floor,
-        "<= 5x memory floor", t_sparse / floor <= 5,
+        "<= 2x memory floor", t_sparse / floor <= 2,
         f"floor {floor * 1000:.2f} ms; sparse product alone {product / floor:.1f}x")
     row(f"skinning {n // 1000}k vertices, dense weights", t_dense, t_dense / floor)
 

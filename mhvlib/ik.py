@@ -2,7 +2,8 @@
 
 Damped least squares on the analytic positional Jacobian of
 :meth:`mhvlib.skeleton.Skeleton.jacobian`, projected onto the joint limits
-after every step (joints at a limit stop contributing in that direction).
+after every step (joints at a limit stop contributing in that direction);
+the iteration is compiled (:func:`mhvlib._kernels.ik_dls`).
 IK depends on its start (docs/method.md §5.3 c), so the caller passes the start
 pose; an unreachable target ends at the closest pose found, with the
 residual reported rather than an exception.
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhvlib._checks import float_array
+from mhvlib._kernels import ik_dls
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 
@@ -86,38 +88,17 @@ def solve_ik(
     q_local = np.zeros(3) if local_point is None else float_array(local_point, (3,),
                                                                     "local_point")
 
-    root = np.array(start.root_translation)
+    root = np.asarray(start.root_translation, dtype=np.float64)
     rot = skeleton.clip(np.array(start.rotations))
-    lo, hi = skeleton.lower[idx].ravel(), skeleton.upper[idx].ravel()
-    movable = hi > lo  # components pinned by their limits (hinges) are not unknowns
-    best_r, best_rot = np.inf, rot
-    it = 0
-    for it in range(1, max_iter + 1):  # noqa: B007
-        p, Jfull = skeleton.point_jacobian(root, rot, j, q_local, idx)
-        e = target - p
-        r = float(np.linalg.norm(e))
-        if r < best_r:
-            best_r, best_rot = r, rot
-        if r <= tol:
-            break
-        Jm = Jfull[:, :-3]
-        q = rot[idx].ravel()
-        g = Jm.T @ e
-        free = movable & ~(((q <= lo + 1e-12) & (g < 0)) | ((q >= hi - 1e-12) & (g > 0)))
-        Jf = Jm[:, free]
-        dq = np.zeros_like(q)
-        if Jf.shape[1]:
-            A = Jf.T @ Jf + damping**2 * np.eye(Jf.shape[1])
-            dq[free] = np.linalg.solve(A, g[free])
-        n = np.abs(dq).max()
-        if n > step:
-            dq *= step / n
-        if n < 1e-14:
-            break
-        rot = np.array(rot)
-        rot[idx] = np.clip(q + dq, lo, hi).reshape(-1, 3)
-    p, _ = skeleton.point_jacobian(root, rot, j, q_local, idx)
-    r = float(np.linalg.norm(target - p))
-    if r < best_r:
-        best_r, best_rot = r, rot
-    return IKResult(start.replace(rotations=best_rot), best_r, it, best_r <= tol)
+    cols = skeleton.chain_columns(j, idx)
+    on = cols >= 0  # joints off the point's chain cannot move it: they keep their rotations
+    lo = skeleton.lower[idx[on]].ravel().astype(np.float64)
+    hi = skeleton.upper[idx[on]].ravel().astype(np.float64)
+    chain = skeleton._chain(j)
+    rots = np.ascontiguousarray(rot[chain])
+    residual, it = ik_dls(root, skeleton._chain_offsets(j), rots, q_local,
+                          np.ascontiguousarray(cols[on]), lo, hi, target, float(tol),
+                          int(max_iter), float(damping), float(step))
+    rot[chain] = rots
+    return IKResult(start.replace(rotations=rot), float(residual), int(it),
+                    bool(residual <= tol))

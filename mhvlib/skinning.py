@@ -5,9 +5,11 @@ new pose: every vertex moves with the blend of its bones' relative motions
 
 ``v' = sum_j w_ij  G_j(new) G_j(own)^-1  v``
 
-where ``G_j`` is joint ``j``'s world transform.  The blend is one product of
-the ``(n, J)`` weights with the ``(J, 12)`` stacked affine rows, then one
-batched matrix-vector product, with no Python loop over vertices.
+where ``G_j`` is joint ``j``'s world transform.  The blend is one compiled
+pass over the vertices (:func:`mhvlib._kernels.skin_csr`, on all cores): read
+a vertex and its few weights, blend the ``3 x 4`` affine rows, write one
+position.  numpy and scipy alone stopped at 7x the memory floor (an
+``(n, 12)`` intermediate, then a batched product).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from mhvlib._checks import float_array, int_array
+from mhvlib._kernels import skin_csr, skin_dense
 from mhvlib.errors import GeometryError
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.transforms import T_inv
@@ -68,9 +71,12 @@ def skin(
         raise GeometryError(
             f"weights must have shape ({V.shape[0]}, {J}) for {V.shape[0]} vertices and "
             f"{J} transforms, got {weights.shape}")
-    rows = M[:, :3, :].reshape(J, 12)
-    A = np.asarray(weights @ rows).reshape(-1, 3, 4)
-    return np.einsum("nij,nj->ni", A[:, :, :3], V) + A[:, :, 3]
+    rows = np.ascontiguousarray(M[:, :3, :].reshape(J, 12))
+    V = np.ascontiguousarray(V)
+    if sp.issparse(weights):
+        W = sp.csr_array(weights)
+        return skin_csr(W.indptr, W.indices, W.data.astype(np.float64, copy=False), rows, V)
+    return skin_dense(np.ascontiguousarray(weights, dtype=np.float64), rows, V)
 
 
 def skin_between(

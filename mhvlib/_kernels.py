@@ -1,0 +1,310 @@
+"""Compiled inner loops (numba): skinning, the chain point Jacobian, damped-least-squares IK.
+
+Where numpy's per-call overhead dominates (3 x 3 products along a joint
+chain, a 12-number blend per vertex), plain loops compiled by numba run at the
+speed of the arithmetic.  Each kernel here is the *only* implementation of its
+computation (the public functions in :mod:`mhvlib.skinning`,
+:mod:`mhvlib.skeleton` and :mod:`mhvlib.ik` validate their inputs and call it);
+``tests/test_kernels.py`` checks every kernel against an independent numpy
+expression.
+
+Compilations are cached on disk (``cache=True``, numba's ``__pycache__`` next to
+this file, or ``NUMBA_CACHE_DIR``), so only the first process on a machine pays
+them (a few seconds; ``benchmarks/`` reports the figure).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["chain_point_jacobian", "ik_dls", "skin_csr", "skin_dense"]
+
+_jit = numba.njit(cache=True, nogil=True, fastmath=False)
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def skin_csr(indptr, indices, data, rows, V):  # pragma: no cover - compiled
+    """``out_i = A_i[:, :3] v_i + A_i[:, 3]`` with ``A_i = Σ_k w_ik rows_k`` (CSR weights).
+
+    ``indptr (n+1,) int``, ``indices (nnz,) int``, ``data (nnz,) float``,
+    ``rows (J, 12) float`` (the 3 x 4 affine rows of each joint's transform),
+    ``V (n, 3) float``; returns ``(n, 3) float64``.  One pass over the vertices,
+    on all cores, reading each vertex's few weights once.
+    """
+    n = V.shape[0]
+    out = np.empty((n, 3))
+    for i in numba.prange(n):
+        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = a8 = a9 = a10 = a11 = 0.0
+        for p in range(indptr[i], indptr[i + 1]):
+            w = data[p]
+            k = indices[p]
+            a0 += w * rows[k, 0]
+            a1 += w * rows[k, 1]
+            a2 += w * rows[k, 2]
+            a3 += w * rows[k, 3]
+            a4 += w * rows[k, 4]
+            a5 += w * rows[k, 5]
+            a6 += w * rows[k, 6]
+            a7 += w * rows[k, 7]
+            a8 += w * rows[k, 8]
+            a9 += w * rows[k, 9]
+            a10 += w * rows[k, 10]
+            a11 += w * rows[k, 11]
+        x, y, z = V[i, 0], V[i, 1], V[i, 2]
+        out[i, 0] = a0 * x + a1 * y + a2 * z + a3
+        out[i, 1] = a4 * x + a5 * y + a6 * z + a7
+        out[i, 2] = a8 * x + a9 * y + a10 * z + a11
+    return out
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def skin_dense(W, rows, V):  # pragma: no cover - compiled
+    """:func:`skin_csr` for dense ``W (n, J)`` weights (zero weights skipped)."""
+    n, J = W.shape
+    out = np.empty((n, 3))
+    for i in numba.prange(n):
+        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = a8 = a9 = a10 = a11 = 0.0
+        for k in range(J):
+            w = W[i, k]
+            if w != 0.0:
+                a0 += w * rows[k, 0]
+                a1 += w * rows[k, 1]
+                a2 += w * rows[k, 2]
+                a3 += w * rows[k, 3]
+                a4 += w * rows[k, 4]
+                a5 += w * rows[k, 5]
+                a6 += w * rows[k, 6]
+                a7 += w * rows[k, 7]
+                a8 += w * rows[k, 8]
+                a9 += w * rows[k, 9]
+                a10 += w * rows[k, 10]
+                a11 += w * rows[k, 11]
+        x, y, z = V[i, 0], V[i, 1], V[i, 2]
+        out[i, 0] = a0 * x + a1 * y + a2 * z + a3
+        out[i, 1] = a4 * x + a5 * y + a6 * z + a7
+        out[i, 2] = a8 * x + a9 * y + a10 * z + a11
+    return out
+
+
+@_jit
+def _rodrigues(r, R):  # pragma: no cover - compiled
+    x, y, z = r[0], r[1], r[2]
+    a2 = x * x + y * y + z * z
+    if a2 < 1e-8:
+        s, c = 1.0 - a2 / 6.0, 0.5 - a2 / 24.0
+    else:
+        a = math.sqrt(a2)
+        s, c = math.sin(a) / a, (1.0 - math.cos(a)) / a2
+    co = 1.0 - a2 * c
+    R[0, 0], R[0, 1], R[0, 2] = co + c * x * x, c * x * y - s * z, c * x * z + s * y
+    R[1, 0], R[1, 1], R[1, 2] = c * x * y + s * z, co + c * y * y, c * y * z - s * x
+    R[2, 0], R[2, 1], R[2, 2] = c * x * z - s * y, c * y * z + s * x, co + c * z * z
+
+
+@_jit
+def _left_jacobian(r, L):  # pragma: no cover - compiled
+    """``J_l(r) = (1 - c2 a^2) I + c1 [r] + c2 r r^T`` (the derivative of Rodrigues)."""
+    x, y, z = r[0], r[1], r[2]
+    a2 = x * x + y * y + z * z
+    if a2 < 1e-12:
+        c1, c2 = 0.5 - a2 / 24.0, 1.0 / 6.0 - a2 / 120.0
+    else:
+        a = math.sqrt(a2)
+        c1, c2 = (1.0 - math.cos(a)) / a2, (a - math.sin(a)) / (a2 * a)
+    d = 1.0 - c2 * a2
+    L[0, 0], L[0, 1], L[0, 2] = d + c2 * x * x, c2 * x * y - c1 * z, c2 * x * z + c1 * y
+    L[1, 0], L[1, 1], L[1, 2] = c2 * x * y + c1 * z, d + c2 * y * y, c2 * y * z - c1 * x
+    L[2, 0], L[2, 1], L[2, 2] = c2 * x * z - c1 * y, c2 * y * z + c1 * x, d + c2 * z * z
+
+
+@_jit
+def chain_point_jacobian(root, offsets, rots, local, cols, J):  # pragma: no cover - compiled
+    """World position of a point fixed to the last joint of a chain, and its Jacobian.
+
+    Parameters
+    ----------
+    root : (3,) float
+        Root translation.
+    offsets : (c, 3) float
+        Offsets of the chain's joints, root first (the root's added to ``root``).
+    rots : (c, 3) float
+        Their rotation vectors.
+    local : (3,) float
+        The point in the last joint's frame.
+    cols : (k,) int
+        For each Jacobian block, the position of its joint in the chain, or -1
+        (a joint off the chain: a zero block).
+    J : (3, 3k + 3) float, out
+        Filled with ``d p / d r`` per block, then ``d p / d root``.
+
+    Returns
+    -------
+    p : (3,) float64
+    """
+    c = offsets.shape[0]
+    Rw = np.empty((c, 3, 3))
+    tw = np.empty((c, 3))
+    R = np.empty((3, 3))
+    for i in range(c):
+        if i == 0:
+            for a in range(3):
+                tw[0, a] = root[a] + offsets[0, a]
+        else:
+            for a in range(3):
+                tw[i, a] = tw[i - 1, a] + (Rw[i - 1, a, 0] * offsets[i, 0]
+                                           + Rw[i - 1, a, 1] * offsets[i, 1]
+                                           + Rw[i - 1, a, 2] * offsets[i, 2])
+        _rodrigues(rots[i], R)
+        for a in range(3):
+            for b in range(3):
+                if i == 0:
+                    Rw[i, a, b] = R[a, b]
+                else:
+                    Rw[i, a, b] = (Rw[i - 1, a, 0] * R[0, b] + Rw[i - 1, a, 1] * R[1, b]
+                                   + Rw[i - 1, a, 2] * R[2, b])
+    p = np.empty(3)
+    for a in range(3):
+        p[a] = (Rw[c - 1, a, 0] * local[0] + Rw[c - 1, a, 1] * local[1]
+                + Rw[c - 1, a, 2] * local[2] + tw[c - 1, a])
+    J[:, :] = 0.0
+    L = np.empty((3, 3))
+    om = np.empty((3, 3))
+    for k in range(cols.shape[0]):
+        i = cols[k]
+        if i < 0:
+            continue
+        _left_jacobian(rots[i], L)
+        for a in range(3):
+            for b in range(3):
+                if i == 0:
+                    om[a, b] = L[a, b]
+                else:
+                    om[a, b] = (Rw[i - 1, a, 0] * L[0, b] + Rw[i - 1, a, 1] * L[1, b]
+                                + Rw[i - 1, a, 2] * L[2, b])
+        ax, ay, az = p[0] - tw[i, 0], p[1] - tw[i, 1], p[2] - tw[i, 2]
+        for m in range(3):
+            wx, wy, wz = om[0, m], om[1, m], om[2, m]
+            J[0, 3 * k + m] = wy * az - wz * ay
+            J[1, 3 * k + m] = wz * ax - wx * az
+            J[2, 3 * k + m] = wx * ay - wy * ax
+    n = 3 * cols.shape[0]
+    J[0, n] = 1.0
+    J[1, n + 1] = 1.0
+    J[2, n + 2] = 1.0
+    return p
+
+
+@_jit
+def _cholesky_solve(A, b, n):  # pragma: no cover - compiled
+    """Solve ``A x = b`` for the leading ``n x n`` symmetric positive definite block."""
+    Lc = np.zeros((n, n))
+    for i in range(n):
+        for j in range(i + 1):
+            s = A[i, j]
+            for k in range(j):
+                s -= Lc[i, k] * Lc[j, k]
+            if i == j:
+                Lc[i, i] = math.sqrt(s)
+            else:
+                Lc[i, j] = s / Lc[j, j]
+    y = np.empty(n)
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= Lc[i, k] * y[k]
+        y[i] = s / Lc[i, i]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= Lc[k, i] * x[k]
+        x[i] = s / Lc[i, i]
+    return x
+
+
+@_jit
+def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damping,
+           step):  # pragma: no cover - compiled
+    """Damped least squares IK on one chain, projected on box joint limits (docs §5.3 c).
+
+    ``rots (c, 3)`` is the chain's start (changed in place to the best pose
+    found); ``cols (k,)`` the chain positions of the joints IK may turn (each
+    ``>= 0``), ``lo``/``hi (3k,)`` their limits.  Each iteration solves
+    ``(J_f^T J_f + λ² I) dq_f = J_f^T e`` over the free components (not pinned,
+    not pushed against a limit), caps ``|dq|_∞`` at ``step``, clips to the limits.
+
+    Returns
+    -------
+    residual : float
+        The best distance to ``target`` found.
+    iterations : int
+    """
+    k = cols.shape[0]
+    n = 3 * k
+    J = np.empty((3, n + 3))
+    best_r = np.inf
+    best = rots.copy()
+    e = np.empty(3)
+    g = np.empty(n)
+    q = np.empty(n)
+    free = np.empty(n, dtype=np.bool_)
+    A = np.empty((n, n))
+    b = np.empty(n)
+    idx = np.empty(n, dtype=np.int64)
+    it = 0
+    for it in range(1, max_iter + 1):  # noqa: B007
+        p = chain_point_jacobian(root, offsets, rots, local, cols, J)
+        for a in range(3):
+            e[a] = target[a] - p[a]
+        r = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        if r < best_r:
+            best_r = r
+            best[:, :] = rots
+        if r <= tol:
+            break
+        m = 0
+        for c in range(n):
+            q[c] = rots[cols[c // 3], c % 3]
+            g[c] = J[0, c] * e[0] + J[1, c] * e[1] + J[2, c] * e[2]
+            free[c] = (hi[c] > lo[c]) and not (
+                (q[c] <= lo[c] + 1e-12 and g[c] < 0) or (q[c] >= hi[c] - 1e-12 and g[c] > 0))
+            if free[c]:
+                idx[m] = c
+                m += 1
+        dq = np.zeros(n)
+        if m:
+            for u in range(m):
+                cu = idx[u]
+                b[u] = g[cu]
+                for v in range(u + 1):
+                    cv = idx[v]
+                    s = J[0, cu] * J[0, cv] + J[1, cu] * J[1, cv] + J[2, cu] * J[2, cv]
+                    if u == v:
+                        s += damping * damping
+                    A[u, v] = s
+                    A[v, u] = s
+            x = _cholesky_solve(A, b, m)
+            for u in range(m):
+                dq[idx[u]] = x[u]
+        big = 0.0
+        for c in range(n):
+            if abs(dq[c]) > big:
+                big = abs(dq[c])
+        if big > step:
+            for c in range(n):
+                dq[c] *= step / big
+        if big < 1e-14:
+            break
+        for c in range(n):
+            v = q[c] + dq[c]
+            rots[cols[c // 3], c % 3] = min(max(v, lo[c]), hi[c])
+    p = chain_point_jacobian(root, offsets, rots, local, cols, J)
+    r = math.sqrt((target[0] - p[0]) ** 2 + (target[1] - p[1]) ** 2 + (target[2] - p[2]) ** 2)
+    if r < best_r:
+        best_r = r
+        best[:, :] = rots
+    rots[:, :] = best
+    return best_r, it

@@ -1,0 +1,89 @@
+"""The compiled kernels (mhvlib._kernels) against independent numpy expressions."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from mhvlib import _kernels as K
+from mhvlib.ik import solve_ik
+from mhvlib.transforms import r_to_R
+
+
+def _reference_skin(V, W, M):
+    """The blend written out: per vertex, the weighted sum of the joints' 3 x 4 rows."""
+    A = np.einsum("nj,jab->nab", W, M[:, :3, :])
+    return np.einsum("nab,nb->na", A[:, :, :3], V) + A[:, :, 3]
+
+
+@pytest.fixture
+def blend():
+    rng = np.random.default_rng(0)
+    n, J = 500, 7
+    V = rng.normal(size=(n, 3))
+    W = np.zeros((n, J))
+    for i in range(n):  # up to 4 influences, rows summing to 1
+        k = rng.choice(J, size=rng.integers(1, 5), replace=False)
+        W[i, k] = rng.random(len(k))
+    W /= W.sum(axis=1, keepdims=True)
+    M = np.tile(np.eye(4), (J, 1, 1))
+    M[:, :3, :3] = r_to_R(rng.normal(size=(J, 3)))
+    M[:, :3, 3] = rng.normal(size=(J, 3))
+    return V, W, M
+
+
+def test_skinning_kernels_equal_the_written_out_blend(blend):
+    V, W, M = blend
+    rows = np.ascontiguousarray(M[:, :3, :].reshape(-1, 12))
+    ref = _reference_skin(V, W, M)
+    np.testing.assert_allclose(K.skin_dense(W, rows, V), ref, atol=1e-12)
+    C = sp.csr_array(W)
+    np.testing.assert_allclose(K.skin_csr(C.indptr, C.indices, C.data, rows, V), ref,
+                               atol=1e-12)
+
+
+def test_skinning_by_identity_transforms_keeps_the_mesh(blend):
+    V, W, _ = blend
+    rows = np.tile(np.eye(4)[:3].ravel(), (W.shape[1], 1))
+    np.testing.assert_allclose(K.skin_dense(W, rows, V), V, atol=1e-14)
+
+
+def test_chain_point_jacobian_matches_finite_differences():
+    rng = np.random.default_rng(1)
+    offsets = np.array([[0.0, 0.0, 1.0], [0.3, 0.0, 0.0], [0.0, 0.25, 0.0], [0.0, 0.0, 0.1]])
+    rots = rng.normal(scale=0.7, size=(4, 3))
+    root, local = rng.normal(size=3), np.array([0.02, -0.01, 0.05])
+    cols = np.array([1, 3, -1, 2], dtype=np.int64)  # -1: a joint off the chain
+    J = np.empty((3, 15))
+    p = K.chain_point_jacobian(root, offsets, rots, local, cols, J)
+    # the point by plain forward kinematics
+    R, t = np.eye(3), root + offsets[0]
+    for i in range(4):
+        if i:
+            t = t + R @ offsets[i]
+        R = R @ r_to_R(rots[i])
+    np.testing.assert_allclose(p, R @ local + t, atol=1e-14)
+    h = 1e-6
+    for k, c in enumerate(cols):
+        for m in range(3):
+            if c < 0:
+                assert np.all(J[:, 3 * k + m] == 0)
+                continue
+            d = np.zeros_like(rots)
+            d[c, m] = h
+            plus = K.chain_point_jacobian(root, offsets, rots + d, local, cols, np.empty_like(J))
+            minus = K.chain_point_jacobian(root, offsets, rots - d, local, cols, np.empty_like(J))
+            np.testing.assert_allclose(J[:, 3 * k + m], (plus - minus) / (2 * h), atol=1e-8)
+    np.testing.assert_array_equal(J[:, -3:], np.eye(3))
+
+
+def test_compiled_ik_reaches_a_reachable_target_within_its_limits(chain, random_pose):
+    """A target the arm can reach is met to 1e-7 m and no joint leaves its limits."""
+    wrt = [0, 1, 2]
+    goal = chain.fk_pose(random_pose)[chain.n_joints - 1, :3, 3]
+    start = random_pose.replace(rotations=chain.clip(random_pose.rotations * 0.3))
+    res = solve_ik(chain, start, chain.n_joints - 1, goal, wrt)
+    assert res.converged and res.residual <= 1e-7
+    q = res.pose.rotations
+    assert np.all(q >= chain.lower - 1e-12) and np.all(q <= chain.upper + 1e-12)
+    reached = chain.fk_pose(res.pose)[chain.n_joints - 1, :3, 3]
+    assert np.linalg.norm(reached - goal) == pytest.approx(res.residual, abs=1e-12)
