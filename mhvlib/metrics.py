@@ -32,6 +32,7 @@ from mhvlib.errors import ParameterError
 from mhvlib.interest import Interest
 from mhvlib.meshing import submesh
 from mhvlib.physical import penetration
+from mhvlib.queries import QueryCache
 from mhvlib.skinning import edges
 from mhvlib.transforms import r_to_R
 from mhvlib.video import Frame, Video3D
@@ -93,16 +94,18 @@ def baseline_frames(result: EditResult, mode: str) -> tuple[np.ndarray, np.ndarr
     return out[0], out[1]
 
 
-def penetration_depth(a: Frame, b: Frame, margin: float = 0.01) -> float:
+def penetration_depth(a: Frame, b: Frame, margin: float = 0.01,
+                      cache: QueryCache | None = None) -> float:
     """Deepest vertex of either mesh inside the other, metres (0 when apart).
 
     Only vertices within ``margin`` of the other mesh's bounding box are
     tested (the rest cannot be inside); see :func:`mhvlib.physical.penetration`.
     """
-    return penetration(a, b, margin)[0]
+    return penetration(a, b, margin, cache)[0]
 
 
-def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray) -> float:
+def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray,
+                cache: QueryCache | None = None) -> float:
     """Closest distance between two interest volumes' surfaces, metres (0 when touching).
 
     Triangle to triangle, exactly: between two triangles that do not cross, the closest
@@ -110,7 +113,9 @@ def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray) -> f
     least of every vertex against the other surface's triangles and of the edges near
     the other surface against each other (:func:`segment_distances`).  Vertices alone
     would measure two surfaces touching inside their triangles as the distance from a
-    vertex to the other, centimetres on coarse meshes.
+    vertex to the other, centimetres on coarse meshes.  Zero when a vertex of A's
+    volume is inside B (``cache``: the frames' queries, shared with
+    :func:`~mhvlib.physical.penetration`).
     """
     import igl
 
@@ -118,9 +123,7 @@ def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray) -> f
     Vb, Fb = submesh(b.vertices, b.faces, mask_b)
     if len(Fa) == 0 or len(Fb) == 0:
         return float("nan")
-    s1, _, _, _ = igl.signed_distance(Va, b.vertices, b.faces,
-                                      igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-    if s1.min() < 0:
+    if (cache or QueryCache())(b).vertices_inside(a)[mask_a].any():
         return 0.0
     d1, _, _ = igl.point_mesh_squared_distance(Va, Vb, Fb)
     d2, _, _ = igl.point_mesh_squared_distance(Vb, Va, Fa)
@@ -217,7 +220,8 @@ class PairMetrics:
 
 def pair_metrics(frames_a: list[Frame], frames_b: list[Frame], points_a: np.ndarray,
                  points_b: np.ndarray, contact_frames: np.ndarray, interest_a: Interest,
-                 interest_b: Interest, video_a: Video3D, video_b: Video3D) -> PairMetrics:
+                 interest_b: Interest, video_a: Video3D, video_b: Video3D,
+                 cache: QueryCache | None = None) -> PairMetrics:
     """Contact gap, surface gap and penetration on the contact frames of a played pair.
 
     Parameters
@@ -230,15 +234,18 @@ def pair_metrics(frames_a: list[Frame], frames_b: list[Frame], points_a: np.ndar
     interest_a, interest_b : Interest
     video_a, video_b : Video3D
         For the skeletons.
+    cache : QueryCache, optional
+        The frames' search trees, kept across calls that meet the same frames.
     """
     cf = np.asarray(contact_frames, dtype=np.int64)
     gap = np.linalg.norm(points_a[cf] - points_b[cf], axis=1)
+    cache = cache or QueryCache()
     sg, pen, frac = [], [], []
     for k in cf:
         fa, fb = frames_a[k], frames_b[k]
         sg.append(surface_gap(fa, fb, interest_a.vertex_mask(fa, video_a.skeleton),
-                              interest_b.vertex_mask(fb, video_b.skeleton)))
-        depth, share = penetration(fa, fb)
+                              interest_b.vertex_mask(fb, video_b.skeleton), cache))
+        depth, share = penetration(fa, fb, cache=cache)
         pen.append(depth)
         frac.append(share)
     return PairMetrics(cf, gap, np.array(sg), np.array(pen), np.array(frac))
@@ -425,7 +432,8 @@ def motion_report(result: EditResult) -> dict:
     return {"foot_skate": skate, "boundary_jerk_mm_per_frame2": jerk}
 
 
-def physical_report(result: EditResult, after: PairMetrics | None = None) -> dict:
+def physical_report(result: EditResult, after: PairMetrics | None = None,
+                    cache: QueryCache | None = None) -> dict:
     """:func:`motion_report`, plus contact area, penetrating fraction and the angle between
     the contact normals per contact frame.
 
@@ -438,13 +446,14 @@ def physical_report(result: EditResult, after: PairMetrics | None = None) -> dic
 
     ea, eb = result.edited
     cf = result.contact_frames
+    cache = cache or QueryCache()
     return {
         **motion_report(result),
-        "contact_area_cm2": [round(contact_area(ea.frames[k], eb.frames[k]) * 1e4, 3)
-                             for k in cf],
+        "contact_area_cm2": [round(contact_area(ea.frames[k], eb.frames[k], cache=cache) * 1e4,
+                                   3) for k in cf],
         "penetrating_fraction": (after.penetrating.round(6).tolist() if after is not None else
-                                 [round(penetrating_fraction(ea.frames[k], eb.frames[k]), 6)
-                                  for k in cf]),
+                                 [round(penetrating_fraction(ea.frames[k], eb.frames[k], cache),
+                                        6) for k in cf]),
         "contact_normal_angle_deg": [
             round(contact_normal_angle(ea.frames[k], eb.frames[k], result.points[0][k],
                                        result.points[1][k]), 2) for k in cf],
@@ -466,8 +475,9 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
     oa, ob = result.originals
     n_out = result.n_output_frames
     cf = result.contact_frames
+    cache = QueryCache()  # a frame met by several measures or playbacks is searched once
     after = pair_metrics(list(ea.frames), list(eb.frames), result.points[0], result.points[1],
-                         cf, ia, ib, ea, eb)
+                         cf, ia, ib, ea, eb, cache)
     cpa, cpb = original_contact_points(result, lateral)
     out = {
         "commands": [str(c) for c in result.commands],
@@ -479,7 +489,7 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
     for mode in PLAYBACK:
         fa, fb = baseline_frames(result, mode)
         m = pair_metrics([oa.frames[f] for f in fa], [ob.frames[f] for f in fb], cpa[fa],
-                         cpb[fb], cf, ia, ib, oa, ob)
+                         cpb[fb], cf, ia, ib, oa, ob, cache)
         out[mode] = {**m.as_dict(), "played_a": fa.tolist(), "played_b": fb.tolist()}
     dist = np.concatenate([x.distortion for e in result.segment_edits for x in e.ends])
     over = int(sum(int(x.over_threshold.sum()) for e in result.segment_edits for x in e.ends))
@@ -521,7 +531,7 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
             }
             for e in result.segment_edits
         ],
-        "physical": physical_report(result, after),
+        "physical": physical_report(result, after, cache),
         "runtime_s": {k: round(v, 3) for k, v in result.runtime_s.items()},
     })
     return out

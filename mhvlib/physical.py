@@ -21,6 +21,7 @@ import numpy as np
 
 from mhvlib.errors import ParameterError
 from mhvlib.naming import find_joint
+from mhvlib.queries import QueryCache
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame, Video3D
 
@@ -151,21 +152,22 @@ def _vertex_areas(V: np.ndarray, F: np.ndarray) -> np.ndarray:
     return area
 
 
-def contact_area(a: Frame, b: Frame, within: float = 0.002) -> float:
+def contact_area(a: Frame, b: Frame, within: float = 0.002,
+                 cache: QueryCache | None = None) -> float:
     """Surface of each mesh within ``within`` metres of the other, summed, m².
 
     A vertex counts with a third of its faces' area when its distance to the
-    other surface (outside or inside) is at most ``within``.
+    other surface (outside or inside) is at most ``within``.  ``cache``: the
+    frames' search trees, kept across measures (:class:`~mhvlib.queries.QueryCache`).
     """
-    import igl
-
+    cache = cache or QueryCache()
     total = 0.0
     for p, q in ((a, b), (b, a)):
-        lo, hi = q.vertices.min(0) - within, q.vertices.max(0) + within
-        near = np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1)
+        query = cache(q)
+        near = query.near_box(p.vertices, within)
         if not near.any():
             continue
-        d, _, _ = igl.point_mesh_squared_distance(p.vertices[near], q.vertices, q.faces)
+        d, _, _ = query.squared_distance(p.vertices[near])
         close = np.zeros(p.n_vertices, dtype=bool)
         close[np.flatnonzero(near)[np.sqrt(d) <= within]] = True
         total += float(_vertex_areas(p.vertices, p.faces)[close].sum())
@@ -210,7 +212,8 @@ def contact_normal_angle(a: Frame, b: Frame, point_a: np.ndarray, point_b: np.nd
     return float(np.degrees(np.arccos(np.clip(-na @ nb, -1.0, 1.0))))
 
 
-def penetration(a: Frame, b: Frame, margin: float = 0.01) -> tuple[float, float]:
+def penetration(a: Frame, b: Frame, margin: float = 0.01,
+                cache: QueryCache | None = None) -> tuple[float, float]:
     """How deep and how much two meshes pass into each other.
 
     Returns
@@ -221,26 +224,25 @@ def penetration(a: Frame, b: Frame, margin: float = 0.01) -> tuple[float, float]
         Share of both meshes' vertices inside the other.
 
     Only vertices within ``margin`` of the other mesh's bounding box are
-    tested (the rest cannot be inside); the sign is libigl's fast winding number.
+    tested (the rest cannot be inside); inside is libigl's fast winding number
+    over the whole other mesh, the depth the exact distance to it
+    (:class:`~mhvlib.queries.MeshQuery`; ``cache`` keeps both per frame).
     """
-    import igl
-
+    cache = cache or QueryCache()
     depth, inside = 0.0, 0
     for p, q in ((a, b), (b, a)):
-        lo, hi = q.vertices.min(0) - margin, q.vertices.max(0) + margin
-        near = np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1)
-        if not near.any():
-            continue
-        d, _, _, _ = igl.signed_distance(p.vertices[near], q.vertices, q.faces,
-                                         igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-        depth = max(depth, float(-d.min()))
-        inside += int((d < 0).sum())
-    return max(depth, 0.0), inside / float(a.n_vertices + b.n_vertices)
+        query = cache(q)
+        ins = query.vertices_inside(p, margin)
+        if ins.any():
+            d, _, _ = query.squared_distance(p.vertices[ins])
+            depth = max(depth, float(np.sqrt(d.max())))
+            inside += int(ins.sum())
+    return depth, inside / float(a.n_vertices + b.n_vertices)
 
 
-def penetrating_fraction(a: Frame, b: Frame) -> float:
+def penetrating_fraction(a: Frame, b: Frame, cache: QueryCache | None = None) -> float:
     """Share of both meshes' vertices inside the other (:func:`penetration`)."""
-    return penetration(a, b)[1]
+    return penetration(a, b, cache=cache)[1]
 
 
 def video_foot_skate(video: Video3D, floor: float | None = None) -> FootSkate:

@@ -1,0 +1,130 @@
+"""Distance and inside queries against one frame's mesh, with the search tree built once.
+
+The report measures each played frame pair three ways (surface gap,
+penetration, contact area), and a baseline plays the same captured frame at
+several output frames.  ``igl.signed_distance`` builds libigl's AABB tree (about
+45 ms for a 20k-vertex body) and a winding-number hierarchy on every call;
+here the tree is built once per mesh and kept (:class:`MeshQuery`), and each
+query set's inside test is one fast winding number.
+
+Inside or outside is libigl's **fast winding number** (positive inside a
+closed surface, robust to the self-intersections that skinning makes where
+an arm passes into a torso); the angle-weighted pseudonormal, exact on clean
+closed meshes, was tried and disagreed with it there (a point inside the torso
+whose closest surface is the arm's).
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from mhvlib._checks import float_array, int_array
+from mhvlib.errors import GeometryError
+
+__all__ = ["MeshQuery", "QueryCache"]
+
+
+class MeshQuery:
+    """A triangle mesh with its AABB tree, built on first use.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Consistently oriented, outwards or inwards (found from the enclosed volume).
+    """
+
+    def __init__(self, vertices: np.ndarray, faces: np.ndarray) -> None:
+        self.vertices = np.ascontiguousarray(float_array(vertices, (None, 3), "vertices",
+                                                         GeometryError))
+        self.faces = np.ascontiguousarray(int_array(faces, (None, 3), "faces", GeometryError))
+        if not len(self.faces):
+            raise GeometryError("a mesh query needs at least one face")
+
+    @classmethod
+    def of(cls, frame) -> MeshQuery:
+        """The query of a :class:`~mhvlib.video.Frame`'s mesh."""
+        return cls(frame.vertices, frame.faces)
+
+    @cached_property
+    def tree(self):
+        """libigl's AABB tree of the mesh."""
+        import igl
+
+        t = igl.AABB()
+        t.init(self.vertices, self.faces)
+        return t
+
+    @cached_property
+    def orientation(self) -> float:
+        """+1 when the faces point outwards (positive enclosed volume), else -1."""
+        V, F = self.vertices, self.faces
+        vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+        return 1.0 if vol >= 0 else -1.0
+
+    @cached_property
+    def box(self) -> tuple[np.ndarray, np.ndarray]:
+        """The mesh's bounding box corners ``(3,), (3,)``."""
+        return self.vertices.min(0), self.vertices.max(0)
+
+    def near_box(self, points: np.ndarray, margin: float) -> np.ndarray:
+        """``(k,) bool``: points within ``margin`` of the bounding box (the rest cannot touch)."""
+        lo, hi = self.box
+        return np.all((points >= lo - margin) & (points <= hi + margin), axis=1)
+
+    def squared_distance(self, points: np.ndarray
+                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Closest squared distance, face and point of every point: ``(k,), (k,), (k, 3)``."""
+        P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
+        if not len(P):
+            return np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros((0, 3))
+        return self.tree.squared_distance(self.vertices, self.faces, P)
+
+    def inside(self, points: np.ndarray) -> np.ndarray:
+        """``(k,) bool``: the points the surface winds around (winding number above 1/2)."""
+        import igl
+
+        P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
+        if not len(P):
+            return np.zeros(0, dtype=bool)
+        return igl.fast_winding_number(self.vertices, self.faces, P) * self.orientation > 0.5
+
+    def vertices_inside(self, frame, margin: float = 0.0) -> np.ndarray:
+        """``(n,) bool``: which of another frame's vertices are inside this mesh (kept).
+
+        Only the vertices within ``margin`` of this mesh's bounding box are tested (the
+        rest cannot be inside); the answer is kept per frame object, so the surface gap
+        and the penetration of one frame pair share one winding-number evaluation.
+        """
+        cache = self.__dict__.setdefault("_inside", {})
+        key = (id(frame), float(margin))
+        hit = cache.get(key)
+        if hit is None or hit[0] is not frame:
+            out = np.zeros(len(frame.vertices), dtype=bool)
+            near = self.near_box(frame.vertices, margin)
+            if near.any():
+                out[near] = self.inside(frame.vertices[near])
+            hit = (frame, out)
+            cache[key] = hit
+        return hit[1]
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        """Distance of every point to the surface, negative inside, ``(k,) float64``."""
+        d = np.sqrt(self.squared_distance(points)[0])
+        return np.where(self.inside(points), -d, d) if len(d) else d
+
+
+class QueryCache:
+    """One :class:`MeshQuery` per frame object, for measures that meet a frame many times."""
+
+    def __init__(self) -> None:
+        self._queries: dict[int, tuple[object, MeshQuery]] = {}
+
+    def __call__(self, frame) -> MeshQuery:
+        hit = self._queries.get(id(frame))
+        if hit is None or hit[0] is not frame:  # keep the frame: its id stays its own
+            hit = (frame, MeshQuery.of(frame))
+            self._queries[id(frame)] = hit
+        return hit[1]

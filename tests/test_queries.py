@@ -1,0 +1,52 @@
+"""Mesh queries with a kept search tree (mhvlib.queries) against libigl's one-shot answers."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from mhvlib.errors import GeometryError
+from mhvlib.queries import MeshQuery, QueryCache
+from mhvlib.skeleton import Pose
+from mhvlib.video import Frame
+
+
+def _frame(mesh: trimesh.Trimesh) -> Frame:
+    V = np.asarray(mesh.vertices, dtype=np.float64)
+    return Frame(V, np.asarray(mesh.faces, dtype=np.int64), np.ones((len(V), 1)),
+                 Pose(np.zeros(3), np.zeros((1, 3))))
+
+
+def test_signed_distance_of_a_sphere_is_the_radius_minus_the_distance():
+    sphere = trimesh.creation.icosphere(subdivisions=4, radius=0.1)
+    q = MeshQuery(sphere.vertices, sphere.faces)
+    rng = np.random.default_rng(0)
+    P = rng.normal(size=(400, 3))
+    P *= (rng.uniform(0.0, 0.2, size=400) / np.linalg.norm(P, axis=1))[:, None]
+    s = q.signed_distance(P)
+    exact = np.linalg.norm(P, axis=1) - 0.1  # the polyhedron lies within 0.2 mm of the sphere
+    np.testing.assert_allclose(s, exact, atol=3e-4)
+    far = np.abs(exact) > 1e-3
+    assert np.all(np.sign(s[far]) == np.sign(exact[far]))
+
+
+def test_inside_an_inward_facing_mesh_is_still_inside():
+    box = trimesh.creation.box((0.2, 0.2, 0.2))
+    flipped = MeshQuery(box.vertices, box.faces[:, ::-1])
+    assert flipped.orientation == -1.0
+    assert flipped.inside(np.array([[0.0, 0, 0], [0.5, 0, 0]])).tolist() == [True, False]
+
+
+def test_two_boxes_overlapping_by_a_centimetre_and_the_cache():
+    a = _frame(trimesh.creation.box((0.2, 0.2, 0.2)))
+    b = _frame(trimesh.creation.box((0.2, 0.3, 0.3)).apply_translation([0.19, 0, 0]))
+    cache = QueryCache()
+    inside = cache(b).vertices_inside(a)
+    assert inside.sum() == 4  # a's four corners at x = +0.1 are 1 cm inside b
+    assert cache(b) is cache(b) and cache(b).vertices_inside(a) is inside  # kept, not redone
+    d, _, _ = cache(b).squared_distance(a.vertices[inside])
+    np.testing.assert_allclose(np.sqrt(d), 0.01, atol=1e-12)
+
+
+def test_a_mesh_without_faces_is_refused():
+    with pytest.raises(GeometryError, match="at least one face"):
+        MeshQuery(np.zeros((3, 3)), np.zeros((0, 3), dtype=np.int64))
