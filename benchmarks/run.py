@@ -183,6 +183,8 @@ def bench_ik(repeat: int, solves: int = 20) -> None:
 # --------------------------------------------------------------------------- 4-6 the edit
 def _subdivided(video, times: int):
     """Every frame's mesh split ``times`` times at edge midpoints (weights averaged)."""
+    import scipy.sparse as sp
+
     from mhvlib.video import Frame
 
     frames = []
@@ -195,7 +197,7 @@ def _subdivided(video, times: int):
             ea, eb = uniq // len(V), uniq % len(V)
             mid = len(V) + inv.reshape(-1, 3)  # midpoints of edges (01, 12, 20) per face
             V = np.concatenate([V, 0.5 * (V[ea] + V[eb])])
-            W = np.concatenate([W, 0.5 * (W[ea] + W[eb])])
+            W = sp.vstack([W, 0.5 * (W[ea] + W[eb])], format="csr")
             a, b, c = F[:, 0], F[:, 1], F[:, 2]
             m01, m12, m20 = mid[:, 0], mid[:, 1], mid[:, 2]
             F = np.concatenate([np.stack([a, m01, m20], 1), np.stack([m01, b, m12], 1),

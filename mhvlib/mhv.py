@@ -269,7 +269,7 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
         V, F = submesh(f.vertices, f.faces, mask)
         volumes.append(frozen(np.array(V)))
         faces.append(frozen(F))
-        bones.append(frozen(np.argmax(f.weights[mask], axis=1)))
+        bones.append(frozen(f.bone_labels()[mask]))
     palm = palm_bone = None
     hand: tuple[int, ...] = ()
     if interest.palm_bone is not None:

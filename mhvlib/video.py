@@ -11,15 +11,49 @@ from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from mhvlib._checks import float_array, frozen, int_array, positive
 from mhvlib.errors import GeometryError, VideoError
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.transforms import R_to_r, r_to_R
 
-__all__ = ["Frame", "Video3D", "concatenate", "transform_pose"]
+__all__ = ["Frame", "Video3D", "concatenate", "skinning_weights", "transform_pose"]
 
 WEIGHT_TOLERANCE = 1e-6
+
+
+def skinning_weights(weights: object, n: int, n_joints: int) -> sp.csr_array:
+    """Validated, read-only sparse skinning weights ``(n, J)`` from dense or sparse input.
+
+    Raises :class:`GeometryError` for a wrong shape, non-finite or negative
+    weights, or rows that do not sum to 1 (naming the first vertex).  The input
+    is never modified: a weight matrix that is not already this function's
+    read-only result is copied.
+    """
+    if sp.issparse(weights):
+        W = sp.csr_array(weights, dtype=np.float64)
+        if W.shape != (n, n_joints):
+            raise GeometryError(f"weights must have shape ({n}, {n_joints}), got {W.shape}")
+        if W.data.flags.writeable or W is weights:
+            W = W.copy()
+        W.sum_duplicates()
+    else:
+        W = sp.csr_array(float_array(weights, (n, n_joints), "weights", GeometryError))
+    if not np.all(np.isfinite(W.data)):
+        raise GeometryError("weights must be finite")
+    if W.data.size and W.data.min() < 0:
+        v = int(np.searchsorted(W.indptr, int(np.argmin(W.data)), side="right") - 1)
+        raise GeometryError(f"weights of vertex {v} are negative; weights must be >= 0")
+    sums = np.asarray(W.sum(axis=1)).ravel()
+    off = np.flatnonzero(np.abs(sums - 1.0) > WEIGHT_TOLERANCE)
+    if len(off):
+        raise GeometryError(
+            f"weights of vertex {off[0]} sum to {sums[off[0]]:.6g}, not 1 "
+            f"({len(off)} vertices); normalise the rows (W / W.sum(1, keepdims=True))")
+    for a in (W.data, W.indices, W.indptr):
+        a.flags.writeable = False
+    return W
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,15 +66,17 @@ class Frame:
         Positions in metres, z up.
     faces : (m, 3) int64
         Triangles, indices into ``vertices``.
-    weights : (n, J) float64
-        Skinning weights, non-negative, rows summing to 1.
+    weights : (n, J) scipy.sparse.csr_array of float64
+        Skinning weights, non-negative, rows summing to 1, kept sparse (a vertex has
+        a few influences: memory grows with vertices x influences, not x joints).
+        Given dense or sparse; ``weights.toarray()`` is the dense ``(n, J)`` array.
     pose : Pose
         The skeleton pose fitted to this frame.
     """
 
     vertices: np.ndarray
     faces: np.ndarray
-    weights: np.ndarray
+    weights: sp.csr_array
     pose: Pose
 
     def __post_init__(self) -> None:
@@ -67,20 +103,10 @@ class Frame:
                 "degenerate faces); remove them first")
         if not isinstance(self.pose, Pose):
             raise VideoError(f"pose must be a Pose, got {type(self.pose).__name__}")
-        W = float_array(self.weights, (n, self.pose.n_joints), "weights", GeometryError,
-                        copy=True)
-        if W.min(initial=0.0) < 0:
-            v = int(np.argwhere(W < 0)[0, 0])
-            raise GeometryError(f"weights of vertex {v} are negative; weights must be >= 0")
-        sums = W.sum(axis=1)
-        off = np.flatnonzero(np.abs(sums - 1.0) > WEIGHT_TOLERANCE)
-        if len(off):
-            raise GeometryError(
-                f"weights of vertex {off[0]} sum to {sums[off[0]]:.6g}, not 1 "
-                f"({len(off)} vertices); normalise the rows (W / W.sum(1, keepdims=True))")
+        W = skinning_weights(self.weights, n, self.pose.n_joints)
         object.__setattr__(self, "vertices", frozen(V))
         object.__setattr__(self, "faces", frozen(F))
-        object.__setattr__(self, "weights", frozen(W))
+        object.__setattr__(self, "weights", W)
 
     @property
     def n_vertices(self) -> int:
@@ -92,7 +118,7 @@ class Frame:
 
     def bone_labels(self) -> np.ndarray:
         """The dominant bone of every vertex, ``(n,) int64`` (figure 3 of the paper)."""
-        return np.argmax(self.weights, axis=1)
+        return np.asarray(self.weights.argmax(axis=1)).ravel().astype(np.int64)
 
 
 def transform_pose(skeleton: Skeleton, pose: Pose, T: np.ndarray) -> Pose:

@@ -15,9 +15,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "mhvlib"
 
 LAYERS = {
-    0: ("errors", "_checks", "transforms", "meshing", "naming"),
+    0: ("errors", "_checks", "transforms", "meshing", "naming", "_kernels"),
     1: ("skeleton",),
-    2: ("skinning", "video", "ik", "interest", "resample"),
+    2: ("skinning", "video", "ik", "interest", "resample", "queries"),
     3: ("segmentation", "io", "physical"),
     4: ("mhv",),
     5: ("contact", "templates", "phases"),

@@ -105,13 +105,13 @@ def test_edit_of_a_moved_scene_is_the_moved_edit(handshake_low, handshake_edit):
 
 def test_inputs_are_never_modified(handshake_low):
     sc = handshake_low
-    before = [(f.vertices.copy(), f.weights.copy(), f.pose.rotations.copy())
+    before = [(f.vertices.copy(), f.weights.toarray(), f.pose.rotations.copy())
               for f in (*sc.a.frames, *sc.b.frames)]
     Editor.from_videos(sc.videos, sc.interests).edit(sc.commands, (14, 12))
     for (V, W, R), f in zip(before, (*sc.a.frames, *sc.b.frames)):
-        assert np.array_equal(V, f.vertices) and np.array_equal(W, f.weights)
+        assert np.array_equal(V, f.vertices) and np.array_equal(W, f.weights.toarray())
         assert np.array_equal(R, f.pose.rotations)
-        assert not f.vertices.flags.writeable and not f.weights.flags.writeable
+        assert not f.vertices.flags.writeable and not f.weights.data.flags.writeable
 
 
 def test_same_seed_gives_byte_identical_folders(tmp_path):

@@ -53,7 +53,7 @@ def test_videos_the_editor_cannot_use(handshake_low):
         edit_pair(still, sc.b, ["C0,0"], [6], sc.interests[0], sc.interests[1], segments_b=[])
     # an interest volume that is empty in a frame
     f = sc.a.frames[3]
-    W = np.zeros_like(f.weights)
+    W = np.zeros(f.weights.shape)
     W[:, 0] = 1.0  # every vertex on the root: no hand
     broken = sc.a.with_frames([*sc.a.frames[:3], Frame(f.vertices, f.faces, W, f.pose),
                                *sc.a.frames[4:]])

@@ -104,7 +104,7 @@ def movable_vertices(frame: Frame, skeleton: Skeleton, main: np.ndarray) -> np.n
     below = np.zeros(skeleton.n_joints, dtype=bool)
     below[int(main[0])] = True
     below[skeleton.descendants(int(main[0]))] = True
-    return below[np.argmax(frame.weights, axis=1)]
+    return below[frame.bone_labels()]
 
 
 @dataclass(frozen=True)

@@ -5,10 +5,14 @@
     VIDEO/
       video.json     metadata: format, version, units, up axis, fps, name, skeleton names/parents
       arrays.npz     skeleton offsets and limits, root translations, rotations
-      weights.npz    skinning weights, one (n_i, J) array per frame: w000000, w000001, ...
+      weights.npz    sparse skinning weights, per frame its CSR arrays:
+                     w000000_data, w000000_indices, w000000_indptr, ...
       frames/000000.ply, 000001.ply, ...   one binary PLY mesh per frame
 
-Every array is stored as float64/int64 bit for bit, so a round trip is exact.
+Every array is stored bit for bit (weights float64, their indices int64), so a
+round trip is exact.  Format version 2 (this one) stores the weights sparse:
+a vertex has a few influences, and version 1's dense ``(n_i, J)`` arrays
+(``w000000`` …), which this module still reads, grew with vertices x joints.
 The folder is written atomically (see :mod:`mhvlib.io.atomic`).
 """
 
@@ -21,8 +25,9 @@ import zlib
 from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
 
-from mhvlib.errors import FormatError, MHVError
+from mhvlib.errors import FormatError, GeometryError, MHVError
 from mhvlib.io.atomic import atomic_folder
 from mhvlib.io.ply import read_ply, write_ply
 from mhvlib.skeleton import Pose, Skeleton
@@ -31,7 +36,9 @@ from mhvlib.video import Frame, Video3D
 __all__ = ["FORMAT_NAME", "FORMAT_VERSION", "load_video", "save_video"]
 
 FORMAT_NAME = "mhvlib-video"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READS = (1, 2)
+"""Format versions :func:`load_video` reads (1: dense weights)."""
 
 
 def _frame_name(i: int) -> str:
@@ -74,8 +81,13 @@ def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = Fals
             write_ply(tmp / "frames" / f"{_frame_name(i)}.ply", f.vertices, f.faces)
         np.savez(tmp / "arrays.npz", offsets=sk.offsets, lower=sk.lower, upper=sk.upper,
                  root_translations=video.root_translations, rotations=video.rotations)
-        np.savez_compressed(tmp / "weights.npz",
-                            **{f"w{_frame_name(i)}": f.weights for i, f in enumerate(video.frames)})
+        w = {}
+        for i, f in enumerate(video.frames):
+            k = f"w{_frame_name(i)}"
+            w[f"{k}_data"] = f.weights.data
+            w[f"{k}_indices"] = f.weights.indices.astype(np.int64)
+            w[f"{k}_indptr"] = f.weights.indptr.astype(np.int64)
+        np.savez(tmp / "weights.npz", **w)
         (tmp / "video.json").write_text(json.dumps(meta, indent=1), encoding="utf-8")
     return Path(folder)
 
@@ -89,6 +101,16 @@ def _load_npz(path: Path) -> dict[str, np.ndarray]:
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error,
             NotImplementedError) as exc:  # zlib: damaged deflate stream; NotImplemented: method
         raise FormatError(f"{path} is damaged ({type(exc).__name__}: {exc})") from None
+
+
+def _csr(weights: dict[str, np.ndarray], key: str, n: int, n_joints: int) -> sp.csr_array:
+    data, indices, indptr = (weights[f"{key}_{p}"] for p in ("data", "indices", "indptr"))
+    if (indptr.ndim != 1 or len(indptr) != n + 1 or indptr[0] != 0 or indptr[-1] != len(data)
+            or len(indices) != len(data) or np.any(np.diff(indptr) < 0)
+            or (len(indices) and (indices.min() < 0 or indices.max() >= n_joints))):
+        raise GeometryError(f"the sparse weights {key} do not describe {n} vertices x "
+                            f"{n_joints} joints")
+    return sp.csr_array((data, indices, indptr), shape=(n, n_joints))
 
 
 def load_video(folder: str | os.PathLike) -> Video3D:
@@ -113,9 +135,10 @@ def load_video(folder: str | os.PathLike) -> Video3D:
     if not isinstance(meta, dict) or meta.get("format") != FORMAT_NAME:
         raise FormatError(f"{meta_path} is not an mhvlib video (format {FORMAT_NAME!r} expected)")
     version = meta.get("format_version")
-    if version != FORMAT_VERSION:
+    if version not in READS:
         raise FormatError(f"{meta_path} has format version {version!r}; this mhvlib reads "
-                          f"version {FORMAT_VERSION} (upgrade mhvlib to read newer folders)")
+                          f"versions {', '.join(map(str, READS))} (upgrade mhvlib to read "
+                          "newer folders)")
     try:
         if meta.get("units") != "m" or meta.get("up") != "z":
             raise FormatError(f"{meta_path}: units must be 'm' and up 'z'")
@@ -140,13 +163,16 @@ def load_video(folder: str | os.PathLike) -> Video3D:
         frames = []
         for i, rel in enumerate(frame_files):
             key = f"w{_frame_name(i)}"
-            if key not in weights:
+            parts = [key] if version == 1 else [f"{key}_{p}" for p in ("data", "indices", "indptr")]
+            if any(p not in weights for p in parts):
                 raise FormatError(f"{folder / 'weights.npz'} lacks the weights of frame {i}")
             if not isinstance(rel, str) or Path(rel).is_absolute() or ".." in Path(rel).parts:
                 raise FormatError(f"{meta_path}: frame {i} path {rel!r} is not inside the folder")
             V, F = read_ply(folder / rel)
             try:
-                frames.append(Frame(V, F, weights[key], Pose(t[i], r[i])))
+                W = weights[key] if version == 1 else _csr(weights, key, len(V),
+                                                               len(skeleton.names))
+                frames.append(Frame(V, F, W, Pose(t[i], r[i])))
             except MHVError as exc:
                 raise FormatError(f"frame {i} ({folder / rel}): {exc}") from None
         return Video3D(tuple(frames), skeleton, fps, name)

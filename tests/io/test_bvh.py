@@ -373,12 +373,12 @@ def test_a_captured_mesh_sequence_with_bvh_poses(tmp_path):
             trimesh.Trimesh(f.vertices, f.faces, process=False).export(folder / "f1.obj")
         else:
             write_ply(folder / f"f{i}.ply", f.vertices, f.faces)
-    np.save(folder / "f0.weights.npy", v.frames[0].weights)
+    np.save(folder / "f0.weights.npy", v.frames[0].weights.toarray())
     sub = m.__class__(m.skeleton, m.root_positions[frames], m.rotations[frames], m.fps, m.scale,
                       m.channels)
     seq = read_mesh_sequence(folder, sub)
     assert len(seq) == 3 and seq.fps == pytest.approx(120, abs=0.01)
-    np.testing.assert_array_equal(seq.frames[0].weights, v.frames[0].weights)
+    np.testing.assert_array_equal(seq.frames[0].weights.toarray(), v.frames[0].weights.toarray())
     np.testing.assert_allclose(seq.frames[1].vertices, v.frames[1].vertices, atol=1e-6)
     hand = find_hand(seq.skeleton)
     for k, f in enumerate(seq.frames):  # computed weights find the same hand

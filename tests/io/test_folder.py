@@ -16,7 +16,7 @@ def _assert_same_video(a, b):
     for fa, fb in zip(a.frames, b.frames):
         np.testing.assert_array_equal(fa.vertices, fb.vertices)
         np.testing.assert_array_equal(fa.faces, fb.faces)
-        np.testing.assert_array_equal(fa.weights, fb.weights)
+        np.testing.assert_array_equal(fa.weights.toarray(), fb.weights.toarray())
         assert fa.pose == fb.pose
 
 
@@ -26,6 +26,35 @@ def test_round_trip_is_exact(high_five_low, tmp_path):
     assert sorted(p.name for p in (tmp_path / "v").iterdir()) == [
         "arrays.npz", "frames", "video.json", "weights.npz"]
     _assert_same_video(v, load_video(tmp_path / "v"))
+
+
+def test_weights_are_stored_sparse_and_version_1_folders_still_read(high_five_low, tmp_path):
+    """Version 2 stores each frame's CSR arrays; version 1's dense arrays are still read."""
+    v = high_five_low.a
+    save_video(v, tmp_path / "v2")
+    with np.load(tmp_path / "v2" / "weights.npz") as z:
+        f0 = v.frames[0]
+        assert z["w000000_data"].shape == (f0.weights.nnz,)
+        assert z["w000000_indptr"].shape == (f0.n_vertices + 1,)
+        assert f0.weights.nnz < 0.5 * f0.n_vertices * f0.weights.shape[1]
+    old = tmp_path / "v1"
+    shutil.copytree(tmp_path / "v2", old)
+    meta = json.loads((old / "video.json").read_text())
+    meta["format_version"] = 1
+    (old / "video.json").write_text(json.dumps(meta))
+    np.savez_compressed(old / "weights.npz", **{f"w{i:06d}": f.weights.toarray()
+                                                for i, f in enumerate(v.frames)})
+    _assert_same_video(v, load_video(old))
+
+
+def test_garbled_sparse_weights_are_refused(high_five_low, tmp_path):
+    save_video(high_five_low.a, tmp_path / "v")
+    with np.load(tmp_path / "v" / "weights.npz") as z:
+        w = {k: z[k] for k in z.files}
+    w["w000000_indptr"] = w["w000000_indptr"][:-1]
+    np.savez(tmp_path / "v" / "weights.npz", **w)
+    with pytest.raises(FormatError, match="frame 0 .*sparse weights w000000 do not describe"):
+        load_video(tmp_path / "v")
 
 
 def test_ply_frames_open_in_trimesh(high_five_low, tmp_path):

@@ -62,7 +62,7 @@ def test_same_seed_same_data_other_seed_other_data():
     c = scenarios.high_five(seed=4, resolution=LOW_RES)
     for fa, fb in zip(a.b.frames, b.b.frames):
         np.testing.assert_array_equal(fa.vertices, fb.vertices)
-        np.testing.assert_array_equal(fa.weights, fb.weights)
+        np.testing.assert_array_equal(fa.weights.toarray(), fb.weights.toarray())
     assert not np.array_equal(a.b.frames[0].vertices, c.b.frames[0].vertices)
 
 
