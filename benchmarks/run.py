@@ -220,8 +220,15 @@ def bench_edit(quick: bool, repeat: int) -> float:
     t_edit = median_time(run, max(1, repeat // 2), warmup=0)
     stages = ", ".join(f"{k} {v:.2f}" for k, v in r.runtime_s.items() if k != "total")
     nv = int(np.mean(sc.a.vertex_counts()))
-    row(f"edit_pair handshake, res {res:g} ({nv // 1000}k vertices)", t_edit, None, "<= 1 s",
-        t_edit <= 1.0, f"stages (s): {stages}")
+    row(f"edit_pair handshake, res {res:g} ({nv // 1000}k vertices)", t_edit, None, "<= 0.5 s",
+        t_edit <= 0.5, f"stages (s): {stages}")
+
+    # the report: surface gaps, penetration and contact areas of the edit and both baselines
+    from mhvlib.metrics import edit_report
+
+    t_report = median_time(lambda: edit_report(r), 1, warmup=0)
+    row("edit_report of that edit (the report's queries)", t_report, None, "", None,
+        "surface gap, penetration, contact area; search trees kept per frame")
     per_frame = t_edit / len(r.a)
 
     # clearance (docs/method.md §5.5): the same edit with hands moved out of each other
@@ -249,7 +256,7 @@ def bench_edit(quick: bool, repeat: int) -> float:
         assert ed.ran == ["motion 2", "surface 2"], ed.ran
 
     t_upd = median_time(update, repeat)
-    row("widget update after an N_2 change", t_upd, None, "<= 150 ms", t_upd <= 0.15,
+    row("widget update after an N_2 change", t_upd, None, "<= 50 ms", t_upd <= 0.05,
         "motion editing + surface generation of segment 2, no rendering")
 
     # 6 scaling in vertices: the same edit with every mesh subdivided
@@ -268,6 +275,23 @@ def bench_edit(quick: bool, repeat: int) -> float:
             row(f"  scaling {x // 1000}k -> {y // 1000}k vertices", times[y], growth,
                 "time ratio / size ratio <= 1.1", growth <= 1.1)
     return per_frame
+
+
+def bench_reproduce() -> None:
+    """``mhv reproduce all`` from the command line, as a user runs it (figures, report)."""
+    import os
+    import subprocess
+    import sys
+    import tempfile
+
+    env = {"VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow", "MPLBACKEND": "Agg", **os.environ}
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "mhvlib.cli", "reproduce", "all", "--out", out],
+                       check=True, capture_output=True, env=env)
+        t = time.perf_counter() - t0
+    row("mhv reproduce all (wall time)", t, None, "<= 15 s", t <= 15,
+        "both paper experiments: capture, edit, report, figures, GIF, GLB, MP4")
 
 
 def _cycles(sc, cycles: int):
@@ -339,6 +363,8 @@ def main(argv: list[str] | None = None) -> int:
     bench_ik(repeat, 5 if args.quick else 20)
     bench_edit(args.quick, repeat)
     bench_frames(args.quick)
+    if not args.quick:
+        bench_reproduce()
     if args.long:
         bench_long()
     print(f"peak memory {peak_memory_mb():.0f} MB; whole run {time.perf_counter() - t0:.0f} s")

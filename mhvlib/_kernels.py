@@ -20,7 +20,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["chain_point_jacobian", "ik_dls", "skin_csr", "skin_dense"]
+__all__ = ["chain_point_jacobian", "ik_dls", "row_argmax", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -86,6 +86,24 @@ def skin_dense(W, rows, V):  # pragma: no cover - compiled
         out[i, 0] = a0 * x + a1 * y + a2 * z + a3
         out[i, 1] = a4 * x + a5 * y + a6 * z + a7
         out[i, 2] = a8 * x + a9 * y + a10 * z + a11
+    return out
+
+
+@_jit
+def row_argmax(indptr, indices, data):  # pragma: no cover - compiled
+    """Column of each CSR row's largest stored value (the first of equal ones), ``(n,) int64``.
+
+    For rows of positive values (skinning weights) this is ``argmax`` of the
+    dense row: implicit zeros never win.  An empty row gives -1.
+    """
+    n = indptr.shape[0] - 1
+    out = np.full(n, -1, dtype=np.int64)
+    for i in range(n):
+        best = -np.inf
+        for p in range(indptr[i], indptr[i + 1]):
+            if data[p] > best:
+                best = data[p]
+                out[i] = indices[p]
     return out
 
 

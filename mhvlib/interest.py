@@ -110,7 +110,7 @@ class Interest:
 
         Raises :class:`GeometryError` when the volume is empty in this frame.
         """
-        w = np.asarray(frame.weights[:, self.bone_indices(skeleton)].sum(axis=1)).ravel()
+        w = frame.weight_on(self.bone_indices(skeleton))
         mask = w >= self.threshold
         if not mask.any():
             where = "" if frame_index is None else f" in frame {frame_index}"

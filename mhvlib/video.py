@@ -14,6 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from mhvlib._checks import float_array, frozen, int_array, positive
+from mhvlib._kernels import row_argmax
 from mhvlib.errors import GeometryError, VideoError
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.transforms import R_to_r, r_to_R
@@ -29,14 +30,16 @@ def skinning_weights(weights: object, n: int, n_joints: int) -> sp.csr_array:
     Raises :class:`GeometryError` for a wrong shape, non-finite or negative
     weights, or rows that do not sum to 1 (naming the first vertex).  The input
     is never modified: a weight matrix that is not already this function's
-    read-only result is copied.
+    read-only result is copied (its own results pass through unchecked: their
+    arrays are read-only, so a frame made from another's weights costs nothing).
     """
+    if getattr(weights, "_mhv_checked", False) and weights.shape == (n, n_joints):
+        return weights  # this function's own read-only result: checked once, unchangeable
     if sp.issparse(weights):
         W = sp.csr_array(weights, dtype=np.float64)
         if W.shape != (n, n_joints):
             raise GeometryError(f"weights must have shape ({n}, {n_joints}), got {W.shape}")
-        if W.data.flags.writeable or W is weights:
-            W = W.copy()
+        W = W.copy()  # the caller's arrays are not frozen under them
         W.sum_duplicates()
     else:
         W = sp.csr_array(float_array(weights, (n, n_joints), "weights", GeometryError))
@@ -53,6 +56,7 @@ def skinning_weights(weights: object, n: int, n_joints: int) -> sp.csr_array:
             f"({len(off)} vertices); normalise the rows (W / W.sum(1, keepdims=True))")
     for a in (W.data, W.indices, W.indptr):
         a.flags.writeable = False
+    W._mhv_checked = True
     return W
 
 
@@ -118,7 +122,16 @@ class Frame:
 
     def bone_labels(self) -> np.ndarray:
         """The dominant bone of every vertex, ``(n,) int64`` (figure 3 of the paper)."""
-        return np.asarray(self.weights.argmax(axis=1)).ravel().astype(np.int64)
+        if "_labels" not in self.__dict__:  # computed once: frames are immutable
+            W = self.weights
+            object.__setattr__(self, "_labels", frozen(row_argmax(W.indptr, W.indices, W.data)))
+        return self.__dict__["_labels"]
+
+    def weight_on(self, joints: np.ndarray) -> np.ndarray:
+        """Each vertex's total weight on ``joints``, ``(n,) float64``."""
+        sel = np.zeros(self.weights.shape[1])
+        sel[np.asarray(joints, dtype=np.int64)] = 1.0
+        return self.weights @ sel
 
 
 def transform_pose(skeleton: Skeleton, pose: Pose, T: np.ndarray) -> Pose:

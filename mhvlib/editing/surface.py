@@ -172,7 +172,7 @@ class SurfaceSources:
     def _region_edges(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         if i not in self._edges:
             f = self.sources[i]
-            moving = np.asarray(f.weights[:, self.region].sum(axis=1)).ravel() > 1e-9
+            moving = f.weight_on(self.region) > 1e-9
             e = edges(f.faces[moving[f.faces].any(axis=1)])  # the region's faces only
             e = e[moving[e[:, 0]] | moving[e[:, 1]]]
             self._edges[i] = (e, edge_lengths(f.vertices, e))
