@@ -208,6 +208,11 @@ class EditorPanel:
         Parameters the panel does not expose.
     size : (int, int), default: (420, 360)
         Pixels of the 3D view.
+    debounce_s : float, default: 0.3
+        In a running kernel, changes that come closer together than this (a key
+        held on a slider, several fields typed in a row) make one edit, of the
+        last values, this long after the last change; without an event loop (a
+        script, the tests) every change edits at once.  0: never wait.
 
     Attributes
     ----------
@@ -215,13 +220,16 @@ class EditorPanel:
         Display this.
     state : PanelState
         The last update.
+    edits : int
+        How many edits the panel has run (shown in its text).
     """
 
     def __init__(self, editor: Editor, controls: Controls, base: EditParams | None = None,
-                 size: tuple[int, int] = (420, 360)) -> None:
+                 size: tuple[int, int] = (420, 360), debounce_s: float = 0.3) -> None:
         import ipywidgets as w
 
         self.editor, self.base, self.size = editor, base, size
+        self.debounce_s, self.edits, self._pending = float(debounce_s), 0, None
         ranges = editor.disc_ranges()
         self.sliders = [w.IntSlider(value=n, min=lo, max=hi, description=f"N_{i + 1}",
                                     continuous_update=False)
@@ -266,11 +274,28 @@ class EditorPanel:
                         float(self.motion_lambda.value), bool(self.skip.value))
 
     def _changed(self, _change=None) -> None:
+        import asyncio
+
+        try:
+            loop = asyncio.get_running_loop()  # a kernel handling the browser's messages
+        except RuntimeError:
+            loop = None
+        if loop is None or self.debounce_s <= 0:
+            self.state = self.update()
+            return
+        if self._pending is not None:
+            self._pending.cancel()  # a newer change: edit its values instead
+        self._pending = loop.call_later(self.debounce_s, self._run_pending)
+
+    def _run_pending(self) -> None:
+        self._pending = None
         self.state = self.update()
 
     def update(self) -> PanelState:
         """Apply the widgets' controls and redraw (what every control change calls)."""
         state = apply_controls(self.editor, self.controls(), self.base)
+        self.edits += 1
+        state = replace(state, text=f"{state.text}\nedits run: {self.edits}")
         if state.result is None:  # refused: say so, and mark the views as the last good edit's
             self.text.value = text_html(state.text + "\nWARNING  the views below still show the "
                                         "last edit that ran, not these controls")

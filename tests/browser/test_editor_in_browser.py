@@ -230,6 +230,22 @@ def test_editor_panel_in_jupyterlab(lab, artifacts):
             gap_before = gap_plot.screenshot()
             panel.screenshot(path=str(artifacts / "03_panel_n1_14.png"))
 
+            # keys held on a slider: two steps of N_1 (14 -> 12) make one edit, of the last value
+            edits = int(re.search(r"edits run: (\d+)", after).group(1))
+            handle = panel.locator(".widget-slider").filter(
+                has=page.locator(".widget-label", has_text="N_1")).first.locator(".noUi-handle")
+            handle.focus()
+            page.keyboard.press("ArrowLeft")
+            page.keyboard.press("ArrowLeft")
+            stepped = _wait_text_change(page, after)
+            page.wait_for_timeout(1500)  # a second edit, if one were queued, would show by now
+            stepped = _panel_text(page)
+            assert "segment 1: C0,0 (continuous), N = 12" in stepped, stepped
+            assert f"edits run: {edits + 1}" in stepped, f"two key steps, not one edit:\n{stepped}"
+            after = stepped
+            gap_before = gap_plot.screenshot()
+            panel.screenshot(path=str(artifacts / "03b_panel_keys.png"))
+
             # a face change: B's leading face meets A's palm, an instantaneous contact
             _select_face(page, panel, "B face 1", "+")
             accepted = _wait_text_change(page, after)

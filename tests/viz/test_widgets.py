@@ -108,3 +108,25 @@ def test_the_panel_says_what_the_shown_frame_measures(handshake_low):
     assert text.startswith("FAIL") and f"{depths[deep] * 1000:.1f} mm" in text
     gap = float(r.contact_gap[list(r.contact_frames).index(deep)]) * 1000
     assert f"{gap:.2f} mm apart" in text and "° from facing squarely" in text
+
+
+def test_quick_changes_in_a_running_kernel_make_one_edit(handshake_low):
+    """A key held on a slider: in an event loop, changes closer than debounce_s edit once."""
+    import asyncio
+
+    sc = handshake_low
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100),
+                        debounce_s=0.2)
+    assert panel.edits == 1 and "edits run: 1" in panel.text.value
+
+    async def hold_key():
+        panel.sliders[0].value = 14
+        panel.sliders[0].value = 15  # the second step arrives before the first edit
+        await asyncio.sleep(0.05)
+        assert panel.edits == 1  # nothing ran yet: still waiting for the steps to stop
+        await asyncio.sleep(0.6)
+
+    asyncio.run(hold_key())
+    assert panel.edits == 2 and panel.state.controls.disc_counts[0] == 15
+    assert len(panel.state.result.a) == 15 + 11 - 1 and "edits run: 2" in panel.text.value
