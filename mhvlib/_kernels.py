@@ -25,6 +25,26 @@ __all__ = ["chain_point_jacobian", "ik_dls", "row_argmax", "skin_csr", "skin_den
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _add_row(a, w, r):  # pragma: no cover - compiled
+    """``a + w r`` for a 12-tuple ``a`` and a row ``r`` of 12 (kept in registers)."""
+    return (a[0] + w * r[0], a[1] + w * r[1], a[2] + w * r[2], a[3] + w * r[3],
+            a[4] + w * r[4], a[5] + w * r[5], a[6] + w * r[6], a[7] + w * r[7],
+            a[8] + w * r[8], a[9] + w * r[9], a[10] + w * r[10], a[11] + w * r[11])
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _apply(a, V, i, out):  # pragma: no cover - compiled
+    """``out_i = A v_i + t`` for the blended 3 x 4 affine rows ``a`` (a 12-tuple)."""
+    x, y, z = V[i, 0], V[i, 1], V[i, 2]
+    out[i, 0] = a[0] * x + a[1] * y + a[2] * z + a[3]
+    out[i, 1] = a[4] * x + a[5] * y + a[6] * z + a[7]
+    out[i, 2] = a[8] * x + a[9] * y + a[10] * z + a[11]
+
+
+_ZERO12 = (0.0,) * 12
+
+
 @numba.njit(cache=True, nogil=True, parallel=True)
 def skin_csr(indptr, indices, data, rows, V):  # pragma: no cover - compiled
     """``out_i = A_i[:, :3] v_i + A_i[:, 3]`` with ``A_i = Σ_k w_ik rows_k`` (CSR weights).
@@ -37,26 +57,10 @@ def skin_csr(indptr, indices, data, rows, V):  # pragma: no cover - compiled
     n = V.shape[0]
     out = np.empty((n, 3))
     for i in numba.prange(n):
-        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = a8 = a9 = a10 = a11 = 0.0
+        a = _ZERO12
         for p in range(indptr[i], indptr[i + 1]):
-            w = data[p]
-            k = indices[p]
-            a0 += w * rows[k, 0]
-            a1 += w * rows[k, 1]
-            a2 += w * rows[k, 2]
-            a3 += w * rows[k, 3]
-            a4 += w * rows[k, 4]
-            a5 += w * rows[k, 5]
-            a6 += w * rows[k, 6]
-            a7 += w * rows[k, 7]
-            a8 += w * rows[k, 8]
-            a9 += w * rows[k, 9]
-            a10 += w * rows[k, 10]
-            a11 += w * rows[k, 11]
-        x, y, z = V[i, 0], V[i, 1], V[i, 2]
-        out[i, 0] = a0 * x + a1 * y + a2 * z + a3
-        out[i, 1] = a4 * x + a5 * y + a6 * z + a7
-        out[i, 2] = a8 * x + a9 * y + a10 * z + a11
+            a = _add_row(a, data[p], rows[indices[p]])
+        _apply(a, V, i, out)
     return out
 
 
@@ -66,26 +70,11 @@ def skin_dense(W, rows, V):  # pragma: no cover - compiled
     n, J = W.shape
     out = np.empty((n, 3))
     for i in numba.prange(n):
-        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = a8 = a9 = a10 = a11 = 0.0
+        a = _ZERO12
         for k in range(J):
-            w = W[i, k]
-            if w != 0.0:
-                a0 += w * rows[k, 0]
-                a1 += w * rows[k, 1]
-                a2 += w * rows[k, 2]
-                a3 += w * rows[k, 3]
-                a4 += w * rows[k, 4]
-                a5 += w * rows[k, 5]
-                a6 += w * rows[k, 6]
-                a7 += w * rows[k, 7]
-                a8 += w * rows[k, 8]
-                a9 += w * rows[k, 9]
-                a10 += w * rows[k, 10]
-                a11 += w * rows[k, 11]
-        x, y, z = V[i, 0], V[i, 1], V[i, 2]
-        out[i, 0] = a0 * x + a1 * y + a2 * z + a3
-        out[i, 1] = a4 * x + a5 * y + a6 * z + a7
-        out[i, 2] = a8 * x + a9 * y + a10 * z + a11
+            if W[i, k] != 0.0:
+                a = _add_row(a, W[i, k], rows[k])
+        _apply(a, V, i, out)
     return out
 
 

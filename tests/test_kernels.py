@@ -42,9 +42,12 @@ def test_skinning_kernels_equal_the_written_out_blend(blend):
 
 
 def test_skinning_by_identity_transforms_keeps_the_mesh(blend):
-    V, W, _ = blend
-    rows = np.tile(np.eye(4)[:3].ravel(), (W.shape[1], 1))
-    np.testing.assert_allclose(K.skin_dense(W, rows, V), V, atol=1e-14)
+    from mhvlib.skinning import skin
+
+    V, W, M = blend
+    np.testing.assert_allclose(skin(V, W, np.tile(np.eye(4), (W.shape[1], 1, 1))), V,
+                               atol=1e-14)
+    np.testing.assert_allclose(skin(V, W, M), skin(V, sp.csr_array(W), M), atol=1e-15)
 
 
 def test_chain_point_jacobian_matches_finite_differences():
