@@ -23,7 +23,14 @@ import numpy as np
 from mhvlib._checks import float_array, int_array
 from mhvlib.errors import GeometryError
 
-__all__ = ["MeshQuery", "QueryCache"]
+__all__ = ["MeshQuery", "QueryCache", "orientation"]
+
+
+def orientation(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """+1 for a mesh whose faces point outwards (positive enclosed volume), else -1."""
+    V, F = np.asarray(vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64)
+    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+    return 1.0 if vol >= 0 else -1.0
 
 
 class MeshQuery:
@@ -60,9 +67,7 @@ class MeshQuery:
     @cached_property
     def orientation(self) -> float:
         """+1 when the faces point outwards (positive enclosed volume), else -1."""
-        V, F = self.vertices, self.faces
-        vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
-        return 1.0 if vol >= 0 else -1.0
+        return orientation(self.vertices, self.faces)
 
     @cached_property
     def box(self) -> tuple[np.ndarray, np.ndarray]:

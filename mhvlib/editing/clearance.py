@@ -38,17 +38,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhvlib.errors import ParameterError
+from mhvlib.queries import orientation
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame
 
 __all__ = ["Push", "clear_frames", "movable_vertices", "points_inside", "pushes"]
-
-
-def _orientation(frame: Frame) -> float:
-    """+1 for a mesh whose faces point outwards (positive enclosed volume), else -1."""
-    V, F = frame.vertices, frame.faces
-    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
-    return 1.0 if vol >= 0 else -1.0
 
 
 def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
@@ -91,7 +85,8 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     lo, hi = points[near].min(0) - reach, points[near].max(0) + reach
     close = np.all((frame.vertices >= lo) & (frame.vertices <= hi), axis=1)
     patch = frame.faces[close[frame.faces].any(axis=1)]
-    w = igl.fast_winding_number(frame.vertices, patch, points[near]) * _orientation(frame)
+    w = (igl.fast_winding_number(frame.vertices, patch, points[near])
+         * orientation(frame.vertices, frame.faces))
     inside[near] = w > 0
     return inside, patch
 
