@@ -306,11 +306,15 @@ class EditorPanel:
         for view in (self.view, self.gap_plot, self.disc_plot):
             view.layout.border = None
         r = state.result
-        self.frame.max = len(r.a) - 1
-        self.frame.value = min(self.frame.value, self.frame.max)
+        self.state = state
+        self._resizing = True  # the scrubber's own redraw would show this edit twice
+        try:
+            self.frame.max = len(r.a) - 1
+            self.frame.value = min(self.frame.value, self.frame.max)
+        finally:
+            self._resizing = False
         self.gap_plot.value = _png(self._gap_figure(state))
         self.disc_plot.value = _png(self._disc_figure(r))
-        self.state = state
         self._draw_frame()
         return state
 
@@ -344,7 +348,7 @@ class EditorPanel:
         from mhvlib.viz.render import _bounds, render_frames, side_view
 
         r = self.state.result
-        if r is None:
+        if r is None or getattr(self, "_resizing", False):
             return
         k = int(self.frame.value)
         key = id(r)

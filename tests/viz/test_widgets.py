@@ -130,3 +130,18 @@ def test_quick_changes_in_a_running_kernel_make_one_edit(handshake_low):
     asyncio.run(hold_key())
     assert panel.edits == 2 and panel.state.controls.disc_counts[0] == 15
     assert len(panel.state.result.a) == 15 + 11 - 1 and "edits run: 2" in panel.text.value
+
+
+def test_an_edit_renders_the_3d_view_once(handshake_low, monkeypatch):
+    """The frame scrubber moving with a shorter edit does not draw the view a second time."""
+    import mhvlib.viz.render as render
+
+    sc = handshake_low
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100))
+    panel.frame.value = panel.frame.max  # the last frame: a shorter edit moves the scrubber
+    calls = []
+    real = render.render_frames
+    monkeypatch.setattr(render, "render_frames", lambda *a, **k: calls.append(1) or real(*a, **k))
+    panel.sliders[0].value = 12  # 23 -> 22 frames
+    assert panel.frame.max == 21 and panel.frame.value == 21 and len(calls) == 1
