@@ -209,10 +209,11 @@ class EditorPanel:
     size : (int, int), default: (420, 360)
         Pixels of the 3D view.
     debounce_s : float, default: 0.3
-        In a running kernel, changes that come closer together than this (a key
-        held on a slider, several fields typed in a row) make one edit, of the
-        last values, this long after the last change; without an event loop (a
-        script, the tests) every change edits at once.  0: never wait.
+        In a running kernel, a change on its own edits at once; changes that come
+        closer together than this after it (a key held on a slider, several
+        fields typed in a row) make one more edit, of the last values, this long
+        after the last of them.  Without an event loop (a script, the tests)
+        every change edits at once.  0: never wait.
 
     Attributes
     ----------
@@ -230,6 +231,7 @@ class EditorPanel:
 
         self.editor, self.base, self.size = editor, base, size
         self.debounce_s, self.edits, self._pending = float(debounce_s), 0, None
+        self._last_change = float("-inf")
         ranges = editor.disc_ranges()
         self.sliders = [w.IntSlider(value=n, min=lo, max=hi, description=f"N_{i + 1}",
                                     continuous_update=False)
@@ -283,13 +285,22 @@ class EditorPanel:
         if loop is None or self.debounce_s <= 0:
             self.state = self.update()
             return
+        now, last = loop.time(), self._last_change
+        self._last_change = now
+        if self._pending is None and now - last > self.debounce_s:
+            self.state = self.update()  # a change on its own edits at once
+            self._last_change = loop.time()  # changes queued during the edit are a burst
+            return
         if self._pending is not None:
-            self._pending.cancel()  # a newer change: edit its values instead
+            self._pending.cancel()  # a newer change in the burst: edit its values instead
         self._pending = loop.call_later(self.debounce_s, self._run_pending)
 
     def _run_pending(self) -> None:
+        import asyncio
+
         self._pending = None
         self.state = self.update()
+        self._last_change = asyncio.get_running_loop().time()
 
     def update(self) -> PanelState:
         """Apply the widgets' controls and redraw (what every control change calls)."""

@@ -230,18 +230,20 @@ def test_editor_panel_in_jupyterlab(lab, artifacts):
             gap_before = gap_plot.screenshot()
             panel.screenshot(path=str(artifacts / "03_panel_n1_14.png"))
 
-            # keys held on a slider: two steps of N_1 (14 -> 12) make one edit, of the last value
+            # keys on a slider: three quick steps of N_1 (14 -> 13 -> 12 -> 13) make at most two
+            # edits (the first step's at once, one of the last value), not one per step
             edits = int(re.search(r"edits run: (\d+)", after).group(1))
             handle = panel.locator(".widget-slider").filter(
                 has=page.locator(".widget-label", has_text="N_1")).first.locator(".noUi-handle")
             handle.focus()
-            page.keyboard.press("ArrowLeft")
-            page.keyboard.press("ArrowLeft")
+            for key in ("ArrowLeft", "ArrowLeft", "ArrowRight"):
+                page.keyboard.press(key)
             stepped = _wait_text_change(page, after)
-            page.wait_for_timeout(1500)  # a second edit, if one were queued, would show by now
+            page.wait_for_timeout(2500)  # a further edit, if one were queued, would show by now
             stepped = _panel_text(page)
-            assert "segment 1: C0,0 (continuous), N = 12" in stepped, stepped
-            assert f"edits run: {edits + 1}" in stepped, f"two key steps, not one edit:\n{stepped}"
+            assert "segment 1: C0,0 (continuous), N = 13" in stepped, stepped
+            ran = int(re.search(r"edits run: (\d+)", stepped).group(1)) - edits
+            assert 1 <= ran <= 2, f"three key steps made {ran} edits, not one or two:\n{stepped}"
             after = stepped
             gap_before = gap_plot.screenshot()
             panel.screenshot(path=str(artifacts / "03b_panel_keys.png"))

@@ -111,7 +111,8 @@ def test_the_panel_says_what_the_shown_frame_measures(handshake_low):
 
 
 def test_quick_changes_in_a_running_kernel_make_one_edit(handshake_low):
-    """A key held on a slider: in an event loop, changes closer than debounce_s edit once."""
+    """A key held on a slider: in an event loop, the first change edits at once, the changes
+    closer than debounce_s after it make one more edit, of the last value."""
     import asyncio
 
     sc = handshake_low
@@ -121,15 +122,17 @@ def test_quick_changes_in_a_running_kernel_make_one_edit(handshake_low):
     assert panel.edits == 1 and "edits run: 1" in panel.text.value
 
     async def hold_key():
-        panel.sliders[0].value = 14
-        panel.sliders[0].value = 15  # the second step arrives before the first edit
+        panel.sliders[0].value = 14  # on its own: edits now
+        assert panel.edits == 2 and panel.state.controls.disc_counts[0] == 14
+        panel.sliders[0].value = 15  # the burst goes on: these two wait for its end
+        panel.sliders[0].value = 16
         await asyncio.sleep(0.05)
-        assert panel.edits == 1  # nothing ran yet: still waiting for the steps to stop
+        assert panel.edits == 2
         await asyncio.sleep(0.6)
 
     asyncio.run(hold_key())
-    assert panel.edits == 2 and panel.state.controls.disc_counts[0] == 15
-    assert len(panel.state.result.a) == 15 + 11 - 1 and "edits run: 2" in panel.text.value
+    assert panel.edits == 3 and panel.state.controls.disc_counts[0] == 16
+    assert len(panel.state.result.a) == 16 + 11 - 1 and "edits run: 3" in panel.text.value
 
 
 def test_an_edit_renders_the_3d_view_once(handshake_low, monkeypatch):
