@@ -374,15 +374,17 @@ def _second_difference_error(result: EditResult) -> float:
     return float(np.sqrt(np.mean(np.concatenate(errs) ** 2))) if errs else 0.0
 
 
-def retimed_input(result: EditResult, end: int) -> Video3D:
+def retimed_input(result: EditResult, end: int, placed: bool = False) -> Video3D:
     """The captured frames each output frame of contact end ``end`` was made from, in
     output order: the input as the edit retimed it, with the captured poses.
 
     Foot skating is measured per frame step, so a take played faster slides its swing
-    foot further per step near the floor without any edit; this is what to compare.
+    foot further per step without any edit; this is what to compare.  With ``placed``,
+    the frames are taken where position editing put the performer (to draw beside the
+    edit); otherwise as captured.
     """
     perf, _ = result.end_parts()[end]
-    original = result.originals[perf]
+    original = result.placed[perf] if placed else result.originals[perf]
     frames = []
     for i, e in enumerate(result.segment_edits):
         src = e.ends[end].sources.tolist()
@@ -412,6 +414,7 @@ def motion_report(result: EditResult) -> dict:
         retimed = video_foot_skate(retimed_input(result, k), captured.floor)
         skate.append({"performer": original.name, "edited_ratio": round(edited.ratio, 4),
                       "edited_max_slide_mm": round(edited.max_slide * 1e3, 3),
+                      "edited_below_floor_mm": round(edited.below * 1e3, 3),
                       "input_ratio": round(captured.ratio, 4),
                       "input_max_slide_mm": round(captured.max_slide * 1e3, 3),
                       "retimed_input_ratio": round(retimed.ratio, 4)})
@@ -528,6 +531,7 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
                                                   * 1e3), 6),
                 "source_frames": [x.sources.tolist() for x in e.ends],
                 "rejected_frames": [[list(r) for r in x.rejected] for x in e.ends],
+                "bridges_cut": [x.cut_faces.tolist() for x in e.ends],
             }
             for e in result.segment_edits
         ],

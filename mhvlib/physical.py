@@ -26,7 +26,7 @@ from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame, Video3D
 
 __all__ = ["FootSkate", "boundary_jerk", "contact_area", "contact_normal_angle", "foot_joints",
-           "foot_skate", "penetrating_fraction", "penetration", "surface_normal",
+           "foot_skate", "penetrating_fraction", "penetration", "planted_feet", "surface_normal",
            "video_foot_skate"]
 
 FLOOR_BAND = 0.05
@@ -66,11 +66,40 @@ class FootSkate:
         Largest horizontal step of a planted foot, metres.
     floor : float
         The floor height used (the lowest foot over the take), metres.
+    below : float
+        How far the lowest foot goes under that floor, metres (0 when none does; always 0
+        when the floor is the take's own lowest foot).
     """
 
     ratio: float
     max_slide: float
     floor: float
+    below: float = 0.0
+
+
+def planted_feet(positions: np.ndarray, floor: float | None = None,
+                 band: float = FLOOR_BAND) -> tuple[np.ndarray, float]:
+    """Which feet are planted in which frames: within ``band`` of the floor.
+
+    Parameters
+    ----------
+    positions : (F, k, 3) float
+        World positions of the ``k`` feet per frame, z up.
+    floor : float, optional
+        Default: the lowest foot height over the take.
+    band : float, default: 0.05
+
+    Returns
+    -------
+    planted : (F, k) bool
+    floor : float
+        The floor used, metres.
+    """
+    P = np.asarray(positions, dtype=np.float64)
+    if P.ndim != 3 or P.shape[2] != 3 or P.shape[0] < 1:
+        raise ParameterError(f"foot positions must be (F, k, 3), got {P.shape}")
+    ground = float(P[..., 2].min()) if floor is None else float(floor)
+    return P[..., 2] <= ground + band, ground
 
 
 def foot_skate(positions: np.ndarray, floor: float | None = None,
@@ -97,13 +126,13 @@ def foot_skate(positions: np.ndarray, floor: float | None = None,
     P = np.asarray(positions, dtype=np.float64)
     if P.ndim != 3 or P.shape[2] != 3 or P.shape[0] < 2:
         raise ParameterError(f"foot positions must be (F >= 2, k, 3), got {P.shape}")
-    ground = float(P[..., 2].min()) if floor is None else float(floor)
-    planted = P[..., 2] <= ground + band
+    planted, ground = planted_feet(P, floor, band)
     both = planted[1:] & planted[:-1]
     step = np.linalg.norm(np.diff(P[..., :2], axis=0), axis=2)
     moved = np.where(both, step, 0.0)
     skating = (moved > slide).any(axis=1)
-    return FootSkate(float(skating.mean()), float(moved.max()), ground)
+    below = max(0.0, ground - float(P[..., 2].min()))
+    return FootSkate(float(skating.mean()), float(moved.max()), ground, below)
 
 
 def boundary_jerk(points: np.ndarray, boundaries: Sequence[int]) -> tuple[float, float]:

@@ -46,6 +46,8 @@ class Thresholds:
         How far the closest approach of an instantaneous contact may be from its frame.
     foot_skate_extra : float, default: 0
         How much the edit's foot-skate ratio may exceed the input's own.
+    below_floor_mm : float, default: 10
+        How far a foot of the edit may go under the input's floor (its lowest foot).
     boundary_jerk_ratio : float, default: 1
         The interest point's largest acceleration change at a segment boundary
         over the largest inside the segments.
@@ -58,6 +60,7 @@ class Thresholds:
     frames_over_distortion: int = 0
     timing_frames: int = 1
     foot_skate_extra: float = 0.0
+    below_floor_mm: float = 10.0
     boundary_jerk_ratio: float = 1.0
 
     def __post_init__(self) -> None:
@@ -230,6 +233,11 @@ def verdict(result: EditResult, report: dict | None = None,
                         f"{worst['performer']}: a foot near the floor slides > 2.5 cm in a "
                         f"step; the input's own ratio is {worst['input_ratio']:.3g}, "
                         f"{worst.get('retimed_input_ratio', 0.0):.3g} retimed as the edit"))
+    low = max(skate, key=lambda s: s.get("edited_below_floor_mm", 0.0))
+    depth = low.get("edited_below_floor_mm", 0.0)
+    checks.append(Check("feet above floor", depth, t.below_floor_mm, "mm",
+                        depth <= t.below_floor_mm,
+                        f"{low['performer']}: the lowest foot against the input's floor"))
     ratios = [j["interest"]["at_boundaries_mm"] / max(j["interest"]["inside_mm"], 1e-9)
               for j in jerk]
     checks.append(Check("boundary jerk", max(ratios, default=0.0), t.boundary_jerk_ratio,

@@ -17,7 +17,7 @@ PACKAGE = ROOT / "mhvlib"
 LAYERS = {
     0: ("errors", "_checks", "transforms", "meshing", "naming", "_kernels"),
     1: ("skeleton",),
-    2: ("skinning", "video", "ik", "interest", "resample", "queries"),
+    2: ("skinning", "video", "ik", "interest", "resample", "queries", "bridges"),
     3: ("segmentation", "io", "physical"),
     4: ("mhv",),
     5: ("contact", "templates", "phases"),

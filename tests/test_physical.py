@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from mhvlib.errors import ParameterError
 from mhvlib.physical import (
     boundary_jerk,
     contact_area,
@@ -11,6 +12,7 @@ from mhvlib.physical import (
     foot_joints,
     foot_skate,
     penetrating_fraction,
+    planted_feet,
     surface_normal,
     video_foot_skate,
 )
@@ -40,6 +42,18 @@ def test_a_planted_foot_sliding_three_centimetres_in_one_frame_is_counted():
     lifted[:, 0, 2] = 0.06  # 6 cm above the floor (the lowest foot, at 0): not planted
     lifted[3:, 0, 0] = 0.03
     assert foot_skate(lifted, floor=0.0).ratio == 0.0
+
+
+def test_a_foot_under_the_given_floor_is_measured_and_planted_frames_are_found():
+    P = np.zeros((4, 2, 3))
+    P[:, 1, 2] = [0.0, 0.03, 0.3, -0.012]  # foot 1 lifts, then ends 12 mm under the floor
+    planted, floor = planted_feet(P)
+    assert floor == pytest.approx(-0.012)
+    np.testing.assert_array_equal(planted[:, 1], [True, True, False, True])
+    assert foot_skate(P, floor=0.0).below == pytest.approx(0.012)
+    assert foot_skate(P).below == 0.0  # the take's own lowest foot is its floor
+    with pytest.raises(ParameterError):
+        planted_feet(np.zeros((3, 2)))
 
 
 def test_acceleration_jumps_are_found_where_segments_meet():

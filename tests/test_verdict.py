@@ -22,11 +22,13 @@ def test_the_paper_handshake_passes_but_for_its_coarse_hands(handshake_edit):
     assert v.failed[0].value > 5.0
     names = [c.name for c in v.checks]
     assert names == ["contact gap", "surface gap", "penetration", "joint change",
-                     "distorted frames", "contact timing", "foot skating", "boundary jerk"]
+                     "distorted frames", "contact timing", "foot skating", "feet above floor",
+                     "boundary jerk"]
     assert "verdict: NOT GOOD" in str(v) and v.as_dict()["passed"] is False
     quick = verdict(handshake_edit, surfaces=False)  # what the widget shows
     assert [c.name for c in quick.checks] == ["contact gap", "joint change", "distorted frames",
-                                              "contact timing", "foot skating", "boundary jerk"]
+                                              "contact timing", "foot skating",
+                                              "feet above floor", "boundary jerk"]
 
 
 def test_weights_that_give_up_contact_fail(handshake_low):

@@ -277,7 +277,7 @@ class Editor:
                     np.array([x.source_frame for x in sf]),
                     tuple(x.rejected_frames for x in sf),
                     np.array([x.distortion for x in sf]), np.array([x.over_threshold for x in sf]),
-                    np.array([x.point for x in sf])))
+                    np.array([x.point for x in sf]), np.array([x.cut_faces for x in sf])))
             edits.append(SegmentEdit(cmd, n, tuple(e.part.disc_counts[i] for e in self._ends),
                                      st.normal, st.posture, tuple(parts), seg_rt))
         out_segs = output_segments(ns)

@@ -118,6 +118,9 @@ class EndEdit:
     over_threshold : (N,) bool
     points : (N, 3) float64
         Contact points carried by the output meshes.
+    cut_faces : (N,) int64
+        Faces of fused bridges cut from each output mesh (0: the captured topology;
+        :mod:`mhvlib.bridges`).
     """
 
     track: ContactTrack
@@ -129,6 +132,7 @@ class EndEdit:
     distortion: np.ndarray
     over_threshold: np.ndarray
     points: np.ndarray
+    cut_faces: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)

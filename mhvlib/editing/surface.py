@@ -24,6 +24,11 @@ for the next nearest.
   the least distorted frame is used and flagged
   (:attr:`SurfaceFrame.over_threshold`): the limit of docs/method.md §8
   ("surface never observed").  Without over-threshold frames nothing changes.
+* Fused bridges (:mod:`mhvlib.bridges`, beyond the paper): faces joining the
+  deformed region to a part of the body far from it in the skeleton's tree (a
+  hand captured against the hip) are not skin; they are left out of the
+  distortion, and cut (the openings closed) when skinning stretches them past
+  the threshold.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib.bridges import bridge_faces, cut_bridges
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.skinning import edge_lengths, edges, length_distortion, relative_transforms, skin
@@ -62,7 +68,10 @@ class SurfaceFrame:
 
     ``source`` and ``rejected`` index :attr:`SurfaceSources.sources`;
     ``source_frame`` and ``rejected_frames`` are the video frames they are, when the
-    sources know them (``video_frames``).
+    sources know them (``video_frames``).  ``distortion`` is measured on the skin: the
+    source's fused bridges (:mod:`mhvlib.bridges`) are measured apart, as
+    ``bridge_stretch`` (the same ratio over their edges), and when that is over the
+    threshold their ``cut_faces`` faces were cut and the openings closed.
     """
 
     frame: Frame
@@ -74,6 +83,8 @@ class SurfaceFrame:
     point: np.ndarray | None
     source_frame: int | None = None
     rejected_frames: tuple[int, ...] | None = None
+    bridge_stretch: float = 0.0
+    cut_faces: int = 0
 
 
 class SurfaceSources:
@@ -145,7 +156,8 @@ class SurfaceSources:
         else:
             more = np.zeros((0, 3)) if not len(extra) else np.asarray(extra_points, float)
             self.points = np.concatenate([np.asarray(points, dtype=np.float64), more])
-        self._edges: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._edges: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                     np.ndarray]] = {}
         self._point_weights: dict[int, np.ndarray] = {}
 
     def disc_of(self, i: int) -> int:
@@ -169,13 +181,24 @@ class SurfaceSources:
         more = self.n_own + np.argsort(d[self.n_own:], kind="stable")
         return np.concatenate([own, more]).astype(np.int64)
 
-    def _region_edges(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+    def _region_edges(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                              np.ndarray]:
+        """Source ``i``'s skin edges in the region and their lengths, its bridge faces,
+        and the bridges' own edges and lengths."""
         if i not in self._edges:
             f = self.sources[i]
             moving = f.weight_on(self.region) > 1e-9
-            e = edges(f.faces[moving[f.faces].any(axis=1)])  # the region's faces only
+            bridge = bridge_faces(f.faces, f.weights, self.skeleton, self.region)
+            skin_faces = np.ones(len(f.faces), dtype=bool)
+            skin_faces[bridge] = False
+            e = edges(f.faces[skin_faces & moving[f.faces].any(axis=1)])  # the region's skin
             e = e[moving[e[:, 0]] | moving[e[:, 1]]]
-            self._edges[i] = (e, edge_lengths(f.vertices, e))
+            eb = edges(f.faces[bridge]) if len(bridge) else np.zeros((0, 2), np.int64)
+            if len(eb):  # a bridge's edges that are not also the skin's
+                n = len(f.vertices)
+                eb = eb[~np.isin(eb[:, 0] * n + eb[:, 1], e[:, 0] * n + e[:, 1])]
+            self._edges[i] = (e, edge_lengths(f.vertices, e), bridge, eb,
+                              edge_lengths(f.vertices, eb))
         return self._edges[i]
 
     def carried_point(self, i: int, pose: Pose) -> np.ndarray | None:
@@ -199,7 +222,7 @@ class SurfaceSources:
         for i in order:
             f = self.sources[i]
             V = skin(f.vertices, f.weights, relative_transforms(self.skeleton, f.pose, pose))
-            e, l0 = self._region_edges(i)
+            e, l0, *_ = self._region_edges(i)
             rel, total = length_distortion(l0, edge_lengths(V, e))
             tried.append((rel, total, i, V))
             if rel <= self.threshold:
@@ -207,8 +230,16 @@ class SurfaceSources:
         ok = tried[-1][0] <= self.threshold
         rel, total, i, V = tried[-1] if ok else min(tried, key=lambda t: t[0])
         f = self.sources[i]
+        F, W = f.faces, f.weights
+        _, _, bridge, eb, lb = self._region_edges(i)
+        stretch = length_distortion(lb, edge_lengths(V, eb))[0] if len(eb) else 0.0
+        cut = 0
+        if stretch > self.threshold:  # the fused parts came apart: no web between them
+            V, F, W = cut_bridges(V, F, W, bridge)
+            cut = len(bridge)
         rejected = tuple(t[2] for t in tried if t[2] != i)
         vf = self.video_frames
-        return SurfaceFrame(Frame(V, f.faces, f.weights, pose), i, rel, total, rejected, not ok,
+        return SurfaceFrame(Frame(V, F, W, pose), i, rel, total, rejected, not ok,
                             self.carried_point(i, pose), None if vf is None else vf[i],
-                            None if vf is None else tuple(vf[r] for r in rejected))
+                            None if vf is None else tuple(vf[r] for r in rejected),
+                            stretch, cut)

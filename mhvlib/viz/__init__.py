@@ -4,6 +4,7 @@
 them only when a function that needs them runs.
 """
 
+from mhvlib.viz.body_view import plot_feet
 from mhvlib.viz.edit_view import (
     comparison_strip,
     contact_closeups,
@@ -41,6 +42,7 @@ __all__ = [
     "plot_contact_gap",
     "plot_disc_positions",
     "plot_disc_spacing",
+    "plot_feet",
     "plot_ik_disc",
     "plot_mhv",
     "plot_plan",

@@ -93,21 +93,39 @@ def comparison_strip(result: EditResult, n: int = 6, **kwargs) -> np.ndarray:
 
 
 def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
-                     size: tuple[int, int] = (260, 260)) -> np.ndarray:
+                     size: tuple[int, int] = (260, 260), show: str = "interest") -> np.ndarray:
     """Close views of the hands at ``n`` contact frames, side by side: what a strip of whole
     bodies shows too small to judge.
 
     Each picture frames a cube of ``2 · radius`` around the midpoint of the two contact
     points, seen across the line between the performers (:func:`side_view`, the same
-    camera for every picture); the interest volumes are highlighted. The frames are the
-    instantaneous contacts and contact frames spread evenly over the rest.
+    camera for every picture). The frames are the instantaneous contacts and contact
+    frames spread evenly over the rest.
+
+    Parameters
+    ----------
+    result : EditResult
+    n : int, default: 4
+    radius : float, default: 0.15
+        Metres.
+    size : (int, int), default: (260, 260)
+        Pixels per picture.
+    show : {"interest", "inside"}, default: "interest"
+        Highlight the interest volumes and caption the contact points' distance, or
+        mark the vertices of each body inside the other (red dots: there may be too few to
+        see as a colour) and caption how many and the deepest
+        (:func:`mhvlib.metrics.penetration_depth`).
 
     Returns
     -------
     image : (height, n · width, 3) uint8
     """
+    from mhvlib.metrics import penetration_depth
+    from mhvlib.queries import MeshQuery
     from mhvlib.viz.render import side_view
 
+    if show not in ("interest", "inside"):
+        raise ParameterError(f"show must be 'interest' or 'inside', got {show!r}")
     cf = result.contact_frames
     if not len(cf):
         raise ParameterError("this edit has no contact frame to show")
@@ -124,11 +142,20 @@ def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
     pictures = []
     for k in picks:
         mid = 0.5 * (result.points[0][k] + result.points[1][k])
-        gap = float(np.linalg.norm(result.points[0][k] - result.points[1][k])) * 1000
-        pictures.append(render_frames([result.a, result.b], [k, k],
-                                      highlight=[m[k] for m in masks],
+        fa, fb = result.a.frames[k], result.b.frames[k]
+        lit, marks = [m[k] for m in masks], None
+        if show == "inside":
+            ia = MeshQuery.of(fb).vertices_inside(fa, 0.01)
+            ib = MeshQuery.of(fa).vertices_inside(fb, 0.01)
+            lit, marks = None, np.concatenate([fa.vertices[ia], fb.vertices[ib]])
+            title = (f"frame {k}: {len(marks)} vertices inside, "
+                     f"{penetration_depth(fa, fb) * 1000:.1f} mm deep")
+        else:
+            gap = float(np.linalg.norm(result.points[0][k] - result.points[1][k])) * 1000
+            title = f"frame {k}: points {gap:.1f} mm apart"
+        pictures.append(render_frames([result.a, result.b], [k, k], highlight=lit,
                                       bounds=np.stack([mid - radius, mid + radius]), view=view,
-                                      size=size, title=f"frame {k}: points {gap:.1f} mm apart"))
+                                      size=size, title=title, marks=marks))
     return np.concatenate(pictures, axis=1)
 
 

@@ -99,6 +99,7 @@ def render_frames(
     view: tuple[float, float, float] = (0.35, -1.0, 0.3),
     size: tuple[int, int] = (360, 480),
     title: str | None = None,
+    marks: np.ndarray | None = None,
 ) -> np.ndarray:
     """Render one frame of each video together in one picture.
 
@@ -119,6 +120,9 @@ def render_frames(
     size : (int, int), default: (360, 480)
         Width and height in pixels.
     title : str, optional
+    marks : (k, 3) float, optional
+        Points drawn as red dots over the meshes (e.g. vertices inside the other body,
+        too few to see as a colour).
 
     Returns
     -------
@@ -149,6 +153,9 @@ def render_frames(
             pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3)
             pl.add_points(v.joint_positions()[i], color="black", point_size=8,
                           render_points_as_spheres=True)
+    if marks is not None and len(marks):
+        pl.add_points(np.asarray(marks, dtype=np.float64).reshape(-1, 3), color="red",
+                      point_size=9, render_points_as_spheres=True)
     b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
     place_camera(pl, b[0], b[1], view)
     centre = b.mean(0)

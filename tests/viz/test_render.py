@@ -1,6 +1,8 @@
 import numpy as np
+import pytest
 from helpers import INTEREST, line, moving_hand
 
+from mhvlib.errors import ParameterError
 from mhvlib.mhv import build_mhv, contact_points, envelope
 from mhvlib.viz import frame_strip, plot_disc_spacing, render_frames, render_mhv
 from mhvlib.viz.widgets import command_text, contact_picker
@@ -153,3 +155,38 @@ def test_surface_source_view_shows_the_source_beside_the_generated_mesh(handshak
         pic = pic.astype(int)
         assert ((pic[..., 0] > pic[..., 1] + 50) & (pic[..., 0] > pic[..., 2] + 50)).mean() > 0.01
     assert np.abs(img[:, :120].astype(int) - img[:, 120:]).mean() > 1  # another pose
+
+
+def test_inside_closeups_mark_the_vertices_inside_the_other_body(handshake_edit):
+    from mhvlib.metrics import penetration_depth
+    from mhvlib.viz import contact_closeups
+
+    img = contact_closeups(handshake_edit, n=2, size=(160, 140), show="inside")
+    assert img.shape == (140, 320, 3)
+    deep = [penetration_depth(handshake_edit.a.frames[k], handshake_edit.b.frames[k])
+            for k in handshake_edit.contact_frames]
+    assert max(deep) > 0.005  # the coarse test hands pass into each other...
+    pic = img.astype(int)
+    red = (pic[..., 0] > 180) & (pic[..., 1] < 80) & (pic[..., 2] < 80)
+    assert red.sum() > 20  # ...and the dots show where
+    with pytest.raises(ParameterError, match="show"):
+        contact_closeups(handshake_edit, show="everything")
+
+
+def test_the_feet_seen_from_above_follow_the_edit(handshake_edit):
+    import matplotlib.pyplot as plt
+
+    from mhvlib.physical import foot_joints
+    from mhvlib.viz import plot_feet
+
+    fig = plot_feet(handshake_edit, 1)
+    ax = fig.axes[0]
+    feet = foot_joints(handshake_edit.b.skeleton)
+    P = handshake_edit.b.joint_positions()[:, feet]
+    drawn = [ln.get_xydata() for ln in ax.lines if len(ln.get_xydata()) == len(P)]
+    assert any(np.allclose(d, P[:, 0, :2]) for d in drawn)  # the edit's right foot path
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(t.startswith("edit: skates 0%") for t in labels), labels
+    with pytest.raises(ParameterError):
+        plot_feet(handshake_edit, 2)
+    plt.close(fig)
