@@ -70,7 +70,7 @@ def plot_feet(result: EditResult, end: int = 0, ax=None):
     ax.set_ylabel("y, m")
     ax.set_title(f"{edited.name}: feet from above (dots: within {FLOOR_BAND * 100:.0f} cm "
                  "of the floor)", fontsize=9)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     return fig
