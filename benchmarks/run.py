@@ -259,6 +259,21 @@ def bench_edit(quick: bool, repeat: int) -> float:
     row("widget update after an N_2 change", t_upd, None, "<= 50 ms", t_upd <= 0.05,
         "motion editing + surface generation of segment 2, no rendering")
 
+    # 5b the editor panel: N_2 changes and the panel draws it (its figures, the 3D view)
+    from mhvlib.viz.widgets import EditorPanel, controls_for
+
+    panel = EditorPanel(ed, controls_for(sc.commands, sc.disc_counts))
+    drawn = [0]
+
+    def redraw():
+        drawn[0] += 1
+        panel.sliders[1].value = values[drawn[0] % len(values)]
+
+    t_panel = median_time(redraw, repeat, warmup=len(values))  # every N_2 edited once first
+    row("widget panel redraw after an N_2 change", t_panel, None, "<= 250 ms", t_panel <= 0.25,
+        "the edit cached; gap and disc figures and the 3D frame drawn and PNG-encoded, "
+        "no browser")
+
     # 6 scaling in vertices: the same edit with every mesh subdivided
     if not quick:
         times = {}

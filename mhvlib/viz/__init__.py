@@ -20,6 +20,7 @@ from mhvlib.viz.edit_view import (
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, plot_mhv, render_mhv
 from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
 from mhvlib.viz.render import (
+    FrameRenderer,
     bone_colours,
     bone_palette,
     frame_strip,
@@ -33,6 +34,7 @@ from mhvlib.viz.render import (
 __all__ = [
     "FACE_COLOURS",
     "PHASE_COLOURS",
+    "FrameRenderer",
     "bone_colours",
     "bone_palette",
     "comparison_strip",

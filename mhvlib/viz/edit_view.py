@@ -13,7 +13,7 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.metrics import baseline_frames
 from mhvlib.video import Video3D
-from mhvlib.viz.render import _bounds, frame_strip, render_frames
+from mhvlib.viz.render import FrameRenderer, _bounds, frame_strip, render_frames
 
 __all__ = [
     "comparison_strip",
@@ -140,22 +140,23 @@ def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
              interest_masks(result.b, result.interests[1])]
     view = side_view([result.a, result.b], [[k, k] for k in picks], masks)
     pictures = []
-    for k in picks:
-        mid = 0.5 * (result.points[0][k] + result.points[1][k])
-        fa, fb = result.a.frames[k], result.b.frames[k]
-        lit, marks = [m[k] for m in masks], None
-        if show == "inside":
-            ia = MeshQuery.of(fb).vertices_inside(fa, 0.01)
-            ib = MeshQuery.of(fa).vertices_inside(fb, 0.01)
-            lit, marks = None, np.concatenate([fa.vertices[ia], fb.vertices[ib]])
-            title = (f"frame {k}: {len(marks)} vertices inside, "
-                     f"{penetration_depth(fa, fb) * 1000:.1f} mm deep")
-        else:
-            gap = float(np.linalg.norm(result.points[0][k] - result.points[1][k])) * 1000
-            title = f"frame {k}: points {gap:.1f} mm apart"
-        pictures.append(render_frames([result.a, result.b], [k, k], highlight=lit,
-                                      bounds=np.stack([mid - radius, mid + radius]), view=view,
-                                      size=size, title=title, marks=marks))
+    with FrameRenderer(size) as window:  # one window: one render per picture
+        for k in picks:
+            mid = 0.5 * (result.points[0][k] + result.points[1][k])
+            fa, fb = result.a.frames[k], result.b.frames[k]
+            lit, marks = [m[k] for m in masks], None
+            if show == "inside":
+                ia = MeshQuery.of(fb).vertices_inside(fa, 0.01)
+                ib = MeshQuery.of(fa).vertices_inside(fb, 0.01)
+                lit, marks = None, np.concatenate([fa.vertices[ia], fb.vertices[ib]])
+                title = (f"frame {k}: {len(marks)} vertices inside, "
+                         f"{penetration_depth(fa, fb) * 1000:.1f} mm deep")
+            else:
+                gap = float(np.linalg.norm(result.points[0][k] - result.points[1][k])) * 1000
+                title = f"frame {k}: points {gap:.1f} mm apart"
+            pictures.append(window.render([result.a, result.b], [k, k], highlight=lit,
+                                          bounds=np.stack([mid - radius, mid + radius]), view=view,
+                                          title=title, marks=marks))
     return np.concatenate(pictures, axis=1)
 
 
@@ -195,7 +196,7 @@ def surface_source_view(video: Video3D, made, interest, margin: float = 0.1,
                           axis=1)
 
 
-def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):
+def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None, tight: bool = True):
     """Contact gap per contact frame: the edit against both baselines (log scale).
 
     Parameters
@@ -205,6 +206,8 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):
     threshold_mm : float, default: 5
         Drawn as a horizontal line (the reproduction target).
     ax : matplotlib Axes, optional
+    tight : bool, default: True
+        Lay the figure out again (False keeps its layout: a figure redrawn in place).
 
     Returns
     -------
@@ -246,12 +249,16 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None):
     if not single:
         ax.legend(fontsize=8, loc="center right")
     ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     return fig
 
 
-def plot_disc_positions(result: EditResult, segment: int = 0, ax=None):
-    """Disc positions of one segment: A's and B's originals and the edit (figure 10)."""
+def plot_disc_positions(result: EditResult, segment: int = 0, ax=None, tight: bool = True):
+    """Disc positions of one segment: A's and B's originals and the edit (figure 10).
+
+    ``tight=False`` keeps the figure's layout (a figure redrawn in place); returns the figure.
+    """
     import matplotlib.pyplot as plt
 
     if not 0 <= segment < len(result.segment_edits):
@@ -278,7 +285,8 @@ def plot_disc_positions(result: EditResult, segment: int = 0, ax=None):
     ax.set_yticks([])
     ax.set_xlabel("normalised axis position")
     ax.set_title(f"segment {segment + 1} ({e.command}): disc positions")
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     return fig
 
 
@@ -333,12 +341,13 @@ def render_animation(videos: Sequence[Video3D],
     n = max(len(v) for v in videos)
     bounds = _bounds(videos, [list(range(len(v))) for v in videos])
     images = []
-    for k in range(n):
-        hl = None
-        if highlight is not None:
-            hl = [None if h is None else h[min(k, len(h) - 1)] for h in highlight]
-        images.append(render_frames(videos, [k] * len(videos), highlight=hl, bounds=bounds,
-                                    view=view, size=size, title=f"frame {k}"))
+    with FrameRenderer(size) as window:  # one window for every frame
+        for k in range(n):
+            hl = None
+            if highlight is not None:
+                hl = [None if h is None else h[min(k, len(h) - 1)] for h in highlight]
+            images.append(window.render(videos, [k] * len(videos), highlight=hl, bounds=bounds,
+                                        view=view, title=f"frame {k}"))
     return images
 
 

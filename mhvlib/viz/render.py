@@ -17,8 +17,8 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["bone_colours", "bone_palette", "frame_strip", "render_frames", "save_image",
-           "side_view", "skeleton_lines"]
+__all__ = ["FrameRenderer", "bone_colours", "bone_palette", "frame_strip", "render_frames",
+           "save_image", "side_view", "skeleton_lines"]
 
 PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
 HIGHLIGHT = "#e03c31"
@@ -89,6 +89,97 @@ def _bounds(videos: Sequence[Video3D], indices: Sequence[Sequence[int]]) -> np.n
     return np.stack([lo, hi])
 
 
+class FrameRenderer:
+    """An off-screen view kept from one picture to the next.
+
+    A new window's first render compiles its shaders, about three times what a kept
+    window's render costs; an interactive view (the editor panel's frame scrubber) keeps
+    one of these and pays one render per picture.  :func:`render_frames` is one picture of
+    a new one.  Call :meth:`close` (or use it in a ``with`` block) to free the window.
+
+    Parameters
+    ----------
+    size : (int, int), default: (360, 480)
+        Width and height in pixels.
+    """
+
+    def __init__(self, size: tuple[int, int] = (360, 480)) -> None:
+        self.size = (int(size[0]), int(size[1]))
+        self._pl = None
+
+    def __enter__(self) -> FrameRenderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Free the window (a later :meth:`render` opens a new one)."""
+        if self._pl is not None:
+            self._pl.close()
+            self._pl = None
+
+    def render(
+        self,
+        videos: Sequence[Video3D],
+        indices: Sequence[int],
+        highlight: Sequence[np.ndarray | None] | None = None,
+        colour_by_bone: bool = False,
+        show_skeleton: bool = False,
+        bounds: np.ndarray | None = None,
+        view: tuple[float, float, float] = (0.35, -1.0, 0.3),
+        title: str | None = None,
+        marks: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """One frame of each video together in one picture (:func:`render_frames`'s
+        parameters but ``size``), ``(height, width, 3) uint8``."""
+        pv = _pv()
+        if len(videos) != len(indices):
+            raise ParameterError(f"{len(videos)} videos but {len(indices)} frame indices")
+        if self._pl is None:
+            self._pl = pv.Plotter(off_screen=True, window_size=list(self.size))
+            self._pl.set_background("white")
+            self._rendered = False
+        pl = self._pl
+        pl.clear_actors()
+        idx = [min(int(i), len(v) - 1) for v, i in zip(videos, indices)]
+        opacity = 0.45 if show_skeleton else 1.0
+        for k, (v, i) in enumerate(zip(videos, idx)):
+            f = v.frames[i]
+            mesh = _polydata(f.vertices, f.faces)
+            if colour_by_bone:
+                mesh.point_data["rgb"] = bone_colours(f)
+            else:
+                colour = np.tile(np.array(pv.Color(PERFORMER_COLOURS[k % 4]).int_rgb, np.uint8),
+                                 (f.n_vertices, 1))
+                if highlight is not None and highlight[k] is not None:
+                    colour[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
+                mesh.point_data["rgb"] = colour
+            pl.add_mesh(mesh, scalars="rgb", rgb=True, smooth_shading=True, opacity=opacity,
+                        render=False)
+            if show_skeleton:
+                pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3, render=False)
+                pl.add_mesh(pv.PolyData(v.joint_positions()[i]), color="black", point_size=8,
+                            render_points_as_spheres=True, style="points", render=False)
+        if marks is not None and len(marks):
+            pl.add_mesh(pv.PolyData(np.asarray(marks, dtype=np.float64).reshape(-1, 3)),
+                        color="red", point_size=9, render_points_as_spheres=True,
+                        style="points", render=False)
+        b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
+        place_camera(pl, b[0], b[1], view)
+        centre = b.mean(0)
+        # a floor for scale
+        floor = pv.Plane(center=(centre[0], centre[1], 0.0), direction=(0, 0, 1),
+                         i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
+        pl.add_mesh(floor, color="#e8e8e8", render=False)
+        if title:
+            pl.add_text(title, font_size=9, color="black", render=False)
+        if self._rendered:  # a window's first screenshot renders it, later ones do not
+            pl.render()
+        self._rendered = True
+        return np.array(pl.screenshot(return_img=True))[..., :3]  # one render per picture
+
+
 def render_frames(
     videos: Sequence[Video3D],
     indices: Sequence[int],
@@ -127,47 +218,14 @@ def render_frames(
     Returns
     -------
     image : (height, width, 3) uint8
+
+    See Also
+    --------
+    FrameRenderer : the same pictures from a kept window, for many in a row.
     """
-    pv = _pv()
-    if len(videos) != len(indices):
-        raise ParameterError(f"{len(videos)} videos but {len(indices)} frame indices")
-    pl = pv.Plotter(off_screen=True, window_size=list(size))
-    pl.set_background("white")
-    idx = [min(int(i), len(v) - 1) for v, i in zip(videos, indices)]
-    for k, (v, i) in enumerate(zip(videos, idx)):
-        f = v.frames[i]
-        mesh = _polydata(f.vertices, f.faces)
-        if colour_by_bone:
-            mesh.point_data["rgb"] = bone_colours(f)
-            pl.add_mesh(mesh, scalars="rgb", rgb=True, smooth_shading=True,
-                        opacity=0.45 if show_skeleton else 1.0)
-        else:
-            colour = np.tile(np.array(pv.Color(PERFORMER_COLOURS[k % 4]).int_rgb, np.uint8),
-                             (f.n_vertices, 1))
-            if highlight is not None and highlight[k] is not None:
-                colour[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
-            mesh.point_data["rgb"] = colour
-            pl.add_mesh(mesh, scalars="rgb", rgb=True, smooth_shading=True,
-                        opacity=0.45 if show_skeleton else 1.0)
-        if show_skeleton:
-            pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3)
-            pl.add_points(v.joint_positions()[i], color="black", point_size=8,
-                          render_points_as_spheres=True)
-    if marks is not None and len(marks):
-        pl.add_points(np.asarray(marks, dtype=np.float64).reshape(-1, 3), color="red",
-                      point_size=9, render_points_as_spheres=True)
-    b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
-    place_camera(pl, b[0], b[1], view)
-    centre = b.mean(0)
-    # a floor for scale
-    floor = pv.Plane(center=(centre[0], centre[1], 0.0), direction=(0, 0, 1),
-                     i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
-    pl.add_mesh(floor, color="#e8e8e8")
-    if title:
-        pl.add_text(title, font_size=9, color="black")
-    img = pl.screenshot(return_img=True)
-    pl.close()
-    return np.asarray(img)[..., :3]
+    with FrameRenderer(size) as r:
+        return r.render(videos, indices, highlight, colour_by_bone, show_skeleton, bounds, view,
+                        title, marks)
 
 
 def side_view(videos: Sequence[Video3D], frames: Sequence[Sequence[int]] | None = None,
@@ -246,13 +304,16 @@ def frame_strip(
     if "view" not in kwargs:
         kwargs = {**kwargs, "view": side_view(videos, frames, highlight)}
     pictures = []
-    for j, f in enumerate(frames):
-        hl = None
-        if highlight is not None:
-            hl = [None if h is None else h[min(f[k], len(h) - 1)] for k, h in enumerate(highlight)]
-        title = labels[j] if labels is not None else strip_label(videos, f)
-        pictures.append(render_frames(videos, f, highlight=hl, bounds=bounds, title=title,
-                                      **kwargs))
+    size = kwargs.pop("size", (360, 480))
+    with FrameRenderer(size) as window:  # one window for the strip: one render per picture
+        for j, f in enumerate(frames):
+            hl = None
+            if highlight is not None:
+                hl = [None if h is None else h[min(f[k], len(h) - 1)]
+                      for k, h in enumerate(highlight)]
+            title = labels[j] if labels is not None else strip_label(videos, f)
+            pictures.append(window.render(videos, f, highlight=hl, bounds=bounds, title=title,
+                                          **kwargs))
     return np.concatenate(pictures, axis=1)
 
 

@@ -22,6 +22,7 @@ from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.posture import PostureWeights
 from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.errors import MHVError, ParameterError
+from mhvlib.viz.render import FrameRenderer
 
 __all__ = ["Controls", "EditorPanel", "PanelState", "apply_controls", "command_text",
            "contact_picker", "controls_for", "frame_text"]
@@ -187,12 +188,13 @@ def text_html(text: str) -> str:
     return "<br>".join(out)
 
 
-def _png(fig) -> bytes:
-    import matplotlib.pyplot as plt
-
+def _png(fig, close: bool = True) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
-    plt.close(fig)
+    if close:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
     return buf.getvalue()
 
 
@@ -266,6 +268,10 @@ class EditorPanel:
                   self.motion_lambda, self.skip):
             c.observe(self._changed, names="value")
         self.frame.observe(self._draw_frame, names="value")
+        # kept between edits and redrawn in place: a figure's axes are cleared and drawn
+        # again, the 3D view keeps its window (a new one costs ~3x a render)
+        self._figures: dict[str, object] = {}
+        self._window = FrameRenderer(size)
         self.state = self.update()
 
     def controls(self) -> Controls:
@@ -324,10 +330,28 @@ class EditorPanel:
             self.frame.value = min(self.frame.value, self.frame.max)
         finally:
             self._resizing = False
-        self.gap_plot.value = _png(self._gap_figure(state))
-        self.disc_plot.value = _png(self._disc_figure(r))
+        self.gap_plot.value = _png(self._gap_figure(state), close=False)
+        self.disc_plot.value = _png(self._disc_figure(r), close=False)
         self._draw_frame()
         return state
+
+    def _figure(self, name: str, rows: int, height: float):
+        """The panel's kept figure ``name`` with ``rows`` axes, cleared, and whether it is new
+        (made again only when the number of axes changes; laid out only then).  Not
+        pyplot's: a notebook does not show it by itself."""
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        fig = self._figures.get(name)
+        new = fig is None or len(fig.axes) != rows
+        if new:
+            fig = Figure(figsize=(5.5, height * rows))
+            FigureCanvasAgg(fig)  # its own canvas: saving does not look one up each time
+            fig.subplots(rows, 1, squeeze=False)
+            self._figures[name] = fig
+        for ax in fig.axes:
+            ax.clear()
+        return fig, new
 
     def _gap_figure(self, state: PanelState):
         from mhvlib.viz.edit_view import plot_contact_gap
@@ -338,25 +362,23 @@ class EditorPanel:
             mm = np.asarray(gap) * 1000
             rep[key] = {"frames": r.contact_frames.tolist(), "contact_gap_mm": mm.tolist(),
                         "max_contact_gap_mm": float(mm.max())}
-        fig = plot_contact_gap(rep)
-        fig.set_size_inches(5.5, 3.0)
+        fig, new = self._figure("gap", 1, 3.0)
+        plot_contact_gap(rep, ax=fig.axes[0], tight=new)
         return fig
 
     def _disc_figure(self, r: EditResult):
-        import matplotlib.pyplot as plt
-
         from mhvlib.viz.edit_view import plot_disc_positions
 
-        n = len(r.segment_edits)
-        fig, axes = plt.subplots(n, 1, figsize=(5.5, 1.9 * n), squeeze=False)
-        for i, ax in enumerate(axes[:, 0]):
-            plot_disc_positions(r, i, ax=ax)
-        fig.tight_layout()
+        fig, new = self._figure("discs", len(r.segment_edits), 1.9)
+        for i, ax in enumerate(fig.axes):
+            plot_disc_positions(r, i, ax=ax, tight=False)
+        if new:
+            fig.tight_layout()
         return fig
 
     def _draw_frame(self, _change=None) -> None:
         from mhvlib.viz.edit_view import interest_masks
-        from mhvlib.viz.render import _bounds, render_frames, side_view
+        from mhvlib.viz.render import _bounds, side_view
 
         r = self.state.result
         if r is None or getattr(self, "_resizing", False):
@@ -364,21 +386,23 @@ class EditorPanel:
         k = int(self.frame.value)
         key = id(r)
         if getattr(self, "_bounds_key", None) != key:
-            self._bounds_key = key
+            self._bounds_key, self._texts = key, {}
             self._scene_bounds = _bounds([r.a, r.b], [list(range(len(r.a)))] * 2)
             self._masks = [interest_masks(r.a, r.interests[0]), interest_masks(r.b, r.interests[1])]
             step = max(1, len(r.a) // 8)  # across the pair, hands in front (one camera per edit)
             self._view = side_view([r.a, r.b], [[j, j] for j in range(0, len(r.a), step)],
                                    self._masks)
-        img = render_frames([r.a, r.b], [k, k], highlight=[m[k] for m in self._masks],
-                            bounds=self._scene_bounds, size=self.size, title=f"frame {k}",
-                            view=self._view)
+        img = self._window.render([r.a, r.b], [k, k], highlight=[m[k] for m in self._masks],
+                                  bounds=self._scene_bounds, title=f"frame {k}",
+                                  view=self._view)
         import matplotlib.image
 
         buf = io.BytesIO()
         matplotlib.image.imsave(buf, img, format="png")
         self.view.value = buf.getvalue()
-        self.frame_text.value = text_html(frame_text(r, k))
+        if k not in self._texts:  # a frame's queries once per edit: going back costs nothing
+            self._texts[k] = text_html(frame_text(r, k))
+        self.frame_text.value = self._texts[k]
 
 
 def frame_text(result: EditResult, k: int, limit_mm: float = 5.0) -> str:

@@ -190,3 +190,17 @@ def test_the_feet_seen_from_above_follow_the_edit(handshake_edit):
     with pytest.raises(ParameterError):
         plot_feet(handshake_edit, 2)
     plt.close(fig)
+
+
+def test_a_kept_window_renders_each_picture_anew_and_as_a_new_window_would(handshake_low):
+    from mhvlib.viz import FrameRenderer
+
+    videos = [handshake_low.a, handshake_low.b]
+    with FrameRenderer((120, 100)) as window:
+        first = window.render(videos, [0, 0], title="frame 0")
+        later = window.render(videos, [10, 10], title="frame 10")
+        again = window.render(videos, [0, 0], title="frame 0")
+    assert np.abs(later.astype(int) - first).mean() > 1.0  # not the last picture again
+    np.testing.assert_array_equal(again, first)
+    alone = render_frames(videos, [10, 10], size=(120, 100), title="frame 10")
+    assert np.abs(alone.astype(int) - later).mean() < 0.5

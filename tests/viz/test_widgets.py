@@ -144,7 +144,8 @@ def test_an_edit_renders_the_3d_view_once(handshake_low, monkeypatch):
     panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100))
     panel.frame.value = panel.frame.max  # the last frame: a shorter edit moves the scrubber
     calls = []
-    real = render.render_frames
-    monkeypatch.setattr(render, "render_frames", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = render.FrameRenderer.render
+    monkeypatch.setattr(render.FrameRenderer, "render",
+                        lambda *a, **k: calls.append(1) or real(*a, **k))
     panel.sliders[0].value = 12  # 23 -> 22 frames
     assert panel.frame.max == 21 and panel.frame.value == 21 and len(calls) == 1
