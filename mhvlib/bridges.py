@@ -88,31 +88,17 @@ def bridge_faces(faces: np.ndarray, weights: sp.csr_array, skeleton: Skeleton,
     candidate = np.flatnonzero(touches_in[F].any(axis=1) & touches_out[F].any(axis=1))
     if not len(candidate):
         return np.zeros(0, dtype=np.int64)
-    H = tree_hops(skeleton)
-    far = H[np.ix_(inside, ~inside)] >= hops  # (region joints, other joints)
     # a face is a bridge when *every* region joint skinning it is far from *every* other joint
     # skinning it: near the region's root (an armpit: the upper arm, the clavicle and the chest)
     # some pair is always close
-    rows_in = np.flatnonzero(inside)
-    rows_out = np.flatnonzero(~inside)
-    pos_in = np.full(J, -1)
-    pos_in[rows_in] = np.arange(len(rows_in))
-    pos_out = np.full(J, -1)
-    pos_out[rows_out] = np.arange(len(rows_out))
-    # the joints skinning each candidate face, as an (faces, J) boolean matrix
+    near = (tree_hops(skeleton)[np.ix_(inside, ~inside)] < hops).astype(np.float64)
     Fc = F[candidate]
     rows = np.repeat(np.arange(len(candidate)), 3)
     P = sp.csr_array((np.ones(Fc.size), (rows, Fc.ravel())), shape=(len(candidate), W.shape[0]))
-    joints = (P @ S) > 0
-    joints = sp.csr_array(joints)
-    out = []
-    for k in range(len(candidate)):
-        js = joints.indices[joints.indptr[k]:joints.indptr[k + 1]]
-        a = pos_in[js[inside[js]]]
-        b = pos_out[js[~inside[js]]]
-        if len(a) and len(b) and far[np.ix_(a, b)].all():
-            out.append(candidate[k])
-    return np.asarray(out, dtype=np.int64)
+    joints = ((P @ S) > 0).toarray()  # (faces, J): the joints skinning each candidate face
+    j_in, j_out = joints[:, inside].astype(np.float64), joints[:, ~inside].astype(np.float64)
+    close_pairs = ((j_in @ near) * j_out).sum(axis=1)
+    return candidate[(close_pairs == 0) & j_in.any(axis=1) & j_out.any(axis=1)].astype(np.int64)
 
 
 def _boundary_loops(F: np.ndarray) -> list[np.ndarray]:
