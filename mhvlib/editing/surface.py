@@ -63,6 +63,19 @@ def _local_interest(skeleton: Skeleton, pose: Pose, point: int, carrier: int) ->
 
 
 @dataclass(frozen=True, eq=False)
+class _SourceEdges:
+    """What a source frame's distortion is measured on: the deformed region's skin edges
+    ``(E, 2)`` and their lengths, and apart, its fused bridges (:mod:`mhvlib.bridges`):
+    their faces ``(b,)`` and the edges ``(E_b, 2)`` only they have, with lengths."""
+
+    skin: np.ndarray
+    skin_lengths: np.ndarray
+    bridge_faces: np.ndarray
+    bridge_edges: np.ndarray
+    bridge_lengths: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
 class SurfaceFrame:
     """One generated mesh: the frame, its source and the distortion measured.
 
@@ -156,8 +169,7 @@ class SurfaceSources:
         else:
             more = np.zeros((0, 3)) if not len(extra) else np.asarray(extra_points, float)
             self.points = np.concatenate([np.asarray(points, dtype=np.float64), more])
-        self._edges: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                     np.ndarray]] = {}
+        self._edges: dict[int, _SourceEdges] = {}
         self._point_weights: dict[int, np.ndarray] = {}
 
     def disc_of(self, i: int) -> int:
@@ -181,10 +193,8 @@ class SurfaceSources:
         more = self.n_own + np.argsort(d[self.n_own:], kind="stable")
         return np.concatenate([own, more]).astype(np.int64)
 
-    def _region_edges(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                              np.ndarray]:
-        """Source ``i``'s skin edges in the region and their lengths, its bridge faces,
-        and the bridges' own edges and lengths."""
+    def _region_edges(self, i: int) -> _SourceEdges:
+        """Source ``i``'s skin edges in the region, its bridges, and their lengths (cached)."""
         if i not in self._edges:
             f = self.sources[i]
             moving = f.weight_on(self.region) > 1e-9
@@ -197,8 +207,8 @@ class SurfaceSources:
             if len(eb):  # a bridge's edges that are not also the skin's
                 n = len(f.vertices)
                 eb = eb[~np.isin(eb[:, 0] * n + eb[:, 1], e[:, 0] * n + e[:, 1])]
-            self._edges[i] = (e, edge_lengths(f.vertices, e), bridge, eb,
-                              edge_lengths(f.vertices, eb))
+            self._edges[i] = _SourceEdges(e, edge_lengths(f.vertices, e), bridge, eb,
+                                          edge_lengths(f.vertices, eb))
         return self._edges[i]
 
     def carried_point(self, i: int, pose: Pose) -> np.ndarray | None:
@@ -222,8 +232,9 @@ class SurfaceSources:
         for i in order:
             f = self.sources[i]
             V = skin(f.vertices, f.weights, relative_transforms(self.skeleton, f.pose, pose))
-            e, l0, *_ = self._region_edges(i)
-            rel, total = length_distortion(l0, edge_lengths(V, e))
+            skin_edges = self._region_edges(i)
+            rel, total = length_distortion(skin_edges.skin_lengths,
+                                           edge_lengths(V, skin_edges.skin))
             tried.append((rel, total, i, V))
             if rel <= self.threshold:
                 break
@@ -231,12 +242,13 @@ class SurfaceSources:
         rel, total, i, V = tried[-1] if ok else min(tried, key=lambda t: t[0])
         f = self.sources[i]
         F, W = f.faces, f.weights
-        _, _, bridge, eb, lb = self._region_edges(i)
-        stretch = length_distortion(lb, edge_lengths(V, eb))[0] if len(eb) else 0.0
+        src = self._region_edges(i)
+        stretch = (length_distortion(src.bridge_lengths, edge_lengths(V, src.bridge_edges))[0]
+                   if len(src.bridge_edges) else 0.0)
         cut = 0
         if stretch > self.threshold:  # the fused parts came apart: no web between them
-            V, F, W = cut_bridges(V, F, W, bridge)
-            cut = len(bridge)
+            V, F, W = cut_bridges(V, F, W, src.bridge_faces)
+            cut = len(src.bridge_faces)
         rejected = tuple(t[2] for t in tried if t[2] != i)
         vf = self.video_frames
         return SurfaceFrame(Frame(V, F, W, pose), i, rel, total, rejected, not ok,
