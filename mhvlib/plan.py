@@ -36,7 +36,7 @@ from mhvlib.editing.pipeline import Editor, EditParams, EditResult
 from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
 from mhvlib.editing.scene import auto_laterals
 from mhvlib.errors import FormatError, ParameterError, VideoError
-from mhvlib.interest import Interest, find_hand
+from mhvlib.interest import Interest
 from mhvlib.phases import TakePhases, find_phases, merge_pieces
 from mhvlib.segmentation import Segment, interest_trajectory
 from mhvlib.templates import Template, template
@@ -232,17 +232,11 @@ def load_plan(path: str | os.PathLike) -> Plan:
 
 
 def part_interest(video: Video3D, part: str) -> Interest:
-    """The interest volume of a template's body part (``"right hand"``, ``"left forearm"``).
+    """The interest volume of a template's body part (``"right hand"``, ``"left shoulder"``,
+    ``"chest"``), found by :func:`mhvlib.parts.find_part`."""
+    from mhvlib.parts import find_part
 
-    Hands and forearms are the hand-and-forearm volume of
-    :func:`~mhvlib.interest.find_hand`; other parts (a shoulder, the chest) are
-    not found by name yet: give the Interest yourself.
-    """
-    words = part.lower().split()
-    if len(words) == 2 and words[0] in ("right", "left") and words[1] in ("hand", "forearm"):
-        return find_hand(video.skeleton, words[0])
-    raise ParameterError(f"the part {part!r} of {video.name!r} is not found by name (only right "
-                         "or left hand and forearm are); give its Interest (interests=...)")
+    return find_part(video.skeleton, part)
 
 
 def common_rate(videos: Sequence[Video3D], fps: float | None = None,

@@ -18,7 +18,7 @@ LAYERS = {
     0: ("errors", "_checks", "transforms", "meshing", "naming", "_kernels"),
     1: ("skeleton",),
     2: ("skinning", "video", "ik", "interest", "resample", "queries", "bridges"),
-    3: ("segmentation", "io", "physical"),
+    3: ("segmentation", "io", "physical", "parts"),
     4: ("mhv",),
     5: ("contact", "templates", "phases"),
     6: ("editing.track", "editing.position", "editing.posture", "editing.motion",

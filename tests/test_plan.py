@@ -147,9 +147,10 @@ def test_bad_plans_say_what_is_wrong(tmp_path, handshake_low):
         edit_plan(sc.videos, longer)
 
 
-def test_parts_other_than_hands_need_their_interest(handshake_low):
-    with pytest.raises(ParameterError, match="left shoulder"):
-        part_interest(handshake_low.a, "left shoulder")
+def test_a_templates_parts_are_found_by_name(handshake_low):
+    assert part_interest(handshake_low.a, "left shoulder").point == "l_shoulder"
+    with pytest.raises(ParameterError, match="no body part 'left knee'"):
+        part_interest(handshake_low.a, "left knee")
 
 
 def test_a_phase_one_take_lacks_is_left_out_of_both_and_said():
