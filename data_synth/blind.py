@@ -152,6 +152,7 @@ def run_blind(name: str, seed: int, resolution: float = 60.0) -> dict:
         "contact_gap_mm": round(float(result.contact_gap.max()) * 1e3, 3),
         "penetration_mm": checks.get("penetration"), "joint_change_deg": checks["joint change"],
         "distorted_frames": checks["distorted frames"],
+        "boundary_jerk": round(checks["boundary jerk"], 3),
         "timing_frames": max((abs(x - y) for x, y in zip(out, own)), default=0),
         "baseline_surface_gap_mm": round(float(base.metrics.surface_gap.max()) * 1e3, 3),
         "baseline_contact_gap_mm": round(float(base.metrics.contact_gap.max()) * 1e3, 3),
@@ -161,7 +162,7 @@ def run_blind(name: str, seed: int, resolution: float = 60.0) -> dict:
 
 
 COLUMNS = ("surface_gap_mm", "penetration_mm", "joint_change_deg", "distorted_frames",
-           "timing_frames", "baseline_surface_gap_mm", "baseline_penetration_mm")
+           "timing_frames", "boundary_jerk", "baseline_surface_gap_mm", "baseline_penetration_mm")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

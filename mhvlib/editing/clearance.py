@@ -17,7 +17,9 @@ for that vertex to leave:
 * inside the partner's **interest volume** (hand into hand): the two targets
   move apart, half the depth each, so the hands separate until they just touch
   (the contact points end the overlap's depth apart: coarse or ill-fitting hands
-  trade a contact-point gap for no overlap);
+  trade a contact-point gap for no overlap); along the pair's contact normal (one
+  direction per segment, so consecutive frames move alike), unless the deepest
+  vertex leaves more than :data:`NORMAL_ANGLE_DEG` from it;
 * inside the partner's **body** elsewhere (hand into thigh): both targets
   move, so the contact itself moves out of the body and stays made.
 
@@ -42,7 +44,8 @@ from mhvlib.queries import orientation
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame
 
-__all__ = ["Push", "clear_frames", "movable_vertices", "points_inside", "pushes"]
+__all__ = ["NORMAL_ANGLE_DEG", "Push", "clear_frames", "movable_vertices", "points_inside",
+           "pushes"]
 
 
 def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
@@ -118,9 +121,15 @@ class Push:
     depth: float
 
 
+NORMAL_ANGLE_DEG = 60.0
+"""Hands in hands separate along the pair's contact normal when the deepest vertex's own way
+out is within this many degrees of it (:func:`pushes`), else along that way out."""
+
+
 def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
            interest: Sequence[np.ndarray], tolerance: float = 1e-3,
-           margin: float = 5e-4, reach: float = 0.05) -> Push:
+           margin: float = 5e-4, reach: float = 0.05,
+           normal: np.ndarray | None = None) -> Push:
     """What each performer's contact target must do for the two frames to clear (module doc).
 
     Parameters
@@ -137,6 +146,15 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
     reach : float, default: 0.05
         Metres around the tested vertices within which the partner's faces are searched
         (deeper penetrations are not resolved here).
+    normal : (3,) float, optional
+        The pair's contact normal, from the first end towards the second
+        (:func:`~mhvlib.editing.track.pair_normal`): hands in hands separate along it,
+        by the overlap's depth, when the deepest vertex's way out is within
+        :data:`NORMAL_ANGLE_DEG` of it.  One direction for a whole segment, where the
+        way out of the deepest vertex turns from frame to frame with the meshes, so the
+        frames' moves follow each other (no jerk of clearance's own); the way out is kept
+        for a vertex that leaves sideways (a fingertip past the side of the other hand),
+        which along the normal would need the hands far apart.  Without it, the way out.
 
     Returns
     -------
@@ -175,7 +193,16 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
         else:  # out of the partner's body: the contact moves, both follow
             vec[0] = vec[0] + push
             vec[1] = vec[1] + push
-    if apart is not None:
+    along = None
+    if apart is not None and normal is not None:  # end 0 leaves along −n, end 1 along +n
+        n = np.asarray(normal, dtype=np.float64) * (1.0 if apart[1] == 1 else -1.0)
+        if float(apart[2] @ n) >= np.cos(np.radians(NORMAL_ANGLE_DEG)) * float(
+                np.linalg.norm(apart[2])):
+            along = n
+    if along is not None:
+        step = 0.5 * (apart[0] + margin) * along
+        vec[apart[1]], vec[1 - apart[1]] = vec[apart[1]] + step, vec[1 - apart[1]] - step
+    elif apart is not None:
         _, k, push = apart
         vec[k] = vec[k] + 0.5 * push
         vec[1 - k] = vec[1 - k] - 0.5 * push
@@ -185,7 +212,7 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
 def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
-                 iterations: int = 3, refine: int = 5
+                 iterations: int = 3, refine: int = 5, normal: np.ndarray | None = None
                  ) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
@@ -207,6 +234,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         Bisection steps back from the last move towards where the two still passed
         through, keeping the closest targets that clear: the deepest vertex decides a
         move, which may leave the rest of the surfaces apart.
+    normal : (3,) float, optional
+        The pair's contact normal (:func:`pushes`).
 
     Returns
     -------
@@ -223,7 +252,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     def test(m: list[tuple]) -> Push:
         frames = [x[0].frame for x in m]
         mv = [masks(k, f) for k, f in enumerate(frames)]
-        return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance)
+        return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance, normal=normal)
 
     push = test(made)
     best = (push.depth, list(made), [t.copy() for t in targets], push)

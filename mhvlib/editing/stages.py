@@ -314,7 +314,8 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
                         st.gens[k].attachment(sf.source))
         return disc_mesh(end, k, st, dp, target, p)
 
-    out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter)
+    out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter,
+                             normal=st.normal)
     return out
 
 

@@ -38,6 +38,28 @@ def test_a_hand_in_the_partners_hand_separates_half_each():
     np.testing.assert_allclose(separation[1:], 0.0, atol=1e-9)
 
 
+def test_hands_separate_along_the_pairs_normal_when_the_way_out_is_near_it():
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.09, 0, 0))  # way out: along x
+    normal = np.array([np.cos(np.radians(40)), np.sin(np.radians(40)), 0.0])  # 40° from it
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)], normal=normal)
+    np.testing.assert_allclose(push.vectors[1], 0.5 * 0.0105 * normal, atol=1e-6)
+    np.testing.assert_allclose(push.vectors[0], -push.vectors[1], atol=1e-12)
+    # B seen from A's side: the normal still points from end 0 to end 1
+    push = pushes([b, a], [_all(b), _all(a)], [_all(b), _all(a)], normal=-normal)
+    np.testing.assert_allclose(push.vectors[0], 0.5 * 0.0105 * normal, atol=1e-6)
+
+
+def test_a_sideways_way_out_is_kept_past_the_normal_angle():
+    from mhvlib.editing.clearance import NORMAL_ANGLE_DEG
+
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.09, 0, 0))
+    angle = np.radians(NORMAL_ANGLE_DEG + 10)  # a fingertip leaving past the other's side
+    normal = np.array([np.cos(angle), np.sin(angle), 0.0])
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)], normal=normal)
+    separation = push.vectors[1] - push.vectors[0]
+    np.testing.assert_allclose(separation, [0.0105, 0, 0], atol=1e-6)  # as without a normal
+
+
 def test_a_hand_in_the_partners_body_moves_the_contact_out():
     a, b = _box_frame((0.0, 0, 0)), _box_frame((0.09, 0, 0))
     push = pushes([a, b], [_all(a), _none(b)], [_all(a), _none(b)])  # b: a body, not a hand
@@ -66,6 +88,15 @@ def test_clearing_moves_the_frames_until_they_clear():
                                        lambda k, f: (_all(f), _all(f)), redo)
     assert depth <= 1e-3 and sorted(set(calls)) == [0, 1]
     assert penetration(out[0][0].frame, out[1][0].frame)[0] <= 1e-3
+    assert targets[1][0] - targets[0][0] == pytest.approx(0.1, abs=2e-3)
+    # along a normal 30° off the way out: more rounds, from below, still just touching
+    normal = np.array([np.cos(np.radians(30)), np.sin(np.radians(30)), 0.0])
+    out, targets, depth = clear_frames(made, [np.zeros(3), np.array([0.08, 0, 0])],
+                                       lambda k, f: (_all(f), _all(f)), redo, iterations=12,
+                                       normal=normal)
+    assert depth <= 1e-3 and penetration(out[0][0].frame, out[1][0].frame)[0] <= 1e-3
+    moved = (targets[1] - targets[0]) - np.array([0.08, 0, 0])
+    np.testing.assert_allclose(moved / np.linalg.norm(moved), normal, atol=1e-9)
     assert targets[1][0] - targets[0][0] == pytest.approx(0.1, abs=2e-3)
     _, _, off = clear_frames(made, [np.zeros(3)] * 2, lambda k, f: (_all(f), _all(f)), redo,
                              iterations=0)
