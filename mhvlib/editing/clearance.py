@@ -129,7 +129,7 @@ out is within this many degrees of it (:func:`pushes`), else along that way out.
 def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
            interest: Sequence[np.ndarray], tolerance: float = 1e-3,
            margin: float = 5e-4, reach: float = 0.05,
-           normal: np.ndarray | None = None) -> Push:
+           normal: np.ndarray | None = None, normal_angle: float = NORMAL_ANGLE_DEG) -> Push:
     """What each performer's contact target must do for the two frames to clear (module doc).
 
     Parameters
@@ -155,6 +155,9 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
         frames' moves follow each other (no jerk of clearance's own); the way out is kept
         for a vertex that leaves sideways (a fingertip past the side of the other hand),
         which along the normal would need the hands far apart.  Without it, the way out.
+    normal_angle : float, default: :data:`NORMAL_ANGLE_DEG`
+        Degrees between the way out and the normal up to which the normal is taken
+        (180: always).
 
     Returns
     -------
@@ -196,7 +199,7 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
     along = None
     if apart is not None and normal is not None:  # end 0 leaves along −n, end 1 along +n
         n = np.asarray(normal, dtype=np.float64) * (1.0 if apart[1] == 1 else -1.0)
-        if float(apart[2] @ n) >= np.cos(np.radians(NORMAL_ANGLE_DEG)) * float(
+        if float(apart[2] @ n) >= np.cos(np.radians(normal_angle)) * float(
                 np.linalg.norm(apart[2])):
             along = n
     if along is not None:
@@ -212,7 +215,8 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
 def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
-                 iterations: int = 3, refine: int = 5, normal: np.ndarray | None = None
+                 iterations: int = 3, refine: int = 5, normal: np.ndarray | None = None,
+                 normal_angle: float = NORMAL_ANGLE_DEG
                  ) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
@@ -236,6 +240,11 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         move, which may leave the rest of the surfaces apart.
     normal : (3,) float, optional
         The pair's contact normal (:func:`pushes`).
+    normal_angle : float, default: :data:`NORMAL_ANGLE_DEG`
+        See :func:`pushes`.  A frame still passing through when the rounds are spent
+        (parts caught on both sides of the other: fingers round a hand, which along
+        each way out only swap sides) is cleared again from the start along the normal
+        whatever the angle (180), and the shallower of the two kept.
 
     Returns
     -------
@@ -249,10 +258,13 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     if int(iterations) <= 0:
         return made, targets, float("nan")
 
+    given = (list(made), [t.copy() for t in targets])
+
     def test(m: list[tuple]) -> Push:
         frames = [x[0].frame for x in m]
         mv = [masks(k, f) for k, f in enumerate(frames)]
-        return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance, normal=normal)
+        return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance, normal=normal,
+                      normal_angle=normal_angle)
 
     push = test(made)
     best = (push.depth, list(made), [t.copy() for t in targets], push)
@@ -273,6 +285,13 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     if push.depth > tolerance:  # out of rounds: the shallowest state met
         _, made, targets, push = best
         last = None
+        if normal is not None and normal_angle < 180.0:
+            # stuck: parts caught on both sides of the other (fingers round a hand) only
+            # swap sides along each way out; apart along the normal frees both
+            again = clear_frames(*given, masks, redo, tolerance, iterations, refine, normal,
+                                 180.0)
+            if again[2] < push.depth:
+                return again
     if last is not None and push.depth <= tolerance:
         # the deepest vertex decided the move, and the rest may now stand apart: back
         # off towards where the two still passed through, as far as they stay clear

@@ -103,6 +103,39 @@ def test_clearing_moves_the_frames_until_they_clear():
     assert np.isnan(off)
 
 
+def _fingers_frame(offset):
+    """Two 1 cm cubes, 2.6 cm apart in x: fingers either side of a plate."""
+    parts = [box(np.array([x, 0.0, -0.003]) + offset, (0.01, 0.01, 0.01)) for x in (-0.013, 0.011)]
+    V = np.concatenate([parts[0][0], parts[1][0]])
+    F = np.concatenate([parts[0][1], parts[1][1] + len(parts[0][0])])
+    W = np.zeros((len(V), 2))
+    W[:, 1] = 1.0
+    return Frame(V, F, W, Pose(np.zeros(3), np.zeros((2, 3))))
+
+
+def test_fingers_caught_either_side_separate_along_the_normal():
+    # a 2 cm plate (x in ±1 cm, top at z = 0); the fingers overlap its sides by 2 and 4 mm and
+    # its top by 8 mm: each way out is sideways, and each sideways move catches the other finger
+    plate = _box_frame((0.0, 0.0, -0.05), (0.02, 0.1, 0.1))
+    made = [(type("S", (), {"frame": plate})(), 0.0),
+            (type("S", (), {"frame": _fingers_frame(np.zeros(3))})(), 0.0)]
+
+    def redo(k, target):
+        frame = _box_frame(np.array([0.0, 0, -0.05]) + target, (0.02, 0.1, 0.1)) if k == 0 \
+            else _fingers_frame(target)
+        return (type("S", (), {"frame": frame})(), 0.0)
+
+    out, targets, depth = clear_frames(made, [np.zeros(3), np.zeros(3)],
+                                       lambda k, f: (_all(f), _all(f)), redo, iterations=12,
+                                       normal=np.array([0.0, 0.0, 1.0]))
+    assert depth <= 1e-3 and penetration(out[0][0].frame, out[1][0].frame)[0] <= 1e-3
+    lift = targets[1] - targets[0]
+    assert 0.008 <= lift[2] <= 0.0115  # up out of the plate, just clear of its top
+    _, _, stuck = clear_frames(made, [np.zeros(3), np.zeros(3)],
+                               lambda k, f: (_all(f), _all(f)), redo, iterations=12)
+    assert stuck > 1e-3  # along each way out, the fingers only swap sides
+
+
 def test_only_the_arm_ik_turns_is_movable(chain):
     V, F = box((1.5, 0, 0), (3.0, 0.1, 0.1), subdivisions=2)
     W = np.zeros((len(V), 4))
