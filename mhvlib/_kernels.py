@@ -20,7 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["chain_point_jacobian", "ik_dls", "row_argmax", "skin_csr", "skin_dense"]
+__all__ = ["chain_point_jacobian", "faces_touching", "ik_dls", "in_box", "row_argmax",
+           "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -315,3 +316,37 @@ def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damp
         best[:, :] = rots
     rots[:, :] = best
     return best_r, it
+
+
+@_jit
+def signed_volume(V, F):  # pragma: no cover - compiled
+    """Six times the volume a triangle mesh encloses, signed by its orientation:
+    ``Σ_f v_0 · (v_1 × v_2)`` over the faces ``F (m, 3) int`` of ``V (n, 3) float``."""
+    total = 0.0
+    for f in range(F.shape[0]):
+        a, b, c = F[f, 0], F[f, 1], F[f, 2]
+        total += (V[a, 0] * (V[b, 1] * V[c, 2] - V[b, 2] * V[c, 1])
+                  + V[a, 1] * (V[b, 2] * V[c, 0] - V[b, 0] * V[c, 2])
+                  + V[a, 2] * (V[b, 0] * V[c, 1] - V[b, 1] * V[c, 0]))
+    return total
+
+
+@_jit
+def in_box(V, lo, hi):  # pragma: no cover - compiled
+    """``(n,) bool``: the points of ``V (n, 3)`` with ``lo <= v <= hi`` in every coordinate."""
+    n = V.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        out[i] = (lo[0] <= V[i, 0] <= hi[0] and lo[1] <= V[i, 1] <= hi[1]
+                  and lo[2] <= V[i, 2] <= hi[2])
+    return out
+
+
+@_jit
+def faces_touching(F, mask):  # pragma: no cover - compiled
+    """``(m,) bool``: the faces of ``F (m, 3)`` with at least one vertex in ``mask (n,) bool``."""
+    m = F.shape[0]
+    out = np.zeros(m, dtype=np.bool_)
+    for f in range(m):
+        out[f] = mask[F[f, 0]] or mask[F[f, 1]] or mask[F[f, 2]]
+    return out

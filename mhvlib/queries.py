@@ -28,9 +28,11 @@ __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
 def orientation(vertices: np.ndarray, faces: np.ndarray) -> float:
     """+1 for a mesh whose faces point outwards (positive enclosed volume), else -1."""
-    V, F = np.asarray(vertices, dtype=np.float64), np.asarray(faces, dtype=np.int64)
-    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
-    return 1.0 if vol >= 0 else -1.0
+    from mhvlib._kernels import signed_volume
+
+    V = np.ascontiguousarray(vertices, dtype=np.float64)
+    F = np.ascontiguousarray(faces, dtype=np.int64)
+    return 1.0 if signed_volume(V, F) >= 0 else -1.0
 
 
 class MeshQuery:

@@ -90,3 +90,26 @@ def test_compiled_ik_reaches_a_reachable_target_within_its_limits(chain, random_
     assert np.all(q >= chain.lower - 1e-12) and np.all(q <= chain.upper + 1e-12)
     reached = chain.fk_pose(res.pose)[chain.n_joints - 1, :3, 3]
     assert np.linalg.norm(reached - goal) == pytest.approx(res.residual, abs=1e-12)
+
+
+def test_signed_volume_is_six_times_the_enclosed_volume_with_its_orientation():
+    from data_synth.toy import box
+
+    V, F = box((0.3, -0.2, 0.1), (0.2, 0.3, 0.4), subdivisions=2)
+    expected = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+    assert K.signed_volume(V, F) == pytest.approx(expected, rel=1e-12)
+    assert K.signed_volume(V, F) == pytest.approx(6 * 0.2 * 0.3 * 0.4, rel=1e-9)
+    assert K.signed_volume(V, F[:, ::-1].copy()) == pytest.approx(-expected, rel=1e-12)
+
+
+def test_box_and_face_masks_equal_numpys():
+    rng = np.random.default_rng(1)
+    V = rng.uniform(-1, 1, size=(2000, 3))
+    lo, hi = np.array([-0.3, -0.5, 0.0]), np.array([0.4, 0.2, 0.9])
+    inside = K.in_box(V, lo, hi)
+    np.testing.assert_array_equal(inside, np.all((V >= lo) & (V <= hi), axis=1))
+    assert 0 < inside.sum() < len(V)
+    F = rng.integers(0, len(V), size=(3000, 3))
+    np.testing.assert_array_equal(K.faces_touching(F, inside), inside[F].any(axis=1))
+    corner = np.array([[-0.3, -0.5, 0.0], [0.4, 0.2, 0.9]])  # on the box: inside
+    assert K.in_box(corner, lo, hi).all()

@@ -73,12 +73,13 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     import igl
     from scipy.spatial import cKDTree
 
+    from mhvlib._kernels import faces_touching, in_box
+
     points = np.asarray(points, dtype=np.float64)
     inside = np.zeros(len(points), dtype=bool)
     if not len(points):
         return inside, frame.faces[:0]
-    box = np.all((frame.vertices >= points.min(0) - reach)
-                 & (frame.vertices <= points.max(0) + reach), axis=1)
+    box = in_box(frame.vertices, points.min(0) - reach, points.max(0) + reach)
     if not box.any():
         return inside, frame.faces[:0]
     d, _ = cKDTree(frame.vertices[box]).query(points, distance_upper_bound=reach)
@@ -86,8 +87,7 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     if not len(near):
         return inside, frame.faces[:0]
     lo, hi = points[near].min(0) - reach, points[near].max(0) + reach
-    close = np.all((frame.vertices >= lo) & (frame.vertices <= hi), axis=1)
-    patch = frame.faces[close[frame.faces].any(axis=1)]
+    patch = frame.faces[faces_touching(frame.faces, in_box(frame.vertices, lo, hi))]
     w = (igl.fast_winding_number(frame.vertices, patch, points[near])
          * orientation(frame.vertices, frame.faces))
     inside[near] = w > 0
@@ -166,13 +166,14 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
     """
     import igl
 
+    from mhvlib._kernels import in_box
+
     vec = [np.zeros(3), np.zeros(3)]
     deepest, apart = 0.0, None
     for k in (0, 1):
         p, q = frames[k], frames[1 - k]
         lo, hi = q.vertices.min(0) - tolerance, q.vertices.max(0) + tolerance
-        cand = np.flatnonzero(np.asarray(movable[k])
-                              & np.all((p.vertices >= lo) & (p.vertices <= hi), axis=1))
+        cand = np.flatnonzero(np.asarray(movable[k]) & in_box(p.vertices, lo, hi))
         if not len(cand):
             continue
         inside, faces = points_inside(p.vertices[cand], q, reach)
@@ -237,7 +238,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
     refine : int, default: 5
         Bisection steps back from the last move towards where the two still passed
         through, keeping the closest targets that clear: the deepest vertex decides a
-        move, which may leave the rest of the surfaces apart.
+        move, which may leave the rest of the surfaces apart.  Fewer when the targets
+        are known to within a quarter of ``tolerance``.
     normal : (3,) float, optional
         The pair's contact normal (:func:`pushes`).
     normal_angle : float, default: :data:`NORMAL_ANGLE_DEG`
@@ -297,6 +299,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         # off towards where the two still passed through, as far as they stay clear
         lo, hi = last, targets
         for _ in range(refine):
+            if max(float(np.linalg.norm(x - y)) for x, y in zip(lo, hi)) < 0.25 * tolerance:
+                break  # closer than a quarter of the tolerance: as good as touching
             mid = [0.5 * (x + y) for x, y in zip(lo, hi)]
             trial = [redo(k, mid[k]) if not np.allclose(mid[k], targets[k]) else made[k]
                      for k in (0, 1)]
