@@ -32,6 +32,7 @@ from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.interest import Interest
 from mhvlib.meshing import Grid, contour, submesh
 from mhvlib.segmentation import Segment, line_fit
+from mhvlib.skeleton import Skeleton
 from mhvlib.video import Video3D
 
 __all__ = [
@@ -46,6 +47,7 @@ __all__ = [
     "disc_outline",
     "envelope",
     "face_labels",
+    "still_axis",
     "towards",
 ]
 
@@ -154,8 +156,17 @@ class MHV:
         return float(self.params[-1] - self.params[0])
 
     @property
+    def still(self) -> bool:
+        """The part stays where it is: less than :data:`MIN_AXIS_LENGTH` from first to last
+        disc (its axis is the part's own direction, :func:`still_axis`)."""
+        return self.length < MIN_AXIS_LENGTH
+
+    @property
     def normalized_params(self) -> np.ndarray:
-        """Disc positions along the axis normalised to ``[0, 1]``, ``(N,)``."""
+        """Disc positions along the axis normalised to ``[0, 1]``, ``(N,)``; evenly spaced in
+        time for a :attr:`still` part (its motion along the axis is noise)."""
+        if self.still:
+            return np.linspace(0.0, 1.0, self.n_discs)
         return (self.params - self.params[0]) / self.length
 
     @property
@@ -239,10 +250,16 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
     segment : Segment, optional
         default: the whole video.
 
+    A segment in which the interest point travels less than :data:`MIN_AXIS_LENGTH`
+    along its line (a part that stays where it is: a shoulder being touched) has the
+    part's own direction as axis (:func:`still_axis`): its ``+`` face is the part's
+    far end, ``−`` its root side, ``0`` its sides; its discs are spaced evenly in time
+    (:attr:`MHV.normalized_params`).
+
     Raises
     ------
     VideoError
-        The interest point does not move (no axis) or the segment is outside the video.
+        The segment is outside the video.
     GeometryError
         The interest volume is empty in a frame.
     """
@@ -256,11 +273,10 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
     P = T[:, interest.point_index(sk), :3, 3]
     c, d, _ = line_fit(P)
     t = (P - c) @ d
-    if t[-1] - t[0] < MIN_AXIS_LENGTH:
-        raise VideoError(
-            f"the interest point of {video.name!r} moves {t[-1] - t[0]:.2g} m over frames "
-            f"{seg.start}..{seg.stop}: no motion, so no MHV axis; merge this segment with a "
-            "neighbour or choose other boundaries")
+    if t[-1] - t[0] < MIN_AXIS_LENGTH:  # a part that stays (a shoulder being touched)
+        d = still_axis(sk, interest, T)
+        c = P.mean(axis=0)
+        t = (P - c) @ d
     u, v = _in_plane_basis(d)
     volumes, faces, bones = [], [], []
     for i in seg.frames:
@@ -282,6 +298,34 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
     return MHV(frozen(origin), frozen(d), frozen(u), frozen(v), frozen(t - t[0]), frozen(P),
                tuple(volumes), tuple(faces), frozen(np.arange(seg.start, seg.stop + 1)), palm,
                centre, tuple(bones), palm_bone, hand)
+
+
+def still_axis(skeleton: Skeleton, interest: Interest, transforms: np.ndarray) -> np.ndarray:
+    """The axis of a part that does not move: from where it starts to its interest point.
+
+    The mean over the frames of ``p_int − x_root``, ``x_root`` the first interest
+    bone's joint (the shoulder's clavicle joint to the shoulder joint: outwards; a
+    hand's elbow to its fingertip); when the interest point is that joint (the chest),
+    from it to the mean of its children (up the spine).  Unit ``(3,)``.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    interest : Interest
+    transforms : (F, J, 4, 4) float
+        World transforms of the segment's frames.
+    """
+    root = int(interest.bone_indices(skeleton)[0])
+    tip = interest.point_index(skeleton)
+    X = transforms[:, :, :3, 3]
+    d = (X[:, tip] - X[:, root]).mean(axis=0)
+    if np.linalg.norm(d) < 1e-3:
+        kids = skeleton.children(root)
+        if not len(kids):
+            raise GeometryError(f"the interest {interest.bones} neither moves nor has a bone "
+                                "direction: no MHV axis; give it a bone with a child")
+        d = (X[:, kids].mean(axis=1) - X[:, root]).mean(axis=0)
+    return d / np.linalg.norm(d)
 
 
 def build_mhvs(video: Video3D, interest: Interest, segments: Sequence[Segment]

@@ -134,10 +134,27 @@ def test_envelope_of_a_scenario_segment(handshake_low):
     assert w.min() > 0.5
 
 
+def test_a_part_that_stays_has_its_own_direction_as_axis():
+    # the toy hand held at one place, trembling 0.2 mm: its axis is hand joint -> tip (+x)
+    tremble = np.random.default_rng(0).normal(scale=2e-4, size=(7, 3))
+    still = moving_hand(np.tile([0.0, 0, 1], (7, 1)) + tremble)
+    mhv = build_mhv(still, INTEREST)
+    assert mhv.still and mhv.length < 1e-3
+    np.testing.assert_allclose(mhv.direction, [1.0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(mhv.normalized_params, np.linspace(0, 1, 7))  # evenly in time
+    tip = contact_points(mhv, Face.PLUS).points  # the far end of the box, 10 cm past the joint
+    np.testing.assert_allclose(tip[:, 0], 0.1 + tremble[:, 0], atol=1e-9)
+    back = contact_points(mhv, Face.MINUS).points  # the root side, at the hand joint
+    np.testing.assert_allclose(back[:, 0], tremble[:, 0], atol=1e-9)
+    side = contact_points(mhv, Face.ZERO, np.array([0.0, 1.0, 0.0])).points  # the palm (+y)
+    np.testing.assert_allclose(side[:, 1], 0.02 + tremble[:, 1], atol=1e-9)
+    assert not build_mhv(moving_hand(PATH), INTEREST).still
+
+
 def test_degenerate_input():
     still = moving_hand(np.tile([0.0, 0, 1], (5, 1)))
-    with pytest.raises(VideoError, match="no motion"):
-        build_mhv(still, INTEREST)
+    with pytest.raises(GeometryError, match="neither moves nor has a bone direction"):
+        build_mhv(still, Interest(("tip",)))  # an end site: no bone to point along
     with pytest.raises(MHVError, match="no joint named"):
         build_mhv(moving_hand(PATH), Interest(("wrist",)))
     with pytest.raises(GeometryError, match="empty in frame 0"):

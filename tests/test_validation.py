@@ -48,9 +48,10 @@ def test_videos_the_editor_cannot_use(handshake_low):
     one = sc.a[:1]
     with pytest.raises(VideoError, match="1 frame"):
         edit_pair(one, sc.b, ["C0,0"], [2], sc.interests[0], sc.interests[1])
+    # a performer who stays where it is (a part being touched) has a still MHV: B meets it
     still = sc.a.with_frames([sc.a.frames[0]] * 6)
-    with pytest.raises(VideoError, match="no motion"):
-        edit_pair(still, sc.b, ["C0,0"], [6], sc.interests[0], sc.interests[1], segments_b=[])
+    met = edit_pair(still, sc.b, ["C0,0"], [6], sc.interests[0], sc.interests[1], segments_b=[])
+    assert max(met.contact_gap) < 1e-3 and met.performers[0].parts[0].mhvs[0].still
     # an interest volume that is empty in a frame
     f = sc.a.frames[3]
     W = np.zeros(f.weights.shape)

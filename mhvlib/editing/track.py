@@ -82,8 +82,10 @@ def attached_point(skeleton: Skeleton, pose: Pose, bone: int, local: np.ndarray)
 
 
 def _normalised(params: np.ndarray) -> np.ndarray:
+    from mhvlib.mhv import MIN_AXIS_LENGTH
+
     span = float(params[-1] - params[0])
-    if abs(span) < 1e-12:
+    if span < MIN_AXIS_LENGTH:  # a part that stays: evenly in time (MHV.normalized_params)
         return np.linspace(0.0, 1.0, len(params))
     s = np.maximum.accumulate(np.clip((params - params[0]) / span, 0.0, 1.0))
     s[0], s[-1] = 0.0, 1.0
