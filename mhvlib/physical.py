@@ -19,15 +19,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib._checks import float_array
 from mhvlib.errors import ParameterError
 from mhvlib.naming import find_joint
 from mhvlib.queries import QueryCache
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["FootSkate", "boundary_jerk", "contact_area", "contact_normal_angle", "foot_joints",
-           "foot_skate", "penetrating_fraction", "penetration", "planted_feet", "surface_normal",
-           "video_foot_skate"]
+__all__ = ["FootSkate", "acceleration_change", "boundary_jerk", "contact_area",
+           "contact_normal_angle", "foot_joints", "foot_skate", "penetrating_fraction",
+           "penetration", "planted_feet", "surface_normal", "video_foot_skate"]
 
 FLOOR_BAND = 0.05
 """Metres above the floor within which a foot is planted."""
@@ -135,6 +136,29 @@ def foot_skate(positions: np.ndarray, floor: float | None = None,
     return FootSkate(float(skating.mean()), float(moved.max()), ground, below)
 
 
+def acceleration_change(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How much a trajectory's acceleration changes around each frame.
+
+    .. math::  j_k = \\lVert a_{k+1} - a_{k-1} \\rVert,\\quad a_k = p_{k+1} - 2 p_k + p_{k-1}
+
+    Parameters
+    ----------
+    points : (F, 3) float
+
+    Returns
+    -------
+    frames : (F - 4,) int64
+        The frames ``2 .. F - 3`` where it is defined (empty for fewer than 5 frames).
+    change : (F - 4,) float64
+        ``j_k``, metres per frame².
+    """
+    P = float_array(points, (None, 3), "points")
+    if len(P) < 5:
+        return np.zeros(0, dtype=np.int64), np.zeros(0)
+    a = P[2:] - 2 * P[1:-1] + P[:-2]  # a[i] is the acceleration at frame i + 1
+    return np.arange(2, len(P) - 2), np.linalg.norm(a[2:] - a[:-2], axis=1)
+
+
 def boundary_jerk(points: np.ndarray, boundaries: Sequence[int]) -> tuple[float, float]:
     """The largest acceleration change at the boundaries and inside the segments.
 
@@ -160,12 +184,9 @@ def boundary_jerk(points: np.ndarray, boundaries: Sequence[int]) -> tuple[float,
     >>> [round(x, 3) for x in boundary_jerk(P, [4])]  # accelerate, then coast from frame 4
     [2.0, 1.0]
     """
-    P = np.asarray(points, dtype=np.float64)
-    if len(P) < 5:
+    frames, change = acceleration_change(points)
+    if not len(frames):
         return 0.0, 0.0
-    a = P[2:] - 2 * P[1:-1] + P[:-2]  # a[i] is the acceleration at frame i + 1
-    change = np.linalg.norm(a[2:] - a[:-2], axis=1)  # at frames 2 .. F-3
-    frames = np.arange(2, len(P) - 2)
     at = np.isin(frames, np.asarray(boundaries, dtype=np.int64))
     jumps = change[at]
     rest = change[~at]

@@ -56,6 +56,17 @@ def test_a_foot_under_the_given_floor_is_measured_and_planted_frames_are_found()
         planted_feet(np.zeros((3, 2)))
 
 
+def test_a_cubic_path_changes_its_acceleration_evenly():
+    from mhvlib.physical import acceleration_change
+
+    t = np.arange(9.0)
+    frames, change = acceleration_change(np.stack([t**3, 0 * t, 0 * t], axis=1))
+    np.testing.assert_array_equal(frames, np.arange(2, 7))
+    np.testing.assert_allclose(change, 12.0)  # a = 6 t per frame²: a(k+1) - a(k-1) = 12
+    frames, change = acceleration_change(np.zeros((4, 3)))  # too short: defined nowhere
+    assert len(frames) == len(change) == 0
+
+
 def test_acceleration_jumps_are_found_where_segments_meet():
     t = np.arange(12.0)
     smooth = np.stack([0.5 * t**2, 0 * t, 0 * t], axis=1)  # constant acceleration

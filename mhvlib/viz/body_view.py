@@ -1,4 +1,5 @@
-"""How the edited bodies behave: the feet seen from above (docs/method.md §6, the measures).
+"""How the edited bodies behave: the feet seen from above, the jerk where segments meet
+(docs/method.md §6, the measures).
 
 The numbers are :mod:`mhvlib.physical`'s; a picture shows where a planted foot
 slid, and whether the edit's feet follow the input's.  The bodies passing into
@@ -10,11 +11,19 @@ from __future__ import annotations
 from mhvlib.editing.pipeline import EditResult
 from mhvlib.errors import ParameterError
 from mhvlib.metrics import retimed_input
-from mhvlib.physical import FLOOR_BAND, foot_joints, foot_skate, planted_feet
+from mhvlib.physical import (
+    FLOOR_BAND,
+    acceleration_change,
+    boundary_jerk,
+    foot_joints,
+    foot_skate,
+    planted_feet,
+)
 
-__all__ = ["plot_feet"]
+__all__ = ["plot_boundary_jerk", "plot_feet"]
 
 FOOT_COLOURS = ("#1f77b4", "#d62728")
+PERFORMER_COLOURS = ("#1f77b4", "#ff7f0e")
 
 
 def plot_feet(result: EditResult, end: int = 0, ax=None):
@@ -71,6 +80,58 @@ def plot_feet(result: EditResult, end: int = 0, ax=None):
     ax.set_title(f"{edited.name}: feet from above (dots: within {FLOOR_BAND * 100:.0f} cm "
                  "of the floor)", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_boundary_jerk(result: EditResult, ax=None):
+    """The interest point's acceleration change per output frame, per performer, with the
+    segment boundaries marked: a jump where segments meet stands out of the rest.
+
+    The curve is :func:`mhvlib.physical.acceleration_change` of each performer's interest
+    point; the boundaries are dotted verticals with their values as dots (red when above
+    the largest inside the segments, the dashed line of the same colour); the legend gives
+    each performer's ratio, the verdict's ``boundary jerk``.
+
+    Parameters
+    ----------
+    result : EditResult
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from mhvlib.segmentation import interest_trajectory
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(8, 3.6))
+    else:
+        fig = ax.figure
+    bounds = np.array([s.start for s in result.segments[1:]], dtype=np.int64)
+    for b in bounds:
+        ax.axvline(b, color="grey", ls=":", lw=0.8)
+    for k, (video, interest) in enumerate(zip(result.edited, result.interests)):
+        c = PERFORMER_COLOURS[k % len(PERFORMER_COLOURS)]
+        frames, change = acceleration_change(interest_trajectory(video, interest))
+        at, inside = boundary_jerk(interest_trajectory(video, interest), bounds)
+        ratio = at / max(inside, 1e-12)
+        ax.plot(frames, change * 1e3, color=c, lw=1.2,
+                label=f"{video.name}: boundaries {ratio:.2f}x the largest inside")
+        ax.axhline(inside * 1e3, color=c, ls="--", lw=0.8)
+        hit = np.isin(frames, bounds)
+        over = change[hit] > inside
+        ax.scatter(frames[hit][~over], change[hit][~over] * 1e3, s=18, color=c, zorder=3)
+        ax.scatter(frames[hit][over], change[hit][over] * 1e3, s=30, color="red", zorder=4)
+    ax.set_xlabel("output frame (dotted: segment boundaries)")
+    ax.set_ylabel("acceleration change, mm / frame²")
+    ax.set_title("interest point: |a(k+1) − a(k−1)| (dashed: the largest inside the segments)",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     return fig

@@ -192,6 +192,28 @@ def test_the_feet_seen_from_above_follow_the_edit(handshake_edit):
     plt.close(fig)
 
 
+def test_the_jerk_plot_draws_each_performers_acceleration_change(handshake_edit):
+    import matplotlib.pyplot as plt
+
+    from mhvlib.physical import acceleration_change
+    from mhvlib.segmentation import interest_trajectory
+    from mhvlib.viz import plot_boundary_jerk
+
+    fig = plot_boundary_jerk(handshake_edit)
+    ax = fig.axes[0]
+    for video, interest in zip(handshake_edit.edited, handshake_edit.interests):
+        frames, change = acceleration_change(interest_trajectory(video, interest))
+        curve = np.stack([frames, change * 1e3], 1)
+        assert any(ln.get_xydata().shape == curve.shape and np.allclose(ln.get_xydata(), curve)
+                   for ln in ax.lines)
+    bounds = [s.start for s in handshake_edit.segments[1:]]
+    verticals = [ln for ln in ax.lines if np.ptp(ln.get_xdata()) == 0 and len(ln.get_xdata())]
+    assert sorted({float(ln.get_xdata()[0]) for ln in verticals}) == [float(b) for b in bounds]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert len(labels) == 2 and all("x the largest inside" in t for t in labels)
+    plt.close(fig)
+
+
 def test_a_kept_window_renders_each_picture_anew_and_as_a_new_window_would(handshake_low):
     from mhvlib.viz import FrameRenderer
 
