@@ -117,8 +117,9 @@ def plot_boundary_jerk(result: EditResult, ax=None):
         ax.axvline(b, color="grey", ls=":", lw=0.8)
     for k, (video, interest) in enumerate(zip(result.edited, result.interests)):
         c = PERFORMER_COLOURS[k % len(PERFORMER_COLOURS)]
-        frames, change = acceleration_change(interest_trajectory(video, interest))
-        at, inside = boundary_jerk(interest_trajectory(video, interest), bounds)
+        path = interest_trajectory(video, interest)
+        frames, change = acceleration_change(path)
+        at, inside = boundary_jerk(path, bounds)
         ratio = at / max(inside, 1e-12)
         ax.plot(frames, change * 1e3, color=c, lw=1.2,
                 label=f"{video.name}: boundaries {ratio:.2f}x the largest inside")
