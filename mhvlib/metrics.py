@@ -94,14 +94,10 @@ def baseline_frames(result: EditResult, mode: str) -> tuple[np.ndarray, np.ndarr
     return out[0], out[1]
 
 
-def penetration_depth(a: Frame, b: Frame, margin: float = 0.01,
-                      cache: QueryCache | None = None) -> float:
-    """Deepest vertex of either mesh inside the other, metres (0 when apart).
-
-    Only vertices within ``margin`` of the other mesh's bounding box are
-    tested (the rest cannot be inside); see :func:`mhvlib.physical.penetration`.
-    """
-    return penetration(a, b, margin, cache)[0]
+def penetration_depth(a: Frame, b: Frame, cache: QueryCache | None = None) -> float:
+    """Deepest vertex of either mesh inside the other, metres (0 when apart);
+    see :func:`mhvlib.physical.penetration`."""
+    return penetration(a, b, cache)[0]
 
 
 def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray,

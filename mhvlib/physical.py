@@ -262,8 +262,7 @@ def contact_normal_angle(a: Frame, b: Frame, point_a: np.ndarray, point_b: np.nd
     return float(np.degrees(np.arccos(np.clip(-na @ nb, -1.0, 1.0))))
 
 
-def penetration(a: Frame, b: Frame, margin: float = 0.01,
-                cache: QueryCache | None = None) -> tuple[float, float]:
+def penetration(a: Frame, b: Frame, cache: QueryCache | None = None) -> tuple[float, float]:
     """How deep and how much two meshes pass into each other.
 
     Returns
@@ -273,16 +272,16 @@ def penetration(a: Frame, b: Frame, margin: float = 0.01,
     fraction : float
         Share of both meshes' vertices inside the other.
 
-    Only vertices within ``margin`` of the other mesh's bounding box are
-    tested (the rest cannot be inside); inside is libigl's fast winding number
-    over the whole other mesh, the depth the exact distance to it
-    (:class:`~mhvlib.queries.MeshQuery`; ``cache`` keeps both per frame).
+    Only vertices in the other mesh's bounding box are tested (the rest cannot be
+    inside); inside is libigl's fast winding number over the whole other mesh, the
+    depth the exact distance to it (:class:`~mhvlib.queries.MeshQuery`; ``cache``
+    keeps both per frame).
     """
     cache = cache or QueryCache()
     depth, inside = 0.0, 0
     for p, q in ((a, b), (b, a)):
         query = cache(q)
-        ins = query.vertices_inside(p, margin)
+        ins = query.vertices_inside(p)
         if ins.any():
             d, _, _ = query.squared_distance(p.vertices[ins])
             depth = max(depth, float(np.sqrt(d.max())))

@@ -98,19 +98,19 @@ class MeshQuery:
             return np.zeros(0, dtype=bool)
         return igl.fast_winding_number(self.vertices, self.faces, P) * self.orientation > 0.5
 
-    def vertices_inside(self, frame, margin: float = 0.0) -> np.ndarray:
+    def vertices_inside(self, frame) -> np.ndarray:
         """``(n,) bool``: which of another frame's vertices are inside this mesh (kept).
 
-        Only the vertices within ``margin`` of this mesh's bounding box are tested (the
-        rest cannot be inside); the answer is kept per frame object, so the surface gap
+        Only the vertices in this mesh's bounding box are tested (a closed surface's
+        inside is in its box); the answer is kept per frame object, so the surface gap
         and the penetration of one frame pair share one winding-number evaluation.
         """
         cache = self.__dict__.setdefault("_inside", {})
-        key = (id(frame), float(margin))
+        key = id(frame)
         hit = cache.get(key)
         if hit is None or hit[0] is not frame:
             out = np.zeros(len(frame.vertices), dtype=bool)
-            near = self.near_box(frame.vertices, margin)
+            near = self.near_box(frame.vertices, 0.0)
             if near.any():
                 out[near] = self.inside(frame.vertices[near])
             hit = (frame, out)

@@ -146,8 +146,8 @@ def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
             fa, fb = result.a.frames[k], result.b.frames[k]
             lit, marks = [m[k] for m in masks], None
             if show == "inside":
-                ia = MeshQuery.of(fb).vertices_inside(fa, 0.01)
-                ib = MeshQuery.of(fa).vertices_inside(fb, 0.01)
+                ia = MeshQuery.of(fb).vertices_inside(fa)
+                ib = MeshQuery.of(fa).vertices_inside(fb)
                 lit, marks = None, np.concatenate([fa.vertices[ia], fb.vertices[ib]])
                 title = (f"frame {k}: {len(marks)} vertices inside, "
                          f"{penetration_depth(fa, fb) * 1000:.1f} mm deep")
