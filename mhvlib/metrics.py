@@ -537,16 +537,29 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
     return out
 
 
-def contact_gaps(result: EditResult, lateral: object | None = None) -> dict[str, np.ndarray]:
+def contact_gaps(result: EditResult, lateral: object | None = None,
+                 originals: dict | None = None) -> dict[str, np.ndarray]:
     """Contact gap per contact frame for the edit and both baselines, metres (fast).
 
     The contact points only (no surface queries): what an interactive view
     redraws on every change.  Keys: ``"after"``, ``"simultaneous"``,
-    ``"duration_matched"``.
+    ``"duration_matched"``.  ``originals`` keeps :func:`original_contact_points` across
+    calls: they depend on the placement, the commands and the contact normals, not on the
+    disc counts, so a view redrawn after an ``N_i`` change finds them there.
     """
     cf = result.contact_frames
     out = {"after": result.contact_gap}
-    cpa, cpb = original_contact_points(result, lateral)
+    if originals is None or lateral is not None:
+        cpa, cpb = original_contact_points(result, lateral)
+    else:
+        key = (tuple(str(c) for c in result.commands), result.position.transform.tobytes(),
+               tuple(e.normal.tobytes() for e in result.segment_edits),
+               tuple(id(p) for p in result.performers))
+        if key not in originals:
+            if len(originals) >= 16:  # a panel's recent choices, not its whole history
+                originals.clear()
+            originals[key] = original_contact_points(result)
+        cpa, cpb = originals[key]
     for mode in PLAYBACK:
         fa, fb = baseline_frames(result, mode)
         out[mode] = np.linalg.norm(cpa[fa][cf] - cpb[fb][cf], axis=1)

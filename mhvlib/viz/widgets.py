@@ -139,13 +139,14 @@ class PanelState:
     verdict: object = None
 
 
-def apply_controls(editor: Editor, controls: Controls, base: EditParams | None = None
-                   ) -> PanelState:
+def apply_controls(editor: Editor, controls: Controls, base: EditParams | None = None,
+                   originals: dict | None = None) -> PanelState:
     """Run the edit for ``controls``, reusing every stage the change leaves valid.
 
     Never raises for a user's choice: an :class:`~mhvlib.errors.MHVError`
     (e.g. two faces that cannot touch) comes back as ``error`` text, so the
-    panel can say what is wrong and keep the last good views.
+    panel can say what is wrong and keep the last good views.  ``originals`` keeps the
+    captured contact points between calls (:func:`mhvlib.metrics.contact_gaps`).
     """
     from mhvlib.metrics import contact_gaps
     from mhvlib.verdict import verdict
@@ -156,7 +157,7 @@ def apply_controls(editor: Editor, controls: Controls, base: EditParams | None =
     except MHVError as exc:
         return PanelState(controls, None, f"cannot edit: {exc}", tuple(editor.ran), {},
                           str(exc))
-    gaps = contact_gaps(result)
+    gaps = contact_gaps(result, originals=originals)
     quick = verdict(result, surfaces=False)  # the surface queries are left to the report
     lines = [" ; ".join(f"segment {i + 1}: {c} ({c.kind}), N = {n}"
                         for i, (c, n) in enumerate(zip(cmds, controls.disc_counts))),
@@ -190,7 +191,8 @@ def text_html(text: str) -> str:
 
 def _png(fig, close: bool = True) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90)
+    # zlib level 1: a local view's PNG is encoded several times faster, about 1.3x larger
+    fig.savefig(buf, format="png", dpi=90, pil_kwargs={"compress_level": 1})
     if close:
         import matplotlib.pyplot as plt
 
@@ -272,6 +274,7 @@ class EditorPanel:
         # again, the 3D view keeps its window (a new one costs ~3x a render)
         self._figures: dict[str, object] = {}
         self._window = FrameRenderer(size)
+        self._originals: dict = {}  # the captured contact points, kept across N_i changes
         self.state = self.update()
 
     def controls(self) -> Controls:
@@ -310,7 +313,7 @@ class EditorPanel:
 
     def update(self) -> PanelState:
         """Apply the widgets' controls and redraw (what every control change calls)."""
-        state = apply_controls(self.editor, self.controls(), self.base)
+        state = apply_controls(self.editor, self.controls(), self.base, self._originals)
         self.edits += 1
         state = replace(state, text=f"{state.text}\nedits run: {self.edits}")
         if state.result is None:  # refused: say so, and mark the views as the last good edit's

@@ -13,6 +13,24 @@ def editor(handshake_low):
     return Editor.from_videos(sc.videos, sc.interests, sc.lateral)
 
 
+def test_kept_captured_contact_points_give_the_same_gaps(handshake_low):
+    from mhvlib.metrics import contact_gaps
+
+    sc = handshake_low
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)  # its own cache
+    kept = {}
+    for ns in ((13, 11), (13, 12), (14, 12)):  # N_i changes: the captured points stay
+        st = apply_controls(editor, Controls(ns, (("0", "0"), ("0", "0"))), originals=kept)
+        fresh = contact_gaps(st.result)
+        for mode, gaps in fresh.items():
+            np.testing.assert_array_equal(st.gaps[mode], gaps)
+    assert len(kept) == 1
+    st = apply_controls(editor, Controls((13, 12), (("0", "+"), ("0", "-"))), originals=kept)
+    assert len(kept) == 2  # other faces, other contact points
+    np.testing.assert_array_equal(st.gaps["simultaneous"],
+                                  contact_gaps(st.result)["simultaneous"])
+
+
 def test_apply_controls_through_every_control(editor, handshake_low):
     c = controls_for(handshake_low.commands, handshake_low.disc_counts)
     assert c == Controls((13, 11), (("0", "0"), ("0", "0")))
