@@ -305,8 +305,9 @@ def still_axis(skeleton: Skeleton, interest: Interest, transforms: np.ndarray) -
 
     The mean over the frames of ``p_int − x_root``, ``x_root`` the first interest
     bone's joint (the shoulder's clavicle joint to the shoulder joint: outwards; a
-    hand's elbow to its fingertip); when the interest point is that joint (the chest),
-    from it to the mean of its children (up the spine).  Unit ``(3,)``.
+    hand's elbow to its fingertip); when the interest point is that joint, from its
+    parent (the chest: up the spine; a shoulder without clavicle: from the chest out to
+    the shoulder joint), or for a root, to the mean of its children.  Unit ``(3,)``.
 
     Parameters
     ----------
@@ -319,13 +320,18 @@ def still_axis(skeleton: Skeleton, interest: Interest, transforms: np.ndarray) -
     tip = interest.point_index(skeleton)
     X = transforms[:, :, :3, 3]
     d = (X[:, tip] - X[:, root]).mean(axis=0)
-    if np.linalg.norm(d) < 1e-3:
-        kids = skeleton.children(root)
-        if not len(kids):
-            raise GeometryError(f"the interest {interest.bones} neither moves nor has a bone "
-                                "direction: no MHV axis; give it a bone with a child")
+    parent = int(skeleton.parents[root])
+    if np.linalg.norm(d) < 1e-3 and parent >= 0:
+        d = (X[:, tip] - X[:, parent]).mean(axis=0)
+    kids = skeleton.children(root)
+    if np.linalg.norm(d) < 1e-3 and len(kids):
         d = (X[:, kids].mean(axis=1) - X[:, root]).mean(axis=0)
-    return d / np.linalg.norm(d)
+    n = float(np.linalg.norm(d))
+    if n < 1e-3:
+        raise GeometryError(f"the interest {interest.bones} neither moves nor has a bone "
+                            "direction (its point, parent and children coincide): no MHV axis; "
+                            "give it a bone of some length")
+    return d / n
 
 
 def build_mhvs(video: Video3D, interest: Interest, segments: Sequence[Segment]

@@ -153,8 +153,10 @@ def test_a_part_that_stays_has_its_own_direction_as_axis():
 
 def test_degenerate_input():
     still = moving_hand(np.tile([0.0, 0, 1], (5, 1)))
+    # the root, at the hand joint's place: no motion, no parent, a child of length 0
     with pytest.raises(GeometryError, match="neither moves nor has a bone direction"):
-        build_mhv(still, Interest(("tip",)))  # an end site: no bone to point along
+        build_mhv(still, Interest(("root",), point="root"))
+
     with pytest.raises(MHVError, match="no joint named"):
         build_mhv(moving_hand(PATH), Interest(("wrist",)))
     with pytest.raises(GeometryError, match="empty in frame 0"):

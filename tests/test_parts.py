@@ -117,3 +117,21 @@ def test_bad_part_names_say_what_is_known():
     stick = read_bvh(DATA / "pybvh_rotation_first_root.bvh", scale=1.0, up="y").skeleton
     with pytest.raises(SkeletonError, match="no right forearm"):
         find_part(stick, "chest")
+
+
+def test_a_still_shoulder_points_outwards_and_its_top_is_the_side_face_up(handshake_low):
+    from mhvlib.mhv import build_mhv, contact_points
+
+    still = handshake_low.b.with_frames([handshake_low.b.frames[0]] * 5)  # B standing still
+    sk = still.skeleton
+    X = sk.fk_pose(still.frames[0].pose)[:, :3, 3]
+    for part, joint, parent in (("left shoulder", "l_shoulder", "chest"),
+                                ("chest", "chest", "spine")):
+        mhv = build_mhv(still, find_part(sk, part))
+        out = X[sk.index(joint)] - X[sk.index(parent)]
+        assert mhv.still  # no clavicle in this rig: from the parent joint outwards / upwards
+        np.testing.assert_allclose(mhv.direction, out / np.linalg.norm(out), atol=1e-9)
+    top = contact_points(build_mhv(still, find_part(sk, "left shoulder")), "0",
+                         np.array([0.0, 0.0, 1.0])).points
+    assert np.all(top[:, 2] > X[sk.index("l_shoulder"), 2])  # on the shoulder, above its joint
+    assert np.all(np.linalg.norm(top - X[sk.index("l_shoulder")], axis=1) < 0.08)
