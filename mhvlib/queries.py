@@ -78,8 +78,10 @@ class MeshQuery:
 
     def near_box(self, points: np.ndarray, margin: float) -> np.ndarray:
         """``(k,) bool``: points within ``margin`` of the bounding box (the rest cannot touch)."""
+        from mhvlib._kernels import in_box
+
         lo, hi = self.box
-        return np.all((points >= lo - margin) & (points <= hi + margin), axis=1)
+        return in_box(np.ascontiguousarray(points, dtype=np.float64), lo - margin, hi + margin)
 
     def squared_distance(self, points: np.ndarray
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -121,7 +121,7 @@ def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
     image : (height, n · width, 3) uint8
     """
     from mhvlib.metrics import penetration_depth
-    from mhvlib.queries import MeshQuery
+    from mhvlib.queries import QueryCache
     from mhvlib.viz.render import side_view
 
     if show not in ("interest", "inside"):
@@ -146,11 +146,11 @@ def contact_closeups(result: EditResult, n: int = 4, radius: float = 0.15,
             fa, fb = result.a.frames[k], result.b.frames[k]
             lit, marks = [m[k] for m in masks], None
             if show == "inside":
-                ia = MeshQuery.of(fb).vertices_inside(fa)
-                ib = MeshQuery.of(fa).vertices_inside(fb)
+                cache = QueryCache()  # the dots and the depth: one inside test each way
+                ia, ib = cache(fb).vertices_inside(fa), cache(fa).vertices_inside(fb)
                 lit, marks = None, np.concatenate([fa.vertices[ia], fb.vertices[ib]])
                 title = (f"frame {k}: {len(marks)} vertices inside, "
-                         f"{penetration_depth(fa, fb) * 1000:.1f} mm deep")
+                         f"{penetration_depth(fa, fb, cache) * 1000:.1f} mm deep")
             else:
                 gap = float(np.linalg.norm(result.points[0][k] - result.points[1][k])) * 1000
                 title = f"frame {k}: points {gap:.1f} mm apart"
