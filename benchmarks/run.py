@@ -231,16 +231,17 @@ def bench_edit(quick: bool, repeat: int) -> float:
         "surface gap, penetration, contact area; search trees kept per frame")
     per_frame = t_edit / len(r.a)
 
-    # clearance (docs/method.md §5.5): the same edit with hands moved out of each other
-    from mhvlib.editing import EditParams
-    from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
+    # the physical edit (docs/method.md §5.5-5.6): the same edit with hands moved out of each
+    # other and the palms turned to face, as plans and `mhv edit` run it
+    from mhvlib.editing.result import physical_params
 
-    cleared = EditParams(clearance_iter=PHYSICAL_CLEARANCE_ITER)
+    cleared = physical_params()
     t_clear = median_time(lambda: edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts,
                                             sc.interests[0], sc.interests[1], params=cleared),
                           max(1, repeat // 2), warmup=0)
-    row("edit_pair handshake with clearance", t_clear, t_clear / t_edit,
-        "<= 1.3x without", t_clear / t_edit <= 1.3, "ratio: time with / without clearance")
+    row("edit_pair handshake with clearance and facing", t_clear, t_clear / t_edit,
+        "<= 1.3x without", t_clear / t_edit <= 1.3,
+        "ratio: time of the physical edit (plans, mhv edit) / the paper's")
 
     # 5 interactive update: N_2 changes -> motion + surface of segment 2
     ed = Editor.from_videos(sc.videos, sc.interests)

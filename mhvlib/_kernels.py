@@ -239,23 +239,30 @@ def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damp
     """Damped least squares IK on one chain, projected on box joint limits (docs §5.3 c).
 
     ``rots (c, 3)`` is the chain's start (changed in place to the best pose
-    found); ``cols (k,)`` the chain positions of the joints IK may turn (each
+    found); ``local (P, 3)`` points fixed to the chain's last joint are driven
+    onto ``target (P, 4)``: a world position and the weight of that point's
+    residual (one point: plain IK; a second point a lever's length along a
+    direction of the bone: that direction aligned as well, docs §5.6).
+    ``cols (k,)`` are the chain positions of the joints IK may turn (each
     ``>= 0``), ``lo``/``hi (3k,)`` their limits.  Each iteration solves
-    ``(J_f^T J_f + λ² I) dq_f = J_f^T e`` over the free components (not pinned,
-    not pushed against a limit), caps ``|dq|_∞`` at ``step``, clips to the limits.
+    ``(J_f^T W² J_f + λ² I) dq_f = J_f^T W² e`` over the free components (not
+    pinned, not pushed against a limit), caps ``|dq|_∞`` at ``step``, clips to
+    the limits.
 
     Returns
     -------
     residual : float
-        The best distance to ``target`` found.
+        The best weighted residual ``sqrt(Σ_p w_p² |e_p|²)`` found (one point of
+        weight 1: its distance to the target).
     iterations : int
     """
     k = cols.shape[0]
     n = 3 * k
-    J = np.empty((3, n + 3))
+    P = local.shape[0]
+    J = np.empty((P, 3, n + 3))
     best_r = np.inf
     best = rots.copy()
-    e = np.empty(3)
+    e = np.empty((P, 3))
     g = np.empty(n)
     q = np.empty(n)
     free = np.empty(n, dtype=np.bool_)
@@ -264,10 +271,14 @@ def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damp
     idx = np.empty(n, dtype=np.int64)
     it = 0
     for it in range(1, max_iter + 1):  # noqa: B007
-        p = chain_point_jacobian(root, offsets, rots, local, cols, J)
-        for a in range(3):
-            e[a] = target[a] - p[a]
-        r = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        r2 = 0.0
+        for i in range(P):
+            p = chain_point_jacobian(root, offsets, rots, local[i], cols, J[i])
+            w2 = target[i, 3] * target[i, 3]
+            for a in range(3):
+                e[i, a] = target[i, a] - p[a]
+                r2 += w2 * e[i, a] * e[i, a]
+        r = math.sqrt(r2)
         if r < best_r:
             best_r = r
             best[:, :] = rots
@@ -276,7 +287,11 @@ def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damp
         m = 0
         for c in range(n):
             q[c] = rots[cols[c // 3], c % 3]
-            g[c] = J[0, c] * e[0] + J[1, c] * e[1] + J[2, c] * e[2]
+            s = 0.0
+            for i in range(P):
+                w2 = target[i, 3] * target[i, 3]
+                s += w2 * (J[i, 0, c] * e[i, 0] + J[i, 1, c] * e[i, 1] + J[i, 2, c] * e[i, 2])
+            g[c] = s
             free[c] = (hi[c] > lo[c]) and not (
                 (q[c] <= lo[c] + 1e-12 and g[c] < 0) or (q[c] >= hi[c] - 1e-12 and g[c] > 0))
             if free[c]:
@@ -289,7 +304,11 @@ def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damp
                 b[u] = g[cu]
                 for v in range(u + 1):
                     cv = idx[v]
-                    s = J[0, cu] * J[0, cv] + J[1, cu] * J[1, cv] + J[2, cu] * J[2, cv]
+                    s = 0.0
+                    for i in range(P):
+                        s += target[i, 3] * target[i, 3] * (
+                            J[i, 0, cu] * J[i, 0, cv] + J[i, 1, cu] * J[i, 1, cv]
+                            + J[i, 2, cu] * J[i, 2, cv])
                     if u == v:
                         s += damping * damping
                     A[u, v] = s
@@ -309,8 +328,12 @@ def ik_dls(root, offsets, rots, local, cols, lo, hi, target, tol, max_iter, damp
         for c in range(n):
             v = q[c] + dq[c]
             rots[cols[c // 3], c % 3] = min(max(v, lo[c]), hi[c])
-    p = chain_point_jacobian(root, offsets, rots, local, cols, J)
-    r = math.sqrt((target[0] - p[0]) ** 2 + (target[1] - p[1]) ** 2 + (target[2] - p[2]) ** 2)
+    r2 = 0.0
+    for i in range(P):
+        p = chain_point_jacobian(root, offsets, rots, local[i], cols, J[i])
+        for a in range(3):
+            r2 += target[i, 3] * target[i, 3] * (target[i, a] - p[a]) ** 2
+    r = math.sqrt(r2)
     if r < best_r:
         best_r = r
         best[:, :] = rots

@@ -141,7 +141,7 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
                    gif: bool, separately: bool = False) -> dict:
     from data_synth import scenarios  # the CLI is the one place mhvlib reaches data_synth
     from mhvlib.editing import EditParams, edit_pair
-    from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
+    from mhvlib.editing.result import physical_params
     from mhvlib.io import atomic_folder
     from mhvlib.metrics import edit_report
     from mhvlib.verdict import verdict
@@ -161,8 +161,9 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     skip = name in SKIP_POSTURE or sc.skip_posture
     result = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
                        sc.lateral, sc.segments[0], sc.segments[1],
-                       params=EditParams(skip_posture=skip, clearance_iter=(
-                           PHYSICAL_CLEARANCE_ITER if key in REAL else 0)),  # the paper's: 0
+                       params=(physical_params(skip_posture=skip) if key in REAL
+                               else EditParams(skip_posture=skip)),  # the paper's edit
+
                        progress=lambda m: _progress(f"[{key}] {m}"))
     _progress(f"[{key}] measuring the edit and both baselines")
     t = time.perf_counter()
@@ -371,7 +372,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_edit(args: argparse.Namespace) -> int:
-    from mhvlib.editing import EditParams, edit_pair
+    from mhvlib.editing import edit_pair
+    from mhvlib.editing.result import physical_params
     from mhvlib.io import atomic_folder, write_text_atomic
     from mhvlib.metrics import edit_report
     from mhvlib.plan import edit_plan, load_plan
@@ -392,7 +394,7 @@ def _cmd_edit(args: argparse.Namespace) -> int:
     if out.exists() and not args.overwrite:
         raise MHVError(f"{out} exists; pass --overwrite to replace it")
     videos = _takes(args)
-    params = EditParams(skip_posture=args.skip_posture)
+    params = physical_params(args.clearance, args.facing, skip_posture=args.skip_posture)
 
     def progress(message: str) -> None:
         _progress(f"[edit] {message}")
@@ -495,7 +497,7 @@ def _take_arguments(e: argparse.ArgumentParser, resolution: float = 60.0) -> Non
 
 
 def _parser() -> argparse.ArgumentParser:
-    from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
+    from mhvlib.editing.result import FACING, PHYSICAL_CLEARANCE_ITER
     from mhvlib.templates import TEMPLATES
 
     interactions = [name.replace(" ", "-") for name in TEMPLATES]
@@ -537,6 +539,9 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--clearance", type=int, default=PHYSICAL_CLEARANCE_ITER, metavar="ROUNDS",
                    help="rounds per frame that move a hand out of the other body "
                         f"(docs/method.md §5.5; default: {PHYSICAL_CLEARANCE_ITER}, 0: off)")
+    e.add_argument("--facing", type=float, default=0.0, metavar="WEIGHT",
+                   help="weight that turns the touching surfaces to face each other, e.g. "
+                        f"{FACING:g} (docs/method.md §5.6; default: 0, off)")
     e.add_argument("--strict", action="store_true",
                    help="exit with status 1 when the verdict is not good")
     e.add_argument("--threshold", action="append", default=None, metavar="NAME=VALUE",

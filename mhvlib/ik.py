@@ -3,7 +3,11 @@
 Damped least squares on the analytic positional Jacobian of
 :meth:`mhvlib.skeleton.Skeleton.jacobian`, projected onto the joint limits
 after every step (joints at a limit stop contributing in that direction);
-the iteration is compiled (:func:`mhvlib._kernels.ik_dls`).
+the iteration is compiled (:func:`mhvlib._kernels.ik_dls`).  A direction of
+the bone may be aligned with a world direction as well (``align``: a contact
+normal made to face the partner's, docs/method.md §5.6): a second point a
+lever's length along it is driven too, then the position alone is polished,
+so the point lands exactly and the direction as nearly as the arm allows.
 IK depends on its start (docs/method.md §5.3 c), so the caller passes the start
 pose; an unreachable target ends at the closest pose found, with the
 residual reported rather than an exception.
@@ -21,7 +25,11 @@ from mhvlib._kernels import ik_dls
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 
-__all__ = ["IKResult", "solve_ik"]
+__all__ = ["ALIGN_LEVER", "IKResult", "solve_ik"]
+
+ALIGN_LEVER = 0.1
+"""Metres: how far along an aligned direction its second point lies (``solve_ik(align=)``);
+with weight 1, a 10° misalignment costs what 17 mm of position error costs."""
 
 
 @dataclass(frozen=True)
@@ -55,6 +63,8 @@ def solve_ik(
     damping: float = 1e-2,
     step: float = 1.0,
     local_point: np.ndarray | None = None,
+    align: tuple[np.ndarray, np.ndarray] | None = None,
+    align_weight: float = 1.0,
 ) -> IKResult:
     """Move ``joint`` to ``target`` by turning ``joints``, within the joint limits.
 
@@ -79,6 +89,13 @@ def solve_ik(
     local_point : (3,) float, optional
         Place this point fixed in ``joint``'s frame (e.g. a contact point on
         the palm) instead of the joint itself.
+    align : ((3,) float, (3,) float), optional
+        ``(direction in joint's frame, world direction)``: turn the joint so that
+        the first points along the second as well (the point still lands: the
+        position is polished last).  Lengths do not matter.
+    align_weight : float, default: 1.0
+        Weight of the alignment against the position while both are sought
+        (:data:`ALIGN_LEVER`).
     """
     target = float_array(target, (3,), "target")
     idx = skeleton.indices(joints)
@@ -96,9 +113,30 @@ def solve_ik(
     hi = skeleton.upper[idx[on]].ravel().astype(np.float64)
     chain = skeleton._chain(j)
     rots = np.ascontiguousarray(rot[chain])
-    residual, it = ik_dls(root, skeleton._chain_offsets(j), rots, q_local,
-                          np.ascontiguousarray(cols[on]), lo, hi, target, float(tol),
-                          int(max_iter), float(damping), float(step))
+    offsets, cols = skeleton._chain_offsets(j), np.ascontiguousarray(cols[on])
+    it = 0
+    if align is not None:
+        d_local = _unit(align[0], "align[0]")
+        d_world = _unit(align[1], "align[1]")
+        if not (np.isfinite(align_weight) and align_weight >= 0):
+            raise ParameterError(f"align_weight must be >= 0, got {align_weight!r}")
+        points = np.stack([q_local, q_local + ALIGN_LEVER * d_local])
+        goals = np.array([[*target, 1.0], [*(target + ALIGN_LEVER * d_world),
+                                           float(align_weight)]])
+        _, it = ik_dls(root, offsets, rots, points, cols, lo, hi, goals, float(tol),
+                       int(max_iter), float(damping), float(step))
+    residual, it1 = ik_dls(root, offsets, rots, q_local[None], cols, lo, hi,
+                           np.array([[*target, 1.0]]), float(tol), int(max_iter),
+                           float(damping), float(step))
+    it += it1
     rot[chain] = rots
     return IKResult(start.replace(rotations=rot), float(residual), int(it),
                     bool(residual <= tol))
+
+
+def _unit(v: np.ndarray, name: str) -> np.ndarray:
+    v = float_array(v, (3,), name)
+    norm = float(np.linalg.norm(v))
+    if not norm > 1e-12:
+        raise ParameterError(f"{name} must be a non-zero direction, got {v.tolist()}")
+    return v / norm

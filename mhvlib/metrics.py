@@ -41,6 +41,7 @@ __all__ = [
     "PairMetrics",
     "baseline_frames",
     "contact_gaps",
+    "contact_normal_angles",
     "edit_report",
     "interpolated_original",
     "joint_change_deg",
@@ -431,6 +432,18 @@ def motion_report(result: EditResult) -> dict:
     return {"foot_skate": skate, "boundary_jerk_mm_per_frame2": jerk}
 
 
+def contact_normal_angles(result: EditResult) -> np.ndarray:
+    """Per contact frame of the edit, degrees by which the surface normals at its contact
+    points miss facing each other (:func:`mhvlib.physical.contact_normal_angle`; 0: palm flat
+    on palm), ``(len(result.contact_frames),) float64``."""
+    from mhvlib.physical import contact_normal_angle
+
+    ea, eb = result.edited
+    return np.array([contact_normal_angle(ea.frames[k], eb.frames[k], result.points[0][k],
+                                          result.points[1][k]) for k in result.contact_frames],
+                    dtype=np.float64)
+
+
 def physical_report(result: EditResult, after: PairMetrics | None = None,
                     cache: QueryCache | None = None) -> dict:
     """:func:`motion_report`, plus contact area, penetrating fraction and the angle between
@@ -441,7 +454,7 @@ def physical_report(result: EditResult, after: PairMetrics | None = None,
     :func:`pair_metrics`, when given; the normal angle: 0° when the surfaces face
     each other squarely at the contact points (:mod:`mhvlib.physical`).
     """
-    from mhvlib.physical import contact_area, contact_normal_angle, penetrating_fraction
+    from mhvlib.physical import contact_area, penetrating_fraction
 
     ea, eb = result.edited
     cf = result.contact_frames
@@ -453,9 +466,7 @@ def physical_report(result: EditResult, after: PairMetrics | None = None,
         "penetrating_fraction": (after.penetrating.round(6).tolist() if after is not None else
                                  [round(penetrating_fraction(ea.frames[k], eb.frames[k], cache),
                                         6) for k in cf]),
-        "contact_normal_angle_deg": [
-            round(contact_normal_angle(ea.frames[k], eb.frames[k], result.points[0][k],
-                                       result.points[1][k]), 2) for k in cf],
+        "contact_normal_angle_deg": contact_normal_angles(result).round(2).tolist(),
     }
 
 
@@ -494,6 +505,9 @@ def edit_report(result: EditResult, lateral: object | None = None) -> dict:
     over = int(sum(int(x.over_threshold.sum()) for e in result.segment_edits for x in e.ends))
     pos = result.position
     out.update({
+        "params": {"skip_posture": result.params.skip_posture,
+                   "clearance_iter": int(result.params.clearance_iter),
+                   "facing": float(result.params.posture.facing)},
         "max_edge_distortion": round(float(dist.max()), 5),
         "distortion_threshold": result.params.distortion_threshold,
         "frames_over_threshold": over,

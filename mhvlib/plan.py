@@ -33,7 +33,7 @@ import numpy as np
 from mhvlib.contact import Command
 from mhvlib.editing.motion import check_disc_count
 from mhvlib.editing.pipeline import Editor, EditParams, EditResult
-from mhvlib.editing.result import PHYSICAL_CLEARANCE_ITER
+from mhvlib.editing.result import physical_params
 from mhvlib.editing.scene import auto_laterals
 from mhvlib.errors import FormatError, ParameterError, VideoError
 from mhvlib.interest import Interest
@@ -356,8 +356,8 @@ def edit_plan(videos: Sequence[Video3D], plan: Plan, params: EditParams | None =
               progress: Callable[[str], None] | None = None) -> EditResult:
     """Run the edit a plan describes on its takes (docs/method.md §5).
 
-    ``params`` default: :class:`EditParams` with clearance on
-    (``clearance_iter=PHYSICAL_CLEARANCE_ITER``): no hand left inside the other body.
+    ``params`` default: :func:`~mhvlib.editing.result.physical_params`: no hand left inside
+    the other body (§5.5).
 
     Raises
     ------
@@ -382,5 +382,5 @@ def edit_plan(videos: Sequence[Video3D], plan: Plan, params: EditParams | None =
                     for x in plan.lateral)
     ed = Editor.from_videos(videos, plan.interests, lateral, plan.segments, progress)
     if params is None:  # real takes: bodies cleared of each other (docs/method.md §5.5)
-        params = EditParams(clearance_iter=PHYSICAL_CLEARANCE_ITER)
+        params = physical_params()
     return ed.edit(plan.commands, plan.disc_counts, params)

@@ -48,6 +48,11 @@ def test_edit_two_saved_videos(tmp_path, capsys, high_five_low):
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["total_frames"] == 10 and report["after"]["max_contact_gap_mm"] <= 5.0
     assert len(load_video(tmp_path / "out" / "edited_a")) == 10
+    # the physical defaults (clearance on, facing off) reach the edit, and the options change them
+    assert report["params"] == {"skip_posture": True, "clearance_iter": 12, "facing": 0.0}
+    assert main(args + ["--overwrite", "--clearance", "0", "--facing", "10"]) == 0
+    report2 = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report2["params"] == {"skip_posture": True, "clearance_iter": 0, "facing": 10.0}
     # the verdict is in the report and printed; --strict exits 1 on a bad one
     v = report["verdict"]
     assert [c["name"] for c in v["checks"]][:3] == ["contact gap", "surface gap", "penetration"]

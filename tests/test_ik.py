@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from mhvlib.errors import ParameterError
 from mhvlib.ik import solve_ik
 from mhvlib.skeleton import Pose, Skeleton
 
@@ -41,3 +42,47 @@ def test_limits_hold_when_the_target_asks_for_more(arm):
     res = solve_ik(arm, start, "hand", np.array([-0.2, -0.2, 1.25]), ["elbow"])
     assert np.all(res.pose.rotations[2] >= arm.lower[2] - 1e-12)
     assert np.all(res.pose.rotations[2] <= arm.upper[2] + 1e-12)
+
+
+def _hand_axis(arm, pose, local):
+    G = arm.fk_pose(pose)[3]
+    return G[:3, :3] @ local
+
+
+def test_aligned_ik_lands_the_point_and_turns_the_hand(arm):
+    """With the wrist free, a point 5 cm past the hand lands exactly and the hand's x axis
+    points straight up (it points along +x at the start: a 90 degree turn)."""
+    start = Pose(np.zeros(3), np.zeros((4, 3)))
+    local, up = np.array([0.0, 0.0, -0.05]), np.array([0.0, 0.0, 1.0])
+    target = np.array([0.3, -0.1, 1.35])
+    res = solve_ik(arm, start, "hand", target, ["shoulder", "elbow", "hand"], local_point=local,
+                   align=(np.array([2.0, 0.0, 0.0]), 3 * up))  # lengths do not matter
+    G = arm.fk_pose(res.pose)[3]
+    assert res.converged and np.linalg.norm(G[:3, :3] @ local + G[:3, 3] - target) <= 1e-7
+    assert np.degrees(np.arccos(np.clip(G[:3, 0] @ up, -1, 1))) < 0.01
+    plain = solve_ik(arm, start, "hand", target, ["shoulder", "elbow", "hand"],
+                     local_point=local)
+    assert np.degrees(np.arccos(arm.fk_pose(plain.pose)[3, :3, 0] @ up)) > 30
+
+
+def test_aligned_ik_keeps_the_point_when_the_direction_cannot_be_met(arm):
+    """Without a wrist the hand cannot turn its x axis to -x while reaching: the point still
+    lands to 1e-7 m (the position is polished last) and the axis turns only part of the way."""
+    start = Pose(np.zeros(3), np.zeros((4, 3)))
+    target = np.array([0.3, -0.1, 1.35])
+    want = np.array([-1.0, 0.0, 0.0])
+    res = solve_ik(arm, start, "hand", target, ["shoulder", "elbow"],
+                   align=(np.array([1.0, 0.0, 0.0]), want))
+    assert res.converged and res.residual <= 1e-7
+    p = arm.joint_positions(res.pose.root_translation, res.pose.rotations)[3]
+    assert np.linalg.norm(p - target) <= 1e-7
+    plain = solve_ik(arm, start, "hand", target, ["shoulder", "elbow"])
+    assert arm.fk_pose(res.pose)[3, :3, 0] @ want > arm.fk_pose(plain.pose)[3, :3, 0] @ want + 0.1
+
+
+@pytest.mark.parametrize("bad", [np.zeros(3), np.array([np.nan, 0, 1])])
+def test_aligned_ik_refuses_a_direction_that_is_not_one(arm, bad):
+    start = Pose(np.zeros(3), np.zeros((4, 3)))
+    with pytest.raises(ParameterError, match="align"):
+        solve_ik(arm, start, "hand", np.array([0.3, -0.1, 1.35]), ["shoulder", "elbow"],
+                 align=(bad, np.array([0.0, 0, 1])))

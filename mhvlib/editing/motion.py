@@ -55,6 +55,7 @@ __all__ = [
     "disc_energy_system",
     "disc_poses",
     "disc_range",
+    "disc_starts",
     "nearest_discs",
     "optimise_discs",
     "resample",
@@ -410,7 +411,8 @@ def with_delta(pose: Pose, delta: tuple[np.ndarray, np.ndarray]) -> Pose:
 def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
                target: np.ndarray, main: np.ndarray, ik_tol: float = 1e-7,
                ik_iter: int = 200,
-               attachment: tuple[int, np.ndarray] | None = None) -> DiscPose:
+               attachment: tuple[int, np.ndarray] | None = None,
+               align: np.ndarray | None = None) -> DiscPose:
     """The pose of one new disc: IK of the contact point of ``disc`` onto ``target``.
 
     The one place the editors run inverse kinematics (docs/method.md §5.3 c):
@@ -434,19 +436,58 @@ def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
     attachment : (int, (3,) float), optional
         Drive this bone's point instead of the track's at ``disc`` (a source frame from
         outside the segment: its own contact point on its surface).
+    align : (3,) float, optional
+        Turn the track's surface normal at ``disc`` (:attr:`ContactTrack.normals`)
+        towards this world direction as well (facing contact, docs/method.md §5.6);
+        ignored where the track has no normal or the attachment is on another bone.
     """
     bone, local = ((int(track.bones[disc]), track.local[disc]) if attachment is None
                    else (int(attachment[0]), np.asarray(attachment[1], dtype=np.float64)))
+    pair = None
+    if (align is not None and track.normals is not None and bone == int(track.bones[disc])
+            and np.all(np.isfinite(track.normals[disc]))):
+        pair = (track.normals[disc], np.asarray(align, dtype=np.float64))
     res = solve_ik(skeleton, init, bone, target, main, tol=ik_tol, max_iter=ik_iter,
-                   local_point=local)
+                   local_point=local, align=pair)
     return DiscPose(res.pose, int(disc), res.residual, res.iterations, init)
+
+
+def disc_starts(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
+                main: np.ndarray, start: Pose, end: Pose,
+                sub_delta: tuple[np.ndarray, np.ndarray], s: np.ndarray,
+                with_end: bool = True) -> list[tuple[Pose, int]]:
+    """Where IK of every new disc starts, and the original disc it drives (§5.3 c).
+
+    The first disc starts from ``start``, the last (``with_end``) from ``end``, the
+    others from the original frame nearest on the normalised axis, its ``l_main``
+    shifted by the posture edit blended along the segment and ``l_sub`` changed by
+    ``sub_delta``.  Parameters as :func:`disc_poses`.
+    """
+    main = np.asarray(main, dtype=np.int64)
+    d_st = start.rotations[main] - with_delta(originals[0], sub_delta).rotations[main]
+    d_en = end.rotations[main] - with_delta(originals[-1], sub_delta).rotations[main]
+    out = []
+    n = len(s)
+    for k in range(n):
+        if k == 0:
+            out.append((start, 0))
+        elif k == n - 1 and with_end:
+            out.append((end, track.n_discs - 1))
+        else:
+            j = track.nearest_disc(s[k])
+            base = with_delta(originals[j], sub_delta)
+            rot = np.array(base.rotations)
+            rot[main] += (1 - s[k]) * d_st + s[k] * d_en
+            out.append((base.replace(rotations=skeleton.clip(rot)), j))
+    return out
 
 
 def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
                main: np.ndarray, start: Pose, end: Pose,
                sub_delta: tuple[np.ndarray, np.ndarray], s: np.ndarray, targets: np.ndarray,
                fixed_start: bool, ik_tol: float = 1e-7, ik_iter: int = 200,
-               with_end: bool = True) -> list[DiscPose]:
+               with_end: bool = True, align: Sequence[np.ndarray | None] | None = None,
+               starts: Sequence[tuple[Pose, int]] | None = None) -> list[DiscPose]:
     """Poses of the new discs by IK (docs/method.md §5.3 c).
 
     Parameters
@@ -471,25 +512,21 @@ def disc_poses(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrac
     with_end : bool, default: True
         The last given disc is the segment's last (IK starts from ``end``);
         False when the caller solves the last disc itself.
+    align : sequence of (3,) float or None, optional
+        Per disc, the world direction its contact normal turns to (facing contact,
+        :func:`solve_disc`), or None.
+    starts : sequence of (Pose, int), optional
+        :func:`disc_starts` of these arguments, when the caller has them already.
     """
     main = np.asarray(main, dtype=np.int64)
-    d_st = start.rotations[main] - with_delta(originals[0], sub_delta).rotations[main]
-    d_en = end.rotations[main] - with_delta(originals[-1], sub_delta).rotations[main]
+    if starts is None:
+        starts = disc_starts(skeleton, originals, track, main, start, end, sub_delta, s,
+                             with_end)
     out = []
-    n = len(s)
-    for k in range(n):
-        j = track.nearest_disc(s[k])
+    for k, (init, j) in enumerate(starts):
         if k == 0 and fixed_start:
             out.append(DiscPose(start, 0, 0.0, 0, start))
             continue
-        if k == 0:
-            init, j = start, 0
-        elif k == n - 1 and with_end:
-            init, j = end, track.n_discs - 1
-        else:
-            base = with_delta(originals[j], sub_delta)
-            rot = np.array(base.rotations)
-            rot[main] += (1 - s[k]) * d_st + s[k] * d_en
-            init = base.replace(rotations=skeleton.clip(rot))
-        out.append(solve_disc(skeleton, init, track, j, targets[k], main, ik_tol, ik_iter))
+        out.append(solve_disc(skeleton, init, track, j, targets[k], main, ik_tol, ik_iter,
+                              align=None if align is None else align[k]))
     return out

@@ -182,7 +182,7 @@ class Editor:
         # part of posture editing for the cache: same key, and not listed in `ran`
         key = ("boundary", self._posture_key(i, cmds, p))
         if key not in self._cache:
-            self._cache[key] = boundary_stage(self._ends, self._posture(i, cmds, p), p)
+            self._cache[key] = boundary_stage(self._ends, self._posture(i, cmds, p), cmds[i], p)
         return self._cache[key]
 
     def _motion(self, i: int, cmds: tuple[Command, ...], n: int, p: EditParams) -> Stage:

@@ -54,6 +54,7 @@ __all__ = [
     "PostureSide",
     "PostureWeights",
     "edit_posture",
+    "facing_energy",
     "limit_penalty",
     "make_side",
     "pose_change",
@@ -88,6 +89,9 @@ class PostureWeights:
         The joints of ``l_sub`` that may turn; default: :func:`torso_joints`.
     max_iter : int, default: 2000
     gtol : float, default: 1e-5
+    facing : float, default: 0
+        ``λ_f``: weight of the facing terms (the surface normals at the contact points
+        opposed, :func:`facing_energy`, docs/method.md §5.6); 0 is the paper's objective.
     """
 
     lambdas: tuple[float, float, float, float] = (1.0, 1.0, 10.0, 10.0)
@@ -99,13 +103,14 @@ class PostureWeights:
     sub_joints: tuple[str, ...] | None = None
     max_iter: int = 2000
     gtol: float = 1e-5
+    facing: float = 0.0
 
     def __post_init__(self) -> None:
         lam = tuple(float(x) for x in self.lambdas)
         if len(lam) != 4 or any(not np.isfinite(x) or x < 0 for x in lam):
             raise ParameterError(f"lambdas must be four non-negative numbers, got {self.lambdas!r}")
         object.__setattr__(self, "lambdas", lam)
-        for name in ("w_sub", "w_main", "limit_penalty"):
+        for name in ("w_sub", "w_main", "limit_penalty", "facing"):
             v = float(getattr(self, name))
             if not np.isfinite(v) or v < 0:
                 raise ParameterError(f"{name} must be a non-negative number, got {v!r}")
@@ -146,6 +151,9 @@ class PostureSide:
     root_axes : (r,) int64
         Root translation components that may change.
     vary_start, vary_end, vary_sub : bool
+    aims : ((3,) float or None, (3,) float or None)
+        World directions the contact normal at the start and the end disc is turned
+        towards by the facing terms (docs/method.md §5.6), or None (no facing term).
     """
 
     skeleton: Skeleton
@@ -158,6 +166,7 @@ class PostureSide:
     vary_start: bool
     vary_end: bool
     vary_sub: bool
+    aims: tuple = (None, None)
 
     @property
     def n_vars(self) -> int:
@@ -206,12 +215,34 @@ class PostureSide:
 
     def contact(self, x: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray]:
         """Contact point at the start or end disc and its Jacobian ``(3, n_vars)``."""
+        disc = 0 if which == "start" else self.track.n_discs - 1
+        return self._attached(x, which, self.track.local[disc])
+
+    def normal(self, x: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray] | None:
+        """The surface normal at the start or end disc's contact point, world, and its
+        Jacobian ``(3, n_vars)``; None when the track has no normal there.
+
+        A direction fixed to a bone turns with it: ``u = G(q + n) − G(q)`` for the
+        contact point ``q`` and the bone-frame normal ``n``, so its Jacobian is the
+        difference of the two points' (exact: the translation cancels).
+        """
+        normals = self.track.normals
+        disc = 0 if which == "start" else self.track.n_discs - 1
+        if normals is None or not np.all(np.isfinite(normals[disc])):
+            return None
+        q = self.track.local[disc]
+        p1, J1 = self._attached(x, which, q + normals[disc])
+        p0, J0 = self._attached(x, which, q)
+        return p1 - p0, J1 - J0
+
+    def _attached(self, x: np.ndarray, which: str, local: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
         start, end = self.poses(x)
         pose, disc = (start, 0) if which == "start" else (end, self.track.n_discs - 1)
         b = int(self.track.bones[disc])
         wrt = np.concatenate([self.sub, self.main])
         p, Jfull = self.skeleton.point_jacobian(pose.root_translation, pose.rotations, b,
-                                                self.track.local[disc], wrt)
+                                                local, wrt)
         J = np.zeros((3, self.n_vars))
         i = 0
         if self.vary_sub:
@@ -319,18 +350,44 @@ def smoothed_norm(d: np.ndarray, epsilon: float, weight: float = 1.0
     return weight * (r - epsilon), weight * d / r
 
 
+def facing_energy(u: np.ndarray, aim: np.ndarray, weight: float = 1.0
+                  ) -> tuple[float, np.ndarray]:
+    """``weight (1 − u · aim)``: how far a contact normal is from the direction it is turned
+    to, and its gradient in ``u`` (docs/method.md §5.6, eq. 12b).
+
+    0 when the unit vectors agree, ``2 weight`` when opposed; ``weight θ²/2`` for a
+    small angle ``θ`` between them.  The aims of the two ends face each other
+    (:func:`~mhvlib.editing.track.facing_directions`).
+
+    Examples
+    --------
+    >>> e, g = facing_energy(np.array([1.0, 0, 0]), np.array([0.0, 1, 0]), 2.0)
+    >>> e, g.tolist()
+    (2.0, [-0.0, -2.0, -0.0])
+    """
+    u = np.asarray(u, dtype=np.float64)
+    aim = np.asarray(aim, dtype=np.float64)
+    return weight * (1.0 - float(u @ aim)), -weight * aim
+
+
 def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command | str,
                    weights: PostureWeights, epsilon: float | None = None,
                    terms: dict | None = None) -> tuple[float, np.ndarray]:
     """The posture objective of eq. 7-9 (continuous) or 11-12 (instantaneous), and its gradient.
 
-    ``E = Σ_c λ_c e_c + Σ_c P_c + λ3 ρ(v^A_st − v^B_st) + λ4 ρ(v^A_end − v^B_end)``
+    ``E = Σ_c λ_c e_c + Σ_c P_c + λ3 ρ(v^A_st − v^B_st) + λ4 ρ(v^A_end − v^B_end)
+    [+ λ_f Σ_c (1 − n^c_st · t^c_st) + λ_f Σ_c (1 − n^c_end · t^c_end)]``
 
     with ``e_c`` :func:`pose_change`, ``P_c`` :func:`limit_penalty` and ``ρ``
     :func:`smoothed_norm`; the start term only when the command touches at
     the start (``C0,0``, ``C+,−``, ``C−,·``), the end term only when it
     touches at the end.  The contact points ``v_c`` are the sides' tracked
-    points at the first and last disc (:meth:`PostureSide.contact`).
+    points at the first and last disc (:meth:`PostureSide.contact`).  The
+    bracketed facing terms (:func:`facing_energy`) are the project's, not the
+    paper's: with ``weights.facing > 0`` the surface normal ``n^c`` at each
+    contact point (:meth:`PostureSide.normal`) is turned towards its aim ``t^c``
+    (:attr:`PostureSide.aims`, directions that face each other), so the touching
+    surfaces face (docs/method.md §5.6).
 
     Parameters
     ----------
@@ -346,7 +403,8 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
         Smoothing of ``ρ``; default: ``weights.epsilon``.
     terms : dict, optional
         Filled with each term's value: ``"pose 0"``, ``"pose 1"`` (``λ_c e_c``),
-        ``"limits"``, ``"contact start"``, ``"contact end"`` (the used ones), summing to E.
+        ``"limits"``, ``"contact start"``, ``"contact end"``, ``"facing start"``,
+        ``"facing end"`` (the used ones), summing to E.
 
     Returns
     -------
@@ -376,14 +434,25 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
         grads[k] = grads[k] + gp
     for use, lam, which in ((cmd.uses_start, lam_contact[0], "start"),
                             (cmd.uses_end, lam_contact[1], "end")):
-        if not use or lam == 0:
+        if not use:
             continue
-        (va, Ja), (vb, Jb) = (side.contact(xc, which) for side, xc in zip(sides, xs))
-        value, gd = smoothed_norm(va - vb, eps, lam)
-        f += value
-        terms[f"contact {which}"] = value
-        grads[0] += gd @ Ja
-        grads[1] += -gd @ Jb
+        if lam > 0:
+            (va, Ja), (vb, Jb) = (side.contact(xc, which) for side, xc in zip(sides, xs))
+            value, gd = smoothed_norm(va - vb, eps, lam)
+            f += value
+            terms[f"contact {which}"] = value
+            grads[0] += gd @ Ja
+            grads[1] += -gd @ Jb
+        if weights.facing > 0:
+            for k, (side, xc) in enumerate(zip(sides, xs)):
+                aim = side.aims[0 if which == "start" else 1]
+                normal = None if aim is None else side.normal(xc, which)
+                if normal is None:
+                    continue
+                value, gu = facing_energy(normal[0], aim, weights.facing)
+                f += value
+                terms[f"facing {which}"] = terms.get(f"facing {which}", 0.0) + value
+                grads[k] += gu @ normal[1]
     return f, np.concatenate(grads)
 
 

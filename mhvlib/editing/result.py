@@ -24,7 +24,8 @@ from mhvlib.errors import ParameterError
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
-__all__ = ["EditParams", "EditResult", "EndEdit", "SegmentEdit", "output_segments"]
+__all__ = ["FACING", "PHYSICAL_CLEARANCE_ITER", "EditParams", "EditResult", "EndEdit",
+           "SegmentEdit", "output_segments", "physical_params"]
 
 
 @dataclass(frozen=True)
@@ -34,7 +35,10 @@ class EditParams:
     Attributes
     ----------
     posture : PostureWeights
-        Weights of eq. 6-12.
+        Weights of eq. 6-12, and ``facing`` (``λ_f``, eq. 12b): with ``facing > 0``
+        the surface normals at the contact points are turned to face each other in
+        posture editing and in the IK of every disc where the pair touches
+        (docs/method.md §5.6); 0, the default, is the paper's edit.
     skip_posture : bool, default: False
         Skip posture editing (the paper did for the high five).
     motion_lambda : float, default: 0.01
@@ -55,7 +59,8 @@ class EditParams:
         is moved (docs/method.md §5.5).
     clearance_iter : int, default: 0
         Rounds of that per output frame; 0 (the paper's edit) turns it off,
-        :data:`PHYSICAL_CLEARANCE_ITER` (3) is what plans and ``mhv edit`` use.
+        :data:`PHYSICAL_CLEARANCE_ITER` is what plans and ``mhv edit`` use
+        (:func:`physical_params`).
     """
 
     posture: PostureWeights = field(default_factory=PostureWeights)
@@ -95,6 +100,36 @@ class EditParams:
 
 PHYSICAL_CLEARANCE_ITER = 12
 """Rounds of clearance (docs/method.md §5.5) that plans and ``mhv edit`` run by default."""
+
+FACING = 10.0
+"""``λ_f``, the weight of facing contact (docs/method.md §5.6) when it is asked for
+(``physical_params(facing=FACING)``, ``mhv edit --facing 10``).  Off by default: on the blind
+CMU handshake it raised the edit's joint change from 10-13 to 15-24 degrees and left one frame
+of one seed over the distortion threshold, which the edit without it never does."""
+
+
+def physical_params(clearance_iter: int = PHYSICAL_CLEARANCE_ITER, facing: float = 0.0,
+                    **changes) -> EditParams:
+    """The :class:`EditParams` of an edit that should look physically right (plans, ``mhv edit``,
+    the real takes): hands cleared of the other body (§5.5), on top of the paper's edit;
+    with ``facing > 0`` (e.g. :data:`FACING`) the touching surfaces are also turned to face
+    each other (§5.6).
+
+    ``changes``: any other :class:`EditParams` field; a ``posture`` given keeps its own
+    weights and takes ``facing`` from here.
+
+    Examples
+    --------
+    >>> p = physical_params(skip_posture=True)
+    >>> p.clearance_iter, p.posture.facing, p.skip_posture
+    (12, 0.0, True)
+    >>> physical_params(facing=FACING).posture.facing
+    10.0
+    """
+    from dataclasses import replace
+
+    posture = replace(changes.pop("posture", PostureWeights()), facing=float(facing))
+    return EditParams(posture=posture, clearance_iter=clearance_iter, **changes)
 
 
 @dataclass(frozen=True, eq=False)

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -29,6 +29,7 @@ from mhvlib.editing.motion import (
     DiscResult,
     contact_targets,
     disc_poses,
+    disc_starts,
     optimise_discs,
     solve_disc,
     with_delta,
@@ -38,7 +39,17 @@ from mhvlib.editing.posture import PostureResult, edit_posture, make_side, skip_
 from mhvlib.editing.result import EditParams
 from mhvlib.editing.scene import Part, Performer
 from mhvlib.editing.surface import SurfaceFrame, SurfaceSources
-from mhvlib.editing.track import ContactTrack, attached_point, contact_track, pair_normal, reattach
+from mhvlib.editing.track import (
+    FACING_ELIGIBLE_DEG,
+    ContactTrack,
+    attached_normal,
+    attached_point,
+    contact_track,
+    facing_directions,
+    facing_mismatch,
+    pair_normal,
+    reattach,
+)
 from mhvlib.meshing import submesh
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
@@ -123,6 +134,13 @@ class PostureStage:
     seconds : float
     sides : tuple of PostureSide
         Per end, what posture editing varied (for :func:`~mhvlib.editing.posture.posture_terms`).
+    facing : bool
+        The touching surfaces are turned to face each other in this segment (§5.6): facing
+        is on (``posture.facing > 0``) and the captured normals are off facing by at most
+        :data:`~mhvlib.editing.track.FACING_ELIGIBLE_DEG`.
+    mismatch : float or None
+        Degrees: the captured contact normals' median miss of facing over the touching
+        discs (:func:`~mhvlib.editing.track.facing_mismatch`).
     """
 
     tracks: tuple[ContactTrack, ...]
@@ -136,6 +154,8 @@ class PostureStage:
     first: bool
     seconds: float
     sides: tuple = ()
+    facing: bool = False
+    mismatch: float | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -229,9 +249,26 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
             [*seg.frames, *before, *after], attach))
         tracks.append(tr)
         originals.append(poses)
+    mismatch = facing_mismatch([e.who.video.skeleton for e in ends], originals, tracks, cmd)
+    faced = bool(p.posture.facing > 0 and mismatch is not None
+                 and mismatch <= FACING_ELIGIBLE_DEG)
+    weights = p.posture if faced else replace(p.posture, facing=0.0)
+    if faced:  # each contact normal aimed half way to facing the other's, a bounded turn
+        aims = [[None, None] for _ in sides]
+        for w, use, pose_of, disc in ((0, cmd.uses_start and prev is None, "start", 0),
+                                      (1, cmd.uses_end, "end", -1)):
+            if use:
+                for k, aim in enumerate(facing_directions([
+                        attached_normal(s.skeleton, getattr(s, pose_of), s.track,
+                                        disc % s.track.n_discs) for s in sides])):
+                    aims[k][w] = aim
+        sides = [replace(s, aims=tuple(a)) for s, a in zip(sides, aims)]
     say(f"segment {i + 1} ({cmd}): posture editing"
-        + (" skipped" if p.skip_posture else " (conjugate gradients)"))
-    post = skip_posture(sides) if p.skip_posture else edit_posture(sides, cmd, p.posture)
+        + (" skipped" if p.skip_posture else " (conjugate gradients)")
+        + ("" if not p.posture.facing > 0 or mismatch is None else
+           f"; contact normals {mismatch:.0f}° off facing: "
+           + ("turned to face" if faced else "left as captured")))
+    post = skip_posture(sides) if p.skip_posture else edit_posture(sides, cmd, weights)
     if prev is None:  # the l_sub change of segment 1 holds for every later segment
         deltas = tuple((np.array(d[0]), np.array(d[1])) for d in post.sub_deltas)
         starts = [attached_point(s.skeleton, pose, s.track.bones[0], s.track.local[0])
@@ -248,7 +285,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         starts = [meet, meet.copy()]
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
-                        tuple(sides))
+                        tuple(sides), faced, mismatch)
 
 
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
@@ -278,21 +315,45 @@ def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarr
         if sf.source == aimed:
             break
         aimed = sf.source
-        dp = solve_disc(end.who.video.skeleton, dp.pose, st.tracks[k], gens.disc_of(aimed),
-                        target, end.part.main, p.ik_tol, p.ik_iter, gens.attachment(aimed))
+        sk, tr = end.who.video.skeleton, st.tracks[k]
+        dp = solve_disc(sk, dp.pose, tr, gens.disc_of(aimed), target, end.part.main, p.ik_tol,
+                        p.ik_iter, gens.attachment(aimed),
+                        _held(st, sk, dp.pose, tr, gens.disc_of(aimed)))
         sf = gens.deform(dp.pose, first=aimed)
     return sf, dp.residual
 
 
-def boundary_stage(ends: Sequence[End], st: PostureStage, p: EditParams) -> Stage:
+def _held(st: PostureStage, skeleton, pose: Pose, track: ContactTrack, disc: int):
+    """In a faced segment, the direction a re-solved disc keeps its normal along (the one it
+    has), so that moving its contact point does not turn the hand away (§5.6)."""
+    return attached_normal(skeleton, pose, track, disc) if st.facing else None
+
+
+def _facing(ends: Sequence[End], st: PostureStage, discs: Sequence[int]) -> list:
+    """Per end, the direction its contact normal turns to at one original disc (§5.6): half
+    way to facing the other's, by at most FACING_TURN_DEG from where the capture had it (so
+    posture editing and IK together never turn a hand further than that); Nones when the
+    segment is not faced."""
+    if not st.facing:
+        return [None] * len(ends)
+    return facing_directions([
+        attached_normal(e.who.video.skeleton, with_delta(st.originals[k][d], st.deltas[k]),
+                        st.tracks[k], d) for k, (e, d) in enumerate(zip(ends, discs))])
+
+
+def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditParams
+                   ) -> Stage:
     """The segment's last disc per end (IK from the edited end posture, then its mesh),
-    cleared of penetration (§5.5)."""
+    cleared of penetration (§5.5); where it touches, the normals turned to face (§5.6)."""
     t = time.perf_counter()
     made = []
+    last = [tr.n_discs - 1 for tr in st.tracks]
+    align = (_facing(ends, st, last) if cmd.uses_end
+             else [None] * len(ends))
     for k, end in enumerate(ends):
         tr = st.tracks[k]
         dp = solve_disc(end.who.video.skeleton, st.posture.ends[k], tr, tr.n_discs - 1,
-                        st.ends[k], end.part.main, p.ik_tol, p.ik_iter)
+                        st.ends[k], end.part.main, p.ik_tol, p.ik_iter, align=align[k])
         made.append(disc_mesh(end, k, st, dp, st.ends[k], p))
     made = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p)
     return Stage(frames=tuple(made), seconds=time.perf_counter() - t)
@@ -309,9 +370,10 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
 
     def redo(k: int, target: np.ndarray) -> tuple[SurfaceFrame, float]:
         end, sf = ends[k], made[k][0]
-        dp = solve_disc(end.who.video.skeleton, sf.frame.pose, st.tracks[k],
-                        st.gens[k].disc_of(sf.source), target, end.part.main, p.ik_tol, p.ik_iter,
-                        st.gens[k].attachment(sf.source))
+        sk, disc = end.who.video.skeleton, st.gens[k].disc_of(sf.source)
+        dp = solve_disc(sk, sf.frame.pose, st.tracks[k], disc, target, end.part.main, p.ik_tol,
+                        p.ik_iter, st.gens[k].attachment(sf.source),
+                        _held(st, sk, sf.frame.pose, st.tracks[k], disc))
         return disc_mesh(end, k, st, dp, target, p)
 
     out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter,
@@ -334,10 +396,20 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
         discs = tuple(optimise_discs(n, [tr.s], p.motion_lambda) for tr in tracks)
         targets = [contact_targets([tr], d.s, [s0], [s1], False)[0]
                    for tr, d, s0, s1 in zip(tracks, discs, st.starts, st.ends)]
+    starts = [disc_starts(end.who.video.skeleton, st.originals[k], tracks[k], end.part.main,
+                          st.posture.starts[k], st.posture.ends[k], st.deltas[k],
+                          discs[k].s[:-1], with_end=False) for k, end in enumerate(ends)]
+    align = [[None] * (n - 1) for _ in ends]
+    for j in range(n - 1):  # where the pair touches, its normals turn to face (§5.6)
+        if cmd.is_continuous or (j == 0 and st.first and cmd.uses_start):
+            facing = _facing(ends, st, [s[j][1] for s in starts])
+            for k in range(len(ends)):
+                align[k][j] = facing[k]
     poses = tuple(
         disc_poses(end.who.video.skeleton, st.originals[k], tracks[k], end.part.main,
                    st.posture.starts[k], st.posture.ends[k], st.deltas[k], discs[k].s[:-1],
-                   targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False)
+                   targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False,
+                   align=align[k], starts=starts[k])
         for k, end in enumerate(ends))
     return Stage(discs, tuple(targets), poses, seconds=time.perf_counter() - t)
 

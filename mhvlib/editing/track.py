@@ -23,7 +23,9 @@ from mhvlib.mhv import MHV, contact_points
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.transforms import T_apply_inverse
 
-__all__ = ["ContactTrack", "attached_point", "contact_track", "pair_normal", "reattach"]
+__all__ = ["FACING_ELIGIBLE_DEG", "FACING_TURN_DEG", "ContactTrack", "attached_normal",
+           "attached_point", "contact_track", "facing_directions", "facing_mismatch", "pair_normal",
+           "reattach"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,6 +49,10 @@ class ContactTrack:
         Video frame of each disc.
     directions : (N, 3) float64
         Outward direction of the face at each disc (see :class:`~mhvlib.mhv.ContactPoints`).
+    normals : (N, 3) float64 or None
+        The surface's outward unit normal at each disc's contact point, in the bone's
+        frame (:func:`mhvlib.physical.surface_normal` of that frame's interest volume):
+        what facing contact turns towards the partner's (docs/method.md §5.6).
     """
 
     face: Face
@@ -56,6 +62,7 @@ class ContactTrack:
     local: np.ndarray
     frames: np.ndarray
     directions: np.ndarray
+    normals: np.ndarray | None = None
 
     @property
     def n_discs(self) -> int:
@@ -79,6 +86,95 @@ def attached_point(skeleton: Skeleton, pose: Pose, bone: int, local: np.ndarray)
     """World position ``G_bone(pose) @ local`` of a point fixed to a bone, ``(3,)``."""
     G = skeleton.fk_pose(pose)[int(bone)]
     return G[:3, :3] @ np.asarray(local, dtype=np.float64) + G[:3, 3]
+
+
+def attached_normal(skeleton: Skeleton, pose: Pose, track: ContactTrack, disc: int
+                    ) -> np.ndarray | None:
+    """World direction of the track's surface normal at ``disc`` in ``pose``, ``(3,)``;
+    None when the track has none there (:attr:`ContactTrack.normals`)."""
+    if track.normals is None or not np.all(np.isfinite(track.normals[disc])):
+        return None
+    R = skeleton.fk_pose(pose)[int(track.bones[disc]), :3, :3]
+    return R @ track.normals[disc]
+
+
+FACING_TURN_DEG = 10.0
+"""Degrees each contact normal may turn at most to face the other's (docs/method.md §5.6), so
+a pair closes up to twice this.  Measured on the blind CMU handshakes: with 20 the edit's
+joint change went from 10-13 to 27-29 degrees (over the verdict's 25) and wrists turned
+against their source frames distorted 1-10 frames."""
+
+
+def facing_directions(normals: Sequence[np.ndarray | None],
+                      max_turn: float = FACING_TURN_DEG) -> list[np.ndarray | None]:
+    """The directions two surface normals turn to so that they face each other, ``(3,)`` each.
+
+    Each turns half way, A towards ``t = normalise(n_A − n_B)`` and B towards ``−t``
+    (docs/method.md §5.6), as the two contact points meet half way; but by
+    ``max_turn`` degrees at most, along the great circle.  Nones (no normal on
+    either side), or normals pointing the same way, give Nones: nothing to face.
+
+    Examples
+    --------
+    >>> a, b = facing_directions([np.array([1.0, 0, 0]), np.array([0.0, -1, 0])], 90)
+    >>> (np.round(a, 3) + 0.0).tolist(), (np.round(b, 3) + 0.0).tolist()
+    ([0.707, 0.707, 0.0], [-0.707, -0.707, 0.0])
+    """
+    if any(n is None for n in normals):
+        return [None] * len(normals)
+    na, nb = (np.asarray(n, dtype=np.float64) / np.linalg.norm(n) for n in normals)
+    d = na - nb
+    norm = float(np.linalg.norm(d))
+    if norm < 1e-6:
+        return [None, None]
+    t = d / norm
+    out = []
+    for n, goal in ((na, t), (nb, -t)):
+        angle = float(np.arccos(np.clip(n @ goal, -1.0, 1.0)))
+        limit = np.radians(max_turn)
+        if angle <= limit or angle < 1e-12:
+            out.append(goal)
+            continue
+        # slerp from n towards goal by `limit`
+        ortho = goal - (n @ goal) * n
+        ortho /= np.linalg.norm(ortho)
+        out.append(np.cos(limit) * n + np.sin(limit) * ortho)
+    return out
+
+
+FACING_ELIGIBLE_DEG = 45.0
+"""Facing contact (docs/method.md §5.6) straightens a segment whose captured contact normals
+are off facing by at most this, in the median over its touching discs; a contact met edge on
+in the takes (the blind CMU handshakes: 50-56 degrees) is left as captured."""
+
+
+def facing_mismatch(skeletons: Sequence[Skeleton], poses: Sequence[Sequence[Pose]],
+                    tracks: Sequence[ContactTrack], command) -> float | None:
+    """Median angle, degrees, by which the two ends' contact normals miss facing each other
+    over the discs where the command touches (every disc of a continuous contact, paired on
+    the normalised axis; the first and/or last otherwise), in the given poses; None when a
+    track has no normals.
+
+    ``0`` is palm flat against palm; ``90`` a hand's edge against the other's palm.
+    """
+    from mhvlib.contact import Command
+
+    cmd = Command.parse(command)
+    if any(tr.normals is None for tr in tracks):
+        return None
+    ta, tb = tracks
+    if cmd.is_continuous:
+        pairs = [(j, tb.nearest_disc(ta.s[j])) for j in range(ta.n_discs)]
+    else:
+        pairs = ([(0, 0)] if cmd.uses_start else []) + (
+            [(ta.n_discs - 1, tb.n_discs - 1)] if cmd.uses_end else [])
+    angles = []
+    for ja, jb in pairs:
+        na = attached_normal(skeletons[0], poses[0][ja], ta, ja)
+        nb = attached_normal(skeletons[1], poses[1][jb], tb, jb)
+        if na is not None and nb is not None:
+            angles.append(float(np.degrees(np.arccos(np.clip(-na @ nb, -1.0, 1.0)))))
+    return float(np.median(angles)) if angles else None
 
 
 def _normalised(params: np.ndarray) -> np.ndarray:
@@ -182,33 +278,38 @@ def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Fac
         if not -mhv.n_discs <= k < mhv.n_discs:
             raise ParameterError(f"reference disc {reference} outside 0..{mhv.n_discs - 1}")
         b, q = int(bones[k]), local[k]
-    points, local = _on_surface(mhv, G, b, q)
+    points, local, normals = _on_surface(mhv, G, b, q)
     return ContactTrack(cp.face, frozen(points), frozen(_normalised(mhv.params)),
                         frozen(np.full(mhv.n_discs, b)), frozen(local), mhv.frames,
-                        cp.directions)
+                        cp.directions, frozen(normals))
 
 
 def _on_surface(mhv: MHV, G: np.ndarray, bone: int, q: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The body point ``q`` of ``bone`` in every disc, snapped onto that frame's surface.
 
     Every frame is meshed on its own, so a point fixed in the bone frame sits
     a little in or out of the captured surface from frame to frame; snapping
     it to the nearest surface point keeps the contact point *on* the mesh
     that is later deformed (a gap between two contact points is then a gap
-    between two surfaces).  Returns world points and bone-frame points, ``(N, 3)`` each.
+    between two surfaces).  Returns world points, bone-frame points and the surface's
+    unit normals there in the bone frame (a frame without surface: NaN), ``(N, 3)`` each.
     """
     import igl
 
+    from mhvlib.physical import surface_normal
+
     points = G[:, bone, :3, :3] @ q + G[:, bone, :3, 3]
     local = np.tile(q, (len(points), 1))
+    normals = np.full((len(points), 3), np.nan)
     for k, (V, F) in enumerate(zip(mhv.volumes, mhv.volume_faces)):
         if len(F) == 0:
             continue
         _, _, C = igl.point_mesh_squared_distance(points[k][None], V, F)
         points[k] = C[0]
         local[k] = T_apply_inverse(G[k, bone], C[0])
-    return points, local
+        normals[k] = G[k, bone, :3, :3].T @ surface_normal(V, F, C[0])
+    return points, local, normals
 
 
 def reattach(track: ContactTrack, skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV,
@@ -220,7 +321,7 @@ def reattach(track: ContactTrack, skeleton: Skeleton, poses: Sequence[Pose], mhv
     """
     G = skeleton.fk(np.stack([p.root_translation for p in poses]),
                     np.stack([p.rotations for p in poses]))
-    points, loc = _on_surface(mhv, G, int(bone), np.asarray(local, dtype=np.float64))
+    points, loc, normals = _on_surface(mhv, G, int(bone), np.asarray(local, dtype=np.float64))
     return ContactTrack(track.face, frozen(points), track.s,
                         frozen(np.full(track.n_discs, int(bone))), frozen(loc), track.frames,
-                        track.directions)
+                        track.directions, frozen(normals))

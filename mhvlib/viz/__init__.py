@@ -4,7 +4,7 @@
 them only when a function that needs them runs.
 """
 
-from mhvlib.viz.body_view import plot_boundary_jerk, plot_feet
+from mhvlib.viz.body_view import plot_boundary_jerk, plot_contact_normals, plot_feet
 from mhvlib.viz.edit_view import (
     comparison_strip,
     contact_closeups,
@@ -43,6 +43,7 @@ __all__ = [
     "interest_masks",
     "plot_boundary_jerk",
     "plot_contact_gap",
+    "plot_contact_normals",
     "plot_disc_positions",
     "plot_disc_spacing",
     "plot_feet",

@@ -20,7 +20,7 @@ from mhvlib.physical import (
     planted_feet,
 )
 
-__all__ = ["plot_boundary_jerk", "plot_feet"]
+__all__ = ["plot_boundary_jerk", "plot_contact_normals", "plot_feet"]
 
 FOOT_COLOURS = ("#1f77b4", "#d62728")
 PERFORMER_COLOURS = ("#1f77b4", "#ff7f0e")
@@ -132,6 +132,51 @@ def plot_boundary_jerk(result: EditResult, ax=None):
     ax.set_ylabel("acceleration change, mm / frame²")
     ax.set_title("interest point: |a(k+1) − a(k−1)| (dashed: the largest inside the segments)",
                  fontsize=9)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_contact_normals(results, ax=None, limit: float = 20.0):
+    """How far the touching surfaces miss facing each other, per contact frame, for several
+    edits of the same pair (e.g. without and with facing contact, docs/method.md §5.6).
+
+    Parameters
+    ----------
+    results : mapping of str to EditResult
+        Label -> edit; each drawn as degrees per output contact frame
+        (:func:`mhvlib.metrics.contact_normal_angles`), its median and maximum in the legend.
+    ax : matplotlib Axes, optional
+    limit : float, default: 20
+        Degrees, drawn dashed: the issue's "palms opposed within" line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from mhvlib.metrics import contact_normal_angles
+
+    if not results:
+        raise ParameterError("plot_contact_normals needs at least one labelled edit")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(8, 3.2))
+    else:
+        fig = ax.figure
+    for k, (label, result) in enumerate(results.items()):
+        angles = contact_normal_angles(result)
+        ax.plot(result.contact_frames, angles, "osd^v"[k % 5] + "-", ms=3.5, lw=1.2,
+                color=f"C{k % 10}",
+                label=f"{label}: median {np.median(angles):.1f}°, max {angles.max():.1f}°")
+    ax.axhline(limit, color="grey", ls="--", lw=0.8)
+    ax.set_xlabel("output frame (contact frames)")
+    ax.set_ylabel("normals off facing, °")
+    ax.set_ylim(bottom=0)
+    ax.set_title("angle between A's surface normal at its contact point and B's, reversed "
+                 f"(0: flat against each other; dashed: {limit:g}°)", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=2)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()

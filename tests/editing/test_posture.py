@@ -90,8 +90,9 @@ def test_posture_weights_are_validated():
 
 
 # --------------------------------------------------------------------------- the named energies
-def _tip_side(chain, root, vary_end):
-    """A PostureSide of the 3-bone chain whose contact point is the tip joint."""
+def _tip_side(chain, root, vary_end, normal=None):
+    """A PostureSide of the 3-bone chain whose contact point is the tip joint (with a surface
+    normal ``normal`` in the tip's frame, when given)."""
     from mhvlib.editing.posture import PostureSide
     from mhvlib.editing.track import ContactTrack
     from mhvlib.mhv import Face
@@ -99,7 +100,8 @@ def _tip_side(chain, root, vary_end):
 
     tip = chain.index("tip")
     track = ContactTrack(Face.ZERO, np.zeros((2, 3)), np.array([0.0, 1.0]), np.full(2, tip),
-                         np.zeros((2, 3)), np.arange(2), np.zeros((2, 3)))
+                         np.zeros((2, 3)), np.arange(2), np.zeros((2, 3)),
+                         None if normal is None else np.tile(np.asarray(normal, float), (2, 1)))
     pose = Pose(np.asarray(root, float), np.zeros((chain.n_joints, 3)))
     return PostureSide(chain, pose, pose, track, np.array([1, 2]), np.zeros(0, np.int64),
                        np.zeros(0, np.int64), False, vary_end, False)
@@ -170,3 +172,85 @@ def test_limit_penalty_counts_only_the_violation(chain):
     over[0] = 1.25  # 0.25 beyond the upper limit
     pen, g = limit_penalty(side, over, 10.0)
     assert pen == pytest.approx(10 * 0.25**2) and g[0] == pytest.approx(2 * 10 * 0.25)
+
+
+# --------------------------------------------------------------------------- facing (§5.6)
+def test_facing_energy_is_one_minus_the_cosine_to_the_aim():
+    from mhvlib.editing.posture import facing_energy
+
+    u = np.array([0.0, 1.0, 0.0])
+    assert facing_energy(u, u, 3.0)[0] == pytest.approx(0.0, abs=1e-15)
+    assert facing_energy(u, -u, 3.0)[0] == pytest.approx(6.0)
+    t = np.radians(20.0)
+    aim = np.array([np.sin(t), np.cos(t), 0.0])
+    e, g = facing_energy(u, aim, 2.0)
+    assert e == pytest.approx(2.0 * (1 - np.cos(t)), rel=1e-12)  # about λ θ²/2: 0.1206
+    np.testing.assert_allclose(g, -2.0 * aim)
+
+
+def test_facing_term_by_hand_on_a_chain(chain):
+    """Both tips' normals point along +y; A is aimed along +x (90 degrees off: λ_f), B along
+    +y (met: 0).  Turning A's j2 by 0.1 rad about z turns its normal to (-sin, cos): the term
+    becomes λ_f (1 + sin 0.1).  The gradient with the term (the normal's Jacobian) matches
+    finite differences; no aim, no term."""
+    from dataclasses import replace
+
+    from mhvlib.editing.posture import posture_energy
+
+    w = PostureWeights(lambdas=(0.0, 0.0, 0.0, 0.0), facing=4.0)
+    a = replace(_tip_side(chain, (0, 0, 0), True, normal=(0, 1, 0)),
+                aims=(None, np.array([1.0, 0, 0])))
+    b = replace(_tip_side(chain, (3, 4, 0), False, normal=(0, 1, 0)),
+                aims=(None, np.array([0.0, 1, 0])))
+    terms: dict = {}
+    E, _ = posture_energy(np.concatenate([a.x0(), b.x0()]), [a, b], "C+,+", w, terms=terms)
+    assert E == pytest.approx(4.0, rel=1e-12) and terms["facing end"] == pytest.approx(4.0)
+    x = a.x0().copy()
+    x[5] = 0.1
+    E, _ = posture_energy(np.concatenate([x, b.x0()]), [a, b], "C+,+", w)
+    assert E == pytest.approx(4.0 * (1 + np.sin(0.1)), rel=1e-12)
+    w = PostureWeights(facing=4.0)
+    rng = np.random.default_rng(1)
+    z = np.concatenate([x + rng.normal(scale=0.1, size=len(x)), b.x0()])
+    _, g = posture_energy(z, [a, b], "C+,+", w)
+    num = np.array([(posture_energy(z + 1e-6 * e, [a, b], "C+,+", w)[0]
+                     - posture_energy(z - 1e-6 * e, [a, b], "C+,+", w)[0]) / 2e-6
+                    for e in np.eye(len(z))])
+    np.testing.assert_allclose(g, num, atol=1e-6)
+    unaimed: dict = {}
+    posture_energy(z, [replace(a, aims=(None, None)), b], "C+,+", w, terms=unaimed)
+    assert unaimed["facing end"] == pytest.approx(0.0, abs=1e-12)  # B alone, on its aim
+    with pytest.raises(ParameterError, match="facing"):
+        PostureWeights(facing=-1)
+
+
+def test_posture_editing_turns_each_palm_onto_its_aim(handshake_parts):
+    """The synthetic handshake's palms, aimed half way to facing (by FACING_TURN_DEG at most):
+    posture editing with facing brings every normal within 1.5 degrees of its aim (10 or more
+    off without), and the contact points still meet."""
+    from dataclasses import replace
+
+    from mhvlib.editing.track import attached_normal, facing_directions
+
+    a, b = _sides(handshake_parts)
+    assert a.track.normals.shape == (a.track.n_discs, 3)
+    np.testing.assert_allclose(np.linalg.norm(a.track.normals, axis=1), 1.0)
+    aims = [[None, None], [None, None]]
+    for w, name, d in ((0, "start", 0), (1, "end", -1)):
+        for k, t in enumerate(facing_directions(
+                [attached_normal(s.skeleton, getattr(s, name), s.track, d % s.track.n_discs)
+                 for s in (a, b)])):
+            aims[k][w] = t
+    a, b = replace(a, aims=tuple(aims[0])), replace(b, aims=tuple(aims[1]))
+
+    def misses(res):
+        return [np.degrees(np.arccos(np.clip(
+            attached_normal(s.skeleton, pose, s.track, d % s.track.n_discs) @ s.aims[w], -1, 1)))
+            for s, poses in ((a, (res.starts[0], res.ends[0])), (b, (res.starts[1], res.ends[1])))
+            for w, (pose, d) in enumerate(zip(poses, (0, -1)))]
+
+    plain = edit_posture([a, b], "C0,0")
+    faced = edit_posture([a, b], "C0,0", PostureWeights(facing=10.0))
+    assert max(misses(plain)) > 10
+    assert max(misses(faced)) < 1.5
+    assert faced.gap_start < 0.002 and faced.gap_end < 0.002

@@ -226,3 +226,26 @@ def test_a_kept_window_renders_each_picture_anew_and_as_a_new_window_would(hands
     np.testing.assert_array_equal(again, first)
     alone = render_frames(videos, [10, 10], size=(120, 100), title="frame 10")
     assert np.abs(alone.astype(int) - later).mean() < 0.5
+
+
+def test_the_normals_plot_draws_each_edits_angles_per_contact_frame(handshake_edit):
+    import matplotlib.pyplot as plt
+
+    from mhvlib.metrics import contact_normal_angles, edit_report
+    from mhvlib.viz import plot_contact_normals
+
+    angles = contact_normal_angles(handshake_edit)
+    report = edit_report(handshake_edit)["physical"]["contact_normal_angle_deg"]
+    np.testing.assert_allclose(angles, report, atol=0.005)  # the report rounds to 0.01
+    fig = plot_contact_normals({"one": handshake_edit, "again": handshake_edit}, limit=25)
+    ax = fig.axes[0]
+    curves = [ln for ln in ax.lines if len(ln.get_xdata()) == len(angles)]
+    assert len(curves) == 2
+    np.testing.assert_allclose(curves[0].get_xydata(),
+                               np.stack([handshake_edit.contact_frames, angles], 1))
+    assert any(np.allclose(ln.get_ydata(), 25) for ln in ax.lines)  # the dashed limit
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels[0].startswith("one: median") and f"max {angles.max():.1f}°" in labels[0]
+    plt.close(fig)
+    with pytest.raises(ParameterError, match="at least one"):
+        plot_contact_normals({})
