@@ -26,7 +26,7 @@ from mhvlib.interest import Interest
 from mhvlib.video import Video3D
 
 __all__ = ["SCENARIOS", "Scenario", "Separately", "cmu_handshake", "cmu_high_five", "dap",
-           "handshake", "high_five", "punch", "push"]
+           "hand_on_shoulder", "handshake", "high_five", "punch", "push"]
 
 
 @dataclass(frozen=True)
@@ -175,6 +175,37 @@ def dap(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
                     "Dap (fist bump): C+,+ as the fists meet, C−,− as they part.")
 
 
+def hand_on_shoulder(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
+                     fps: float = 10.0) -> Scenario:
+    """``C+,0``: A reaches out and lays the right hand on standing B's left shoulder.
+
+    A (178 cm) raises the right arm forwards and across (8 frames), then lowers it a
+    little (7 frames, not edited); B (165 cm) stands with the arms relaxed for 15
+    frames.  The contact end on B is a part that stays (``find_part(skeleton, "left
+    shoulder")``, docs/method.md §3 and §5.2): its MHV is still, so B keeps its
+    postures and A does all the reaching.  B's ``0`` face touches on its top
+    (lateral up); A's leading face is the hand's.  Not in the paper (issue 15).
+    """
+    from mhvlib.parts import find_part
+    from mhvlib.segmentation import Segment
+
+    pa = make_performer(1.78, name="A (178 cm)")
+    pb = make_performer(1.65, name="B (165 cm)")
+    relaxed = {**motions.arm("l", 8, 12), **motions.arm("r", 8, 12)}
+    reach = {**relaxed, **motions.arm("r", 70, 40, adduction=30, twist=90)}
+    lower = {**relaxed, **motions.arm("r", 45, 30, adduction=30, twist=90)}
+    ma = motions.keyframe_motion(pa.skeleton, [relaxed, reach, lower], (8, 7),
+                                 name="hand on shoulder")
+    mb = motions.keyframe_motion(pb.skeleton, [relaxed, relaxed], (15,), name="stand")
+    a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
+    b = record(pb, mb, fps, mode, placement(0.55, -0.2, 180.0), seed + 1, resolution, name="B")
+    return Scenario("hand_on_shoulder", (a, b), ("C+,0",), (8,),
+                    (pa.hand("r"), find_part(pb.skeleton, "left shoulder")),
+                    (ma.segment_frames, mb.segment_frames), ("palm", np.array([0.0, 0.0, 1.0])),
+                    "Hand on shoulder: A's hand reaches standing B's left shoulder, which "
+                    "stays (C+,0).", ((Segment(0, 7),), (Segment(0, 14),)))
+
+
 CMU = Path(__file__).resolve().parents[1] / "data" / "cmu"
 """The CMU takes copied into the project (see data/cmu/README.md for the credit)."""
 
@@ -298,5 +329,6 @@ def cmu_high_five(seed: int = 0, mode: str = "captured-like", resolution: float 
 
 
 SCENARIOS = {"handshake": handshake, "high_five": high_five, "push": push, "punch": punch,
-             "dap": dap, "cmu_handshake": cmu_handshake, "cmu_high_five": cmu_high_five}
+             "dap": dap, "hand_on_shoulder": hand_on_shoulder, "cmu_handshake": cmu_handshake,
+             "cmu_high_five": cmu_high_five}
 """Every scenario by name."""

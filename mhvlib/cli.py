@@ -54,6 +54,9 @@ __all__ = ["main"]
 EXPERIMENTS = {"handshake": "handshake", "high-five": "high_five"}
 REAL = {"cmu-handshake": "cmu_handshake", "cmu-high-five": "cmu_high_five"}
 """Real motion capture (data/cmu), not part of ``all``, which is the paper's experiments."""
+BEYOND = {"hand-on-shoulder": "hand_on_shoulder"}
+"""Synthetic interactions the paper did not edit, not part of ``all``; edited as plans edit
+(clearance on, docs/method.md §5.5)."""
 SKIP_POSTURE = {"high_five"}
 """The paper skipped posture editing for the high five (docs/method.md §6)."""
 
@@ -149,7 +152,7 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     t0 = time.perf_counter()
     what = "reading and dressing the two takes" if key in REAL else "capturing the two performers"
     _progress(f"[{key}] {what} (resolution {resolution or 'default'}) ...")
-    name = {**EXPERIMENTS, **REAL}[key]
+    name = {**EXPERIMENTS, **REAL, **BEYOND}[key]
     kwargs = {"seed": seed} if resolution is None else {"seed": seed, "resolution": resolution}
     if separately:
         if key not in REAL:
@@ -161,9 +164,8 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     skip = name in SKIP_POSTURE or sc.skip_posture
     result = edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1],
                        sc.lateral, sc.segments[0], sc.segments[1],
-                       params=(physical_params(skip_posture=skip) if key in REAL
+                       params=(physical_params(skip_posture=skip) if key in {**REAL, **BEYOND}
                                else EditParams(skip_posture=skip)),  # the paper's edit
-
                        progress=lambda m: _progress(f"[{key}] {m}"))
     _progress(f"[{key}] measuring the edit and both baselines")
     t = time.perf_counter()
@@ -505,8 +507,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("reproduce", help="reproduce the paper's experiments (docs/method.md §6)")
-    r.add_argument("experiment", choices=[*EXPERIMENTS, "all", *REAL],
-                   help="the paper's experiments (all = both), or real motion capture")
+    r.add_argument("experiment", choices=[*EXPERIMENTS, "all", *REAL, *BEYOND],
+                   help="the paper's experiments (all = both), real motion capture, or a "
+                        "synthetic interaction beyond the paper (hand-on-shoulder)")
     r.add_argument("--out", required=True, help="output folder")
     r.add_argument("--overwrite", action="store_true", help="replace existing results")
     r.add_argument("--resolution", type=float, default=None,

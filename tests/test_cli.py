@@ -129,6 +129,18 @@ def test_reproduce_a_real_take_separately(tmp_path, capsys):
     assert "real takes" in capsys.readouterr().err
 
 
+def test_reproduce_an_interaction_beyond_the_paper(tmp_path, capsys):
+    """mhv reproduce hand-on-shoulder: edited as plans edit (clearance on), not part of all."""
+    args = ["reproduce", "hand-on-shoulder", "--out", str(tmp_path), "--resolution", "45",
+            "--no-gif"]
+    assert main(args) == 0
+    report = json.loads((tmp_path / "hand-on-shoulder" / "report.json").read_text())
+    assert report["commands"] == ["C+,0"] and report["total_frames"] == 8
+    assert report["params"]["clearance_iter"] == 12
+    assert report["after"]["max_surface_gap_mm"] <= 5
+    assert "hand-on-shoulder" in capsys.readouterr().err
+
+
 def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
     """A BVH take is dressed into a video folder, summarised, and edited directly."""
     from mhvlib.io import load_video, write_bvh

@@ -129,7 +129,8 @@ out is within this many degrees of it (:func:`pushes`), else along that way out.
 def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
            interest: Sequence[np.ndarray], tolerance: float = 1e-3,
            margin: float = 5e-4, reach: float = 0.05,
-           normal: np.ndarray | None = None, normal_angle: float = NORMAL_ANGLE_DEG) -> Push:
+           normal: np.ndarray | None = None, normal_angle: float = NORMAL_ANGLE_DEG,
+           shares: Sequence[float] = (0.5, 0.5)) -> Push:
     """What each performer's contact target must do for the two frames to clear (module doc).
 
     Parameters
@@ -158,6 +159,10 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
     normal_angle : float, default: :data:`NORMAL_ANGLE_DEG`
         Degrees between the way out and the normal up to which the normal is taken
         (180: always).
+    shares : (float, float), default: (0.5, 0.5)
+        How much of a separation each end makes (summing to 1): half each, or all of it
+        by the end that moves when the other stays (:func:`~mhvlib.editing.track.closing_shares`);
+        out of a partner's body only the ends with a share follow.
 
     Returns
     -------
@@ -194,9 +199,10 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
             # side it is the same overlap: the deeper view decides)
             if apart is None or depth > apart[0]:
                 apart = (depth, k, push)
-        else:  # out of the partner's body: the contact moves, both follow
-            vec[0] = vec[0] + push
-            vec[1] = vec[1] + push
+        else:  # out of the partner's body: the contact moves, the ends that move follow
+            for j in (0, 1):
+                if shares[j] > 0:
+                    vec[j] = vec[j] + push
     along = None
     if apart is not None and normal is not None:  # end 0 leaves along −n, end 1 along +n
         n = np.asarray(normal, dtype=np.float64) * (1.0 if apart[1] == 1 else -1.0)
@@ -204,12 +210,12 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
                 np.linalg.norm(apart[2])):
             along = n
     if along is not None:
-        step = 0.5 * (apart[0] + margin) * along
-        vec[apart[1]], vec[1 - apart[1]] = vec[apart[1]] + step, vec[1 - apart[1]] - step
+        k, full = apart[1], (apart[0] + margin) * along
+        vec[k], vec[1 - k] = vec[k] + shares[k] * full, vec[1 - k] - shares[1 - k] * full
     elif apart is not None:
         _, k, push = apart
-        vec[k] = vec[k] + 0.5 * push
-        vec[1 - k] = vec[1 - k] - 0.5 * push
+        vec[k] = vec[k] + shares[k] * push
+        vec[1 - k] = vec[1 - k] - shares[1 - k] * push
     return Push((vec[0], vec[1]), deepest)
 
 
@@ -217,7 +223,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
                  iterations: int = 3, refine: int = 5, normal: np.ndarray | None = None,
-                 normal_angle: float = NORMAL_ANGLE_DEG
+                 normal_angle: float = NORMAL_ANGLE_DEG, shares: Sequence[float] = (0.5, 0.5)
                  ) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
@@ -247,6 +253,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         (parts caught on both sides of the other: fingers round a hand, which along
         each way out only swap sides) is cleared again from the start along the normal
         whatever the angle (180), and the shallower of the two kept.
+    shares : (float, float), default: (0.5, 0.5)
+        See :func:`pushes`.
 
     Returns
     -------
@@ -266,7 +274,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         frames = [x[0].frame for x in m]
         mv = [masks(k, f) for k, f in enumerate(frames)]
         return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance, normal=normal,
-                      normal_angle=normal_angle)
+                      normal_angle=normal_angle, shares=shares)
 
     push = test(made)
     best = (push.depth, list(made), [t.copy() for t in targets], push)
@@ -291,7 +299,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
             # stuck: parts caught on both sides of the other (fingers round a hand) only
             # swap sides along each way out; apart along the normal frees both
             again = clear_frames(*given, masks, redo, tolerance, iterations, refine, normal,
-                                 180.0)
+                                 180.0, shares)
             if again[2] < push.depth:
                 return again
     if last is not None and push.depth <= tolerance:

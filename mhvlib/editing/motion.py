@@ -348,7 +348,8 @@ def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
 
 
 def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Sequence[np.ndarray],
-                    ends: Sequence[np.ndarray], continuous: bool) -> list[np.ndarray]:
+                    ends: Sequence[np.ndarray], continuous: bool,
+                    shares: Sequence[float] | None = None) -> list[np.ndarray]:
     """Contact point targets of every new disc, per performer, ``(N, 3)`` each.
 
     Each performer's recorded contact curve (:meth:`ContactTrack.curve`) is
@@ -356,7 +357,10 @@ def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Seque
     edited start and end contact points (the shape of the recorded path,
     arcs included, is kept; with a straight path this is the MHV axis).  For
     continuous contact the two performers share one point: the mean of the
-    two curves (their ends already coincide after posture editing).
+    two curves (their ends already coincide after posture editing), or, with
+    ``shares`` (each end's part of closing the contact,
+    :func:`~mhvlib.editing.track.closing_shares`), the curve of the end that stays
+    weighted by the other's share: ``Σ_c (1 − share_c) curve_c``.
 
     Parameters
     ----------
@@ -365,6 +369,8 @@ def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Seque
     starts, ends : sequence of (3,) float
         Edited contact points at the start and end disc, per performer.
     continuous : bool
+    shares : (float, float), optional
+        Default: half each (the mean).
     """
     s = np.asarray(s, dtype=np.float64)
     out = []
@@ -374,7 +380,8 @@ def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Seque
         out.append(c + (1 - s)[:, None] * (np.asarray(p0) - c0) + s[:, None] * (np.asarray(p1)
                                                                                   - c1))
     if continuous:
-        mean = sum(out) / len(out)
+        w = [1.0 / len(out)] * len(out) if shares is None else [1.0 - x for x in shares]
+        mean = sum(wc * c for wc, c in zip(w, out)) / sum(w)
         out = [mean.copy() for _ in out]
     return out
 

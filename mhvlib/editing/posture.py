@@ -195,12 +195,19 @@ class PostureSide:
 
     def poses(self, x: np.ndarray) -> tuple[Pose, Pose]:
         """The edited start and end poses for variables ``x``."""
+        (r0, q0), (r1, q1) = self.pose_arrays(x)
+        return Pose(r0, q0), Pose(r1, q1)
+
+    def pose_arrays(self, x: np.ndarray) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+        """:meth:`poses` as ``((root (3,), rotations (J, 3)), (root, rotations))`` arrays,
+        without building (and validating) :class:`~mhvlib.skeleton.Pose` objects: the
+        objective asks for them at every evaluation."""
         d_root, d_rot, ms, me = self.unpack(x)
         out = []
         for base, m in ((self.start, ms), (self.end, me)):
-            rot = np.array(base.rotations) + d_rot
+            rot = base.rotations + d_rot
             rot[self.main] = m
-            out.append(Pose(base.root_translation + d_root, rot))
+            out.append((base.root_translation + d_root, rot))
         return out[0], out[1]
 
     def x0(self) -> np.ndarray:
@@ -213,12 +220,15 @@ class PostureSide:
             parts.append(self.end.rotations[self.main].ravel())
         return np.concatenate(parts) if parts else np.zeros(0)
 
-    def contact(self, x: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray]:
-        """Contact point at the start or end disc and its Jacobian ``(3, n_vars)``."""
+    def contact(self, x: np.ndarray, which: str, arrays: tuple | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """Contact point at the start or end disc and its Jacobian ``(3, n_vars)``
+        (``arrays``: :meth:`pose_arrays` of ``x``, when the caller has them)."""
         disc = 0 if which == "start" else self.track.n_discs - 1
-        return self._attached(x, which, self.track.local[disc])
+        return self._attached(x, which, self.track.local[disc], arrays)
 
-    def normal(self, x: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray] | None:
+    def normal(self, x: np.ndarray, which: str, arrays: tuple | None = None
+               ) -> tuple[np.ndarray, np.ndarray] | None:
         """The surface normal at the start or end disc's contact point, world, and its
         Jacobian ``(3, n_vars)``; None when the track has no normal there.
 
@@ -231,18 +241,21 @@ class PostureSide:
         if normals is None or not np.all(np.isfinite(normals[disc])):
             return None
         q = self.track.local[disc]
-        p1, J1 = self._attached(x, which, q + normals[disc])
-        p0, J0 = self._attached(x, which, q)
+        arrays = self.pose_arrays(x) if arrays is None else arrays
+        p1, J1 = self._attached(x, which, q + normals[disc], arrays)
+        p0, J0 = self._attached(x, which, q, arrays)
         return p1 - p0, J1 - J0
 
-    def _attached(self, x: np.ndarray, which: str, local: np.ndarray
-                  ) -> tuple[np.ndarray, np.ndarray]:
-        start, end = self.poses(x)
-        pose, disc = (start, 0) if which == "start" else (end, self.track.n_discs - 1)
+    def _attached(self, x: np.ndarray, which: str, local: np.ndarray,
+                  arrays: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
+        start, end = self.pose_arrays(x) if arrays is None else arrays
+        (root, rot), disc = (start, 0) if which == "start" else (end, self.track.n_discs - 1)
         b = int(self.track.bones[disc])
-        wrt = np.concatenate([self.sub, self.main])
-        p, Jfull = self.skeleton.point_jacobian(pose.root_translation, pose.rotations, b,
-                                                local, wrt)
+        wrt = self.__dict__.get("_wrt")
+        if wrt is None:  # the joints the objective varies, as point_jacobian takes them
+            wrt = np.concatenate([self.sub, self.main])
+            object.__setattr__(self, "_wrt", wrt)
+        p, Jfull = self.skeleton.point_jacobian(root, rot, b, local, wrt)
         J = np.zeros((3, self.n_vars))
         i = 0
         if self.vary_sub:
@@ -432,12 +445,14 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
         f += p
         terms["limits"] += p
         grads[k] = grads[k] + gp
+    arrays = [side.pose_arrays(xc) for side, xc in zip(sides, xs)]
     for use, lam, which in ((cmd.uses_start, lam_contact[0], "start"),
                             (cmd.uses_end, lam_contact[1], "end")):
         if not use:
             continue
         if lam > 0:
-            (va, Ja), (vb, Jb) = (side.contact(xc, which) for side, xc in zip(sides, xs))
+            (va, Ja), (vb, Jb) = (side.contact(xc, which, ar)
+                                  for side, xc, ar in zip(sides, xs, arrays))
             value, gd = smoothed_norm(va - vb, eps, lam)
             f += value
             terms[f"contact {which}"] = value
@@ -446,7 +461,7 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
         if weights.facing > 0:
             for k, (side, xc) in enumerate(zip(sides, xs)):
                 aim = side.aims[0 if which == "start" else 1]
-                normal = None if aim is None else side.normal(xc, which)
+                normal = None if aim is None else side.normal(xc, which, arrays[k])
                 if normal is None:
                     continue
                 value, gu = facing_energy(normal[0], aim, weights.facing)

@@ -44,6 +44,7 @@ from mhvlib.editing.track import (
     ContactTrack,
     attached_normal,
     attached_point,
+    closing_shares,
     contact_track,
     facing_directions,
     facing_mismatch,
@@ -141,6 +142,9 @@ class PostureStage:
     mismatch : float or None
         Degrees: the captured contact normals' median miss of facing over the touching
         discs (:func:`~mhvlib.editing.track.facing_mismatch`).
+    shares : (float, float)
+        Each end's part of closing the contact (:func:`~mhvlib.editing.track.closing_shares`):
+        half each, or all of it by the end that moves when the other's part stays.
     """
 
     tracks: tuple[ContactTrack, ...]
@@ -156,6 +160,7 @@ class PostureStage:
     sides: tuple = ()
     facing: bool = False
     mismatch: float | None = None
+    shares: tuple[float, float] = (0.5, 0.5)
 
 
 @dataclass(frozen=True, eq=False)
@@ -216,6 +221,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
     cmd, faces = cmds[i], (cmds[i].a, cmds[i].b)
     n = pair_normal(placement.mhvs[0][i], placement.mhvs[1][i], cmd.a, cmd.b,
                     placement.laterals[0], placement.laterals[1])
+    shares = closing_shares([placement.mhvs[k][i] for k in range(len(ends))])
     tracks, originals, sides, gens = [], [], [], []
     for k, (end, normal) in enumerate(zip(ends, (n, -n))):
         sk, seg, mhv = end.who.video.skeleton, end.part.segments[i], placement.mhvs[k][i]
@@ -230,9 +236,10 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
             start, delta = poses[0], (np.zeros(3), np.zeros((sk.n_joints, 3)))
         else:
             start, delta = last.frames[k][0].frame.pose, prev.deltas[k]
+        moves = shares[k] > 0  # a part that stays keeps its captured postures
         sides.append(make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
-                               p.posture, prev is None and cmd.uses_start, cmd.uses_end,
-                               prev is None))
+                               p.posture, moves and prev is None and cmd.uses_start,
+                               moves and cmd.uses_end, moves and prev is None))
         video = placement.videos[end.performer]
         w = max(seg.n_frames, round(NEIGHBOURS_S * video.fps))
         before = range(max(0, seg.start - w), seg.start)
@@ -277,15 +284,15 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         deltas, starts = prev.deltas, [f[0].point for f in last.frames]
     stops = [attached_point(s.skeleton, pose, s.track.bones[-1], s.track.local[-1])
              for s, pose in zip(sides, post.ends)]
-    if cmd.uses_end:  # the end frame touches: both points meet half way
-        meet = 0.5 * (stops[0] + stops[1])
+    if cmd.uses_end:  # the end frame touches: the points meet, half way or at the one staying
+        meet = shares[1] * stops[0] + shares[0] * stops[1]
         stops = [meet, meet.copy()]
     if prev is None and cmd.uses_start:
-        meet = 0.5 * (starts[0] + starts[1])
+        meet = shares[1] * starts[0] + shares[0] * starts[1]
         starts = [meet, meet.copy()]
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
-                        tuple(sides), faced, mismatch)
+                        tuple(sides), faced, mismatch, shares)
 
 
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
@@ -377,7 +384,7 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
         return disc_mesh(end, k, st, dp, target, p)
 
     out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter,
-                             normal=st.normal)
+                             normal=st.normal, shares=st.shares)
     return out
 
 
@@ -391,7 +398,7 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
     if cmd.is_continuous:  # one set of discs for both: they move together
         d = optimise_discs(n, [tr.s for tr in tracks], p.motion_lambda, p.motion_weights)
         discs = (d,) * len(tracks)
-        targets = contact_targets(tracks, d.s, st.starts, st.ends, True)
+        targets = contact_targets(tracks, d.s, st.starts, st.ends, True, st.shares)
     else:  # each on its own: only N_i ties them (eq. 17-19)
         discs = tuple(optimise_discs(n, [tr.s], p.motion_lambda) for tr in tracks)
         targets = [contact_targets([tr], d.s, [s0], [s1], False)[0]

@@ -24,8 +24,8 @@ from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.transforms import T_apply_inverse
 
 __all__ = ["FACING_ELIGIBLE_DEG", "FACING_TURN_DEG", "ContactTrack", "attached_normal",
-           "attached_point", "contact_track", "facing_directions", "facing_mismatch", "pair_normal",
-           "reattach"]
+           "attached_point", "closing_shares", "contact_track", "facing_directions",
+           "facing_mismatch", "pair_normal", "reattach"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -213,6 +213,20 @@ def pair_normal(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
             "cannot touch; choose other faces (e.g. one leading, one trailing) or lateral "
             "directions")
     return n / norm
+
+
+def closing_shares(mhvs: Sequence[MHV]) -> tuple[float, float]:
+    """How much of closing a contact each end does, summing to 1 (docs/method.md §5.2).
+
+    Half each, as the paper's contact points meet half way; but a part that stays
+    (:attr:`MHV.still`: a shoulder being touched) stays, and the end that moves does
+    all of it — a hand laid on a shoulder, not a shoulder raised to meet the hand.
+    Both still: half each again.
+    """
+    still = [bool(m.still) for m in mhvs]
+    if still[0] == still[1]:
+        return 0.5, 0.5
+    return (0.0, 1.0) if still[0] else (1.0, 0.0)
 
 
 def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Face | str,

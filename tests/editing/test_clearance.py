@@ -67,6 +67,23 @@ def test_a_hand_in_the_partners_body_moves_the_contact_out():
     np.testing.assert_allclose(push.vectors[1], push.vectors[0])  # both follow: contact kept
 
 
+def test_when_the_partner_stays_the_mover_makes_the_whole_separation():
+    """Shares (1, 0): the end that moves leaves by the depth and the margin, the one that stays
+    keeps its target; along a normal too, and out of a body only the mover follows."""
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.09, 0, 0))
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)], shares=(1.0, 0.0))
+    np.testing.assert_allclose(push.vectors[0], [-0.0105, 0, 0], atol=1e-6)
+    assert not np.any(push.vectors[1])
+    normal = np.array([np.cos(np.radians(40)), np.sin(np.radians(40)), 0.0])
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)], normal=normal,
+                  shares=(0.0, 1.0))
+    np.testing.assert_allclose(push.vectors[1], 0.0105 * normal, atol=1e-6)
+    assert not np.any(push.vectors[0])
+    push = pushes([a, b], [_all(a), _none(b)], [_all(a), _none(b)], shares=(1.0, 0.0))
+    assert push.vectors[0][0] == pytest.approx(-0.0105, abs=1e-6)
+    assert not np.any(push.vectors[1])
+
+
 def test_apart_and_touching_frames_need_nothing():
     a = _box_frame((0.0, 0, 0))
     for x in (0.1, 0.3):

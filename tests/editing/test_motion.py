@@ -70,6 +70,27 @@ def test_contact_targets_end_on_the_edited_points(handshake_parts):
     np.testing.assert_allclose(t[-1], p1, atol=1e-12)
 
 
+def test_continuous_targets_follow_the_end_that_stays(handshake_parts):
+    """Shared targets of continuous contact: the mean of the two curves by default, B's own
+    curve when A does all the closing (shares (1, 0)), A's when B does, a quarter in between."""
+    tracks = []
+    for v, _it, segs, mhvs in handshake_parts:
+        tracks.append(contact_track(v.skeleton, [v.frames[f].pose for f in segs[0].frames],
+                                    mhvs[0], "0", "palm"))
+    s = np.linspace(0, 1, 7)
+    ends = [[tr.curve(np.array([x]))[0] for tr in tracks] for x in (0.0, 1.0)]
+    own = [tr.curve(s) for tr in tracks]
+    mean, _ = contact_targets(tracks, s, ends[0], ends[1], True)
+    np.testing.assert_allclose(mean, 0.5 * (own[0] + own[1]), atol=1e-12)
+    onto_b, also = contact_targets(tracks, s, ends[0], ends[1], True, shares=(1.0, 0.0))
+    np.testing.assert_allclose(onto_b, own[1], atol=1e-12)
+    np.testing.assert_array_equal(onto_b, also)
+    onto_a, _ = contact_targets(tracks, s, ends[0], ends[1], True, shares=(0.0, 1.0))
+    np.testing.assert_allclose(onto_a, own[0], atol=1e-12)
+    quarter, _ = contact_targets(tracks, s, ends[0], ends[1], True, shares=(0.75, 0.25))
+    np.testing.assert_allclose(quarter, 0.25 * own[0] + 0.75 * own[1], atol=1e-12)
+
+
 # --------------------------------------------------------------------------- the disc energy
 def test_disc_energy_by_hand():
     """N = 3, one original (0, 0.5, 1), s = (0, 0.4, 1): E = 0.1² + λ (4 · 0.2 − 0)²."""
