@@ -232,16 +232,22 @@ def bench_edit(quick: bool, repeat: int) -> float:
     per_frame = t_edit / len(r.a)
 
     # the physical edit (docs/method.md §5.5-5.6): the same edit with hands moved out of each
-    # other and the palms turned to face, as plans and `mhv edit` run it
-    from mhvlib.editing.result import physical_params
+    # other, as plans and `mhv edit` run it; then with the palms turned to face as well
+    from mhvlib.editing.result import FACING, physical_params
 
-    cleared = physical_params()
-    t_clear = median_time(lambda: edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts,
-                                            sc.interests[0], sc.interests[1], params=cleared),
-                          max(1, repeat // 2), warmup=0)
-    row("edit_pair handshake with clearance and facing", t_clear, t_clear / t_edit,
+    def physical(params):
+        return lambda: edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0],
+                                 sc.interests[1], params=params)
+
+    t_clear = median_time(physical(physical_params()), max(1, repeat // 2), warmup=0)
+    row("edit_pair handshake with clearance", t_clear, t_clear / t_edit,
         "<= 1.3x without", t_clear / t_edit <= 1.3,
-        "ratio: time of the physical edit (plans, mhv edit) / the paper's")
+        "ratio: time of the plans' and mhv edit's default / the paper's edit")
+    t_face = median_time(physical(physical_params(facing=FACING)), max(1, repeat // 2),
+                         warmup=0)
+    row("edit_pair handshake with clearance and facing", t_face, t_face / t_edit,
+        "<= 1.3x without", t_face / t_edit <= 1.3,
+        "ratio: with facing contact asked for (--facing 10) / the paper's edit")
 
     # 5 interactive update: N_2 changes -> motion + surface of segment 2
     ed = Editor.from_videos(sc.videos, sc.interests)
