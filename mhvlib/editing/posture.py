@@ -34,6 +34,10 @@ posture is fixed to the previous segment's result and only the end is free.
   the contact norm smoothed over 1 cm first (well conditioned, so CG travels
   far in few steps), then over ``epsilon`` from there (measured on the
   handshake at gtol 1e-5: 122 iterations in all, against 290 in one pass).
+* Beyond the paper: facing terms (eq. 12b, docs/method.md §5.6) turn the surface
+  normals at the contact points towards aims that face each other
+  (:func:`facing_energy`, ``PostureWeights.facing``); a side whose part stays
+  (docs/method.md §5.2, ``closing_shares``) is given no variables.
 """
 
 from __future__ import annotations
