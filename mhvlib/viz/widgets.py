@@ -81,6 +81,10 @@ class Controls:
     motion_lambda : float
         ``λ`` of eq. 14-19.
     skip_posture : bool
+    facing : float
+        ``λ_f`` of facing contact (docs/method.md §5.6); 0: off.
+    clearance_iter : int
+        Rounds of clearance per output frame (docs/method.md §5.5); 0: off.
     """
 
     disc_counts: tuple[int, ...]
@@ -88,6 +92,8 @@ class Controls:
     lambdas: tuple[float, float, float, float] = PostureWeights().lambdas
     motion_lambda: float = EditParams().motion_lambda
     skip_posture: bool = False
+    facing: float = 0.0
+    clearance_iter: int = 0
 
     def commands(self) -> tuple[Command, ...]:
         if len(self.faces) != 2 or any(len(f) != len(self.disc_counts) for f in self.faces):
@@ -96,8 +102,10 @@ class Controls:
 
     def params(self, base: EditParams | None = None) -> EditParams:
         base = EditParams() if base is None else base
-        return replace(base, posture=replace(base.posture, lambdas=tuple(self.lambdas)),
-                       motion_lambda=float(self.motion_lambda), skip_posture=self.skip_posture)
+        return replace(base, posture=replace(base.posture, lambdas=tuple(self.lambdas),
+                                             facing=float(self.facing)),
+                       motion_lambda=float(self.motion_lambda), skip_posture=self.skip_posture,
+                       clearance_iter=int(self.clearance_iter))
 
 
 def controls_for(commands, disc_counts, params: EditParams | None = None) -> Controls:
@@ -107,7 +115,8 @@ def controls_for(commands, disc_counts, params: EditParams | None = None) -> Con
     ascii_face = {Face.PLUS: "+", Face.MINUS: "-", Face.ZERO: "0"}
     return Controls(tuple(int(n) for n in disc_counts),
                     (tuple(ascii_face[c.a] for c in cmds), tuple(ascii_face[c.b] for c in cmds)),
-                    p.posture.lambdas, p.motion_lambda, p.skip_posture)
+                    p.posture.lambdas, p.motion_lambda, p.skip_posture, p.posture.facing,
+                    p.clearance_iter)
 
 
 @dataclass(frozen=True, eq=False)
@@ -248,6 +257,10 @@ class EditorPanel:
         self.motion_lambda = w.FloatText(value=controls.motion_lambda, description="motion λ",
                                          layout={"width": "180px"})
         self.skip = w.Checkbox(value=controls.skip_posture, description="skip posture editing")
+        self.facing = w.BoundedFloatText(value=controls.facing, min=0.0, max=1e3,
+                                         description="facing λ_f", layout={"width": "180px"})
+        self.clearance = w.BoundedIntText(value=controls.clearance_iter, min=0, max=50,
+                                          description="clearance", layout={"width": "180px"})
         self.text = w.HTML()
         self.frame = w.IntSlider(value=0, min=0, max=1, description="frame",
                                  continuous_update=False)
@@ -260,14 +273,15 @@ class EditorPanel:
                             (self.frame_text, "mhv-frame-text")):
             widget.add_class(css)  # for a page's style sheet and for the browser test
         weights = w.Accordion(children=[w.VBox([w.HBox(self.lambdas),
-                                                w.HBox([self.motion_lambda, self.skip])])])
-        weights.set_title(0, "weights (posture λ1-λ4, motion λ)")
+                                                w.HBox([self.motion_lambda, self.skip]),
+                                                w.HBox([self.facing, self.clearance])])])
+        weights.set_title(0, "weights (posture λ1-λ4, motion λ, facing, clearance rounds)")
         per_segment = [w.HBox([s, *f]) for s, *f in zip(self.sliders, *self.faces)]
         self.widget = w.VBox([*per_segment, weights, self.text,
                               w.HBox([w.VBox([self.frame, self.view, self.frame_text]),
                                       w.VBox([self.gap_plot, self.disc_plot])])])
         for c in (*self.sliders, *(d for f in self.faces for d in f), *self.lambdas,
-                  self.motion_lambda, self.skip):
+                  self.motion_lambda, self.skip, self.facing, self.clearance):
             c.observe(self._changed, names="value")
         self.frame.observe(self._draw_frame, names="value")
         # kept between edits and redrawn in place: a figure's axes are cleared and drawn
@@ -282,7 +296,8 @@ class EditorPanel:
         return Controls(tuple(s.value for s in self.sliders),
                         tuple(tuple(d.value for d in f) for f in self.faces),
                         tuple(float(x.value) for x in self.lambdas),
-                        float(self.motion_lambda.value), bool(self.skip.value))
+                        float(self.motion_lambda.value), bool(self.skip.value),
+                        float(self.facing.value), int(self.clearance.value))
 
     def _changed(self, _change=None) -> None:
         import asyncio

@@ -56,6 +56,13 @@ def test_apply_controls_through_every_control(editor, handshake_low):
     assert "posture 1" in st.ran and "position" not in st.ran
     st = apply_controls(editor, Controls((15, 12), (("0", "0"), ("0", "0")), skip_posture=True))
     assert "posture 1" in st.ran
+    # facing and clearance reach the edit: posture onwards runs again, position does not
+    st = apply_controls(editor, Controls((15, 12), (("0", "0"), ("0", "0")), facing=10.0,
+                                         clearance_iter=3))
+    assert st.result.params.posture.facing == 10.0 and st.result.params.clearance_iter == 3
+    assert "posture 1" in st.ran and "position" not in st.ran
+    back = controls_for(handshake_low.commands, (15, 12), st.result.params)
+    assert (back.facing, back.clearance_iter) == (10.0, 3)
     # choices that cannot be edited are reported, not raised
     st = apply_controls(editor, Controls((20, 12), (("0", "0"), ("0", "0"))))
     assert st.result is None and "[12, 16]" in st.error
@@ -81,6 +88,10 @@ def test_panel_widgets_update_in_place(handshake_low):
     assert "C+,− (continuous)" in panel.text.value
     panel.lambdas[0].value = 2.0
     assert "posture 1" in panel.state.ran
+    panel.facing.value = 10.0  # the palms turned to face (§5.6)
+    assert panel.state.result.params.posture.facing == 10.0 and "posture 1" in panel.state.ran
+    panel.clearance.value = 2
+    assert panel.state.result.params.clearance_iter == 2
     # a refused change leaves the views marked as the last good edit's, until one runs again
     from mhvlib.viz.widgets import STALE
 
