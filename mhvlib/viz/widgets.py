@@ -198,6 +198,28 @@ def text_html(text: str) -> str:
     return "<br>".join(out)
 
 
+def _empty(ax) -> None:
+    """``ax`` without its data, as ``ax.clear()`` leaves it, but keeping its axis and tick
+    objects: clearing makes every tick again at the next draw (about a third of a redraw
+    of the panel's figures).  Scales, locators and limits go back to the defaults, so a
+    plot drawn on it looks as on a cleared one."""
+    for artist in [*ax.lines, *ax.collections, *ax.patches, *ax.texts, *ax.images,
+                   *ax.artists, *ax.tables]:
+        artist.remove()
+    if ax.get_legend() is not None:
+        ax.get_legend().remove()
+    ax.set_xscale("linear")
+    ax.set_yscale("linear")
+    ax.set_title("")
+    ax.set_xlabel("")
+    ax.set_ylabel("")
+    ax.grid(False)
+    ax.dataLim.set_points(np.array([[np.inf, np.inf], [-np.inf, -np.inf]]))
+    ax.ignore_existing_data_limits = True
+    ax.set_autoscale_on(True)
+    ax.set_prop_cycle(None)
+
+
 def _png(fig, close: bool = True) -> bytes:
     buf = io.BytesIO()
     # zlib level 1: a local view's PNG is encoded several times faster, about 1.3x larger
@@ -368,7 +390,7 @@ class EditorPanel:
             fig.subplots(rows, 1, squeeze=False)
             self._figures[name] = fig
         for ax in fig.axes:
-            ax.clear()
+            _empty(ax)
         return fig, new
 
     def _gap_figure(self, state: PanelState):

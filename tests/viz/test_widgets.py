@@ -1,5 +1,7 @@
 """The editor panel's update logic, driven through every control without a browser."""
 
+import io
+
 import numpy as np
 import pytest
 
@@ -178,3 +180,21 @@ def test_an_edit_renders_the_3d_view_once(handshake_low, monkeypatch):
                         lambda *a, **k: calls.append(1) or real(*a, **k))
     panel.sliders[0].value = 12  # 23 -> 22 frames
     assert panel.frame.max == 21 and panel.frame.value == 21 and len(calls) == 1
+
+
+def test_a_kept_figure_redraws_as_a_new_one(handshake_low):
+    """The panel empties its kept figures instead of clearing them (ticks are kept): after
+    N_2 and a face changed and changed back, its pictures are pixel for pixel those of a new
+    panel showing the same edit."""
+    sc = handshake_low
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100))
+    panel.sliders[1].value = 12
+    panel.faces[0][1].value = "+"  # an instantaneous segment: other lines, other limits
+    panel.faces[0][1].value = "0"
+    fresh = EditorPanel(editor, panel.controls(), size=(120, 100))
+    from PIL import Image
+
+    for a, b in ((panel.gap_plot, fresh.gap_plot), (panel.disc_plot, fresh.disc_plot)):
+        pa, pb = (np.asarray(Image.open(io.BytesIO(x.value)).convert("RGB")) for x in (a, b))
+        assert pa.shape == pb.shape and np.array_equal(pa, pb)
