@@ -1,6 +1,6 @@
 """The editors of docs/method.md §5 and the pipeline that chains them.
 
-``position`` (planar ICP, §5.1) → ``posture`` (conjugate gradients, §5.2) →
+``position`` (planar ICP, §5.1) → ``posture`` (BFGS, or the paper's conjugate gradients, §5.2) →
 ``motion`` (discs and IK, §5.3) → ``surface`` (skinning a captured frame,
 §5.4); ``scene`` says who takes part (performers, their parts, the contact),
 ``stages`` runs one segment's stages, ``pipeline`` chains and caches them

@@ -17,7 +17,7 @@ posture is fixed to the previous segment's result and only the end is free.
 **Decisions** (where the paper is silent or cannot be taken literally):
 
 * The pose-change terms are squared norms and the contact terms a smoothed
-  norm ``ρ(d) = sqrt(‖d‖² + ε²) − ε``: conjugate gradients need a
+  norm ``ρ(d) = sqrt(‖d‖² + ε²) − ε``: a gradient-based minimiser needs a
   differentiable objective, and the paper's plain norm is not differentiable
   at ``Δl = 0`` where the unchanged pose sits.  The contact term keeps the
   norm's linear growth, so above a moderate ``λ3, λ4`` the minimum is exact
@@ -29,11 +29,16 @@ posture is fixed to the previous segment's result and only the end is free.
   floating or sinking to reach a partner of another height.
 * Joint limits: a quadratic penalty outside the limit box during the
   minimisation, then the result is clipped to the limits.
-* Minimiser: ``scipy.optimize.minimize(method="CG")`` with the analytic
-  gradient from :meth:`mhvlib.skeleton.Skeleton.jacobian`, in two passes:
-  the contact norm smoothed over 1 cm first (well conditioned, so CG travels
-  far in few steps), then over ``epsilon`` from there (measured on the
-  handshake at gtol 1e-5: 122 iterations in all, against 290 in one pass).
+* Minimiser: ``scipy.optimize.minimize(method="BFGS")`` (quasi-Newton) with
+  the analytic gradient from :meth:`mhvlib.skeleton.Skeleton.jacobian`, in two
+  passes: the contact norm smoothed over 1 cm first (well conditioned), then
+  over ``epsilon`` from there.  The paper minimises by conjugate gradients
+  (``PostureWeights(minimiser="CG")``); BFGS finds the same minimum (the
+  handshake's objective equal to 9 digits) in a quarter of the iterations
+  (segment 1: 57 against 250, 0.03 against 0.13 s; with facing terms 82
+  against 683), because with a few dozen variables its dense inverse-Hessian
+  estimate costs nothing and follows the contact penalty's curvature, which CG
+  zigzags across.
 * Beyond the paper: facing terms (eq. 12b, docs/method.md §5.6) turn the surface
   normals at the contact points towards aims that face each other
   (:func:`facing_energy`, ``PostureWeights.facing``); a side whose part stays
@@ -70,6 +75,10 @@ __all__ = [
 ]
 
 
+MINIMISERS = ("BFGS", "CG")
+"""The methods of ``scipy.optimize.minimize`` posture editing offers (PostureWeights.minimiser)."""
+
+
 @dataclass(frozen=True)
 class PostureWeights:
     """Weights and options of eq. 6-12.
@@ -96,6 +105,9 @@ class PostureWeights:
     facing : float, default: 0
         ``λ_f``: weight of the facing terms (the surface normals at the contact points
         opposed, :func:`facing_energy`, docs/method.md §5.6); 0 is the paper's objective.
+    minimiser : {"BFGS", "CG"}, default: "BFGS"
+        ``scipy.optimize.minimize``'s method: quasi-Newton, or the paper's conjugate
+        gradients (the same minimum, about four times the iterations; module doc).
     """
 
     lambdas: tuple[float, float, float, float] = (1.0, 1.0, 10.0, 10.0)
@@ -108,8 +120,11 @@ class PostureWeights:
     max_iter: int = 2000
     gtol: float = 1e-5
     facing: float = 0.0
+    minimiser: str = "BFGS"
 
     def __post_init__(self) -> None:
+        if self.minimiser not in MINIMISERS:
+            raise ParameterError(f"minimiser must be one of {MINIMISERS}, got {self.minimiser!r}")
         lam = tuple(float(x) for x in self.lambdas)
         if len(lam) != 4 or any(not np.isfinite(x) or x < 0 for x in lam):
             raise ParameterError(f"lambdas must be four non-negative numbers, got {self.lambdas!r}")
@@ -491,7 +506,7 @@ class PostureResult:
     gap_start_before, gap_end_before : float
         The same before editing.
     history : (k,) float64
-        Objective value per CG iteration (the first before any step).
+        Objective value per iteration (the first before any step).
     path : (k, n_vars) float64
         The variables at each of those iterations (:func:`posture_terms` splits the
         objective along it).
@@ -552,7 +567,8 @@ def make_side(skeleton: Skeleton, start: Pose, end: Pose, track: ContactTrack,
 
 def edit_posture(sides: Sequence[PostureSide], command: Command | str,
                  weights: PostureWeights | None = None) -> PostureResult:
-    """Minimise :func:`posture_energy` (eq. 7-9 or 11-12) by conjugate gradients.
+    """Minimise :func:`posture_energy` (eq. 7-9 or 11-12) by ``weights.minimiser`` (BFGS, or
+    the paper's conjugate gradients).
 
     Two passes (docs/method.md §5.2): the contact norm smoothed over
     ``max(10 ε, 1 cm)`` first, then over ``ε`` from there.
@@ -587,12 +603,12 @@ def edit_posture(sides: Sequence[PostureSide], command: Command | str,
             history.append(float(intermediate_result.fun))
             path.append(np.array(intermediate_result.x))
 
-        # continuation: the contact norm smoothed over 1 cm first (well conditioned: CG
+        # continuation: the contact norm smoothed over 1 cm first (well conditioned: it
         # travels far in few steps), then over epsilon from there (exact contact)
         coarse = minimize(objective, x0, args=(max(10 * w.epsilon, 0.01),), jac=True,
-                          method="CG", callback=record,
+                          method=w.minimiser, callback=record,
                           options={"maxiter": w.max_iter, "gtol": w.gtol})
-        res = minimize(objective, coarse.x, jac=True, method="CG", callback=record,
+        res = minimize(objective, coarse.x, jac=True, method=w.minimiser, callback=record,
                        options={"maxiter": w.max_iter, "gtol": w.gtol})
         x, iterations, converged = res.x, int(coarse.nit + res.nit), bool(res.success)
     else:

@@ -121,7 +121,7 @@ class PostureStage:
     normal : (3,) float64
         The pair's contact normal, from the first end towards the second.
     posture : PostureResult
-        The edited start and end postures, the objective per CG iteration, the gaps.
+        The edited start and end postures, the objective per iteration, the gaps.
     deltas : tuple of ((3,), (J, 3)) float64
         Per end, the ``l_sub`` change applied to every frame of the segment.
     starts, ends : tuple of (3,) float64
@@ -271,7 +271,8 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
                     aims[k][w] = aim
         sides = [replace(s, aims=tuple(a)) for s, a in zip(sides, aims)]
     say(f"segment {i + 1} ({cmd}): posture editing"
-        + (" skipped" if p.skip_posture else " (conjugate gradients)")
+        + (" skipped" if p.skip_posture else
+           f" ({'conjugate gradients' if p.posture.minimiser == 'CG' else p.posture.minimiser})")
         + ("" if not p.posture.facing > 0 or mismatch is None else
            f"; contact normals {mismatch:.0f}° off facing: "
            + ("turned to face" if faced else "left as captured")))
