@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Grid", "contour", "submesh", "weld"]
+__all__ = ["Grid", "closest_point", "contour", "submesh", "weld"]
 
 
 class Grid:
@@ -111,3 +111,49 @@ def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
     remap = -np.ones(len(mask), dtype=np.int64)
     remap[mask] = np.arange(int(mask.sum()))
     return np.asarray(vertices)[mask], remap[faces[keep]]
+
+
+def closest_point(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray
+                  ) -> tuple[float, int, np.ndarray]:
+    """The surface point of a triangle mesh nearest ``point``: squared distance, face, point.
+
+    What ``igl.point_mesh_squared_distance`` answers for one query, without building a
+    tree over the whole mesh for it: only the faces with a corner within ``d + L`` of
+    ``point`` are searched, ``d`` the distance to the nearest vertex and ``L`` the
+    longest edge.  That loses nothing: the nearest surface point ``c`` is no further
+    than the nearest vertex, and every corner of the face holding ``c`` is within
+    ``L`` of ``c``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int, m > 0
+    point : (3,) float
+
+    Returns
+    -------
+    squared_distance : float
+    face : int
+        Index into ``faces``.
+    closest : (3,) float64
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> d2, f, c = closest_point(V, np.array([[0, 1, 2]]), np.array([0.2, 0.2, 0.5]))
+    >>> round(d2, 6), f, c.round(6).tolist()
+    (0.25, 0, [0.2, 0.2, 0.0])
+    """
+    import igl
+
+    V = np.asarray(vertices, dtype=np.float64)
+    F = np.asarray(faces, dtype=np.int64)
+    q = np.asarray(point, dtype=np.float64)
+    d2v = np.einsum("ij,ij->i", V - q, V - q)
+    T = V[F]
+    edge = max(float(np.max(np.einsum("ij,ij->i", T[:, a] - T[:, b], T[:, a] - T[:, b])))
+               for a, b in ((0, 1), (1, 2), (2, 0)))
+    reach = (np.sqrt(d2v.min()) + np.sqrt(edge)) ** 2
+    cand = np.flatnonzero((d2v[F] <= reach * (1 + 1e-12) + 1e-24).any(axis=1))
+    d2, i, c = igl.point_mesh_squared_distance(q[None], V, F[cand])
+    return float(d2[0]), int(cand[int(i[0])]), c[0]

@@ -50,3 +50,28 @@ def test_two_boxes_overlapping_by_a_centimetre_and_the_cache():
 def test_a_mesh_without_faces_is_refused():
     with pytest.raises(GeometryError, match="at least one face"):
         MeshQuery(np.zeros((3, 3)), np.zeros((0, 3), dtype=np.int64))
+
+
+def test_the_closest_point_of_one_query_is_the_whole_trees():
+    """meshing.closest_point searches only the faces within d + L of the point: on a
+    subdivided box turned at random, for points inside, near and far, it finds the distance
+    and the point the full libigl query finds."""
+    import igl
+
+    from data_synth.toy import box
+    from mhvlib.meshing import closest_point
+    from mhvlib.transforms import r_to_R
+
+    rng = np.random.default_rng(5)
+    V, F = box((0.1, -0.2, 0.3), (0.3, 0.2, 0.5), subdivisions=3)
+    V = V @ r_to_R(np.array([0.4, -0.3, 0.9])).T
+    points = np.concatenate([V.mean(0) + rng.normal(scale=s, size=(40, 3))
+                             for s in (0.02, 0.2, 2.0)])
+    d2, _, C = igl.point_mesh_squared_distance(points, V, F)
+    for p, d, c in zip(points, d2, C):
+        dd, f, cc = closest_point(V, F, p)
+        assert dd == pytest.approx(d, rel=1e-12, abs=1e-18)
+        np.testing.assert_allclose(cc, c, atol=1e-12)
+        T = V[F[f]]  # the face returned holds the point
+        n = np.cross(T[1] - T[0], T[2] - T[0])
+        assert abs((cc - T[0]) @ n) <= 1e-12 * np.linalg.norm(n)

@@ -51,7 +51,7 @@ from mhvlib.editing.track import (
     pair_normal,
     reattach,
 )
-from mhvlib.meshing import submesh
+from mhvlib.meshing import closest_point, submesh
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
 from mhvlib.transforms import T_apply_inverse
@@ -299,13 +299,11 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
     """``point`` snapped onto the frame's interest volume surface, as contact points are
     (:func:`mhvlib.editing.track.contact_track`)."""
-    import igl
-
     V, F = submesh(frame.vertices, frame.faces,
                    end.part.interest.vertex_mask(frame, end.who.video.skeleton))
     if not len(F):
         return point
-    return igl.point_mesh_squared_distance(point[None], V, F)[2][0]
+    return closest_point(V, F, point)[2]
 
 
 def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarray,

@@ -309,8 +309,7 @@ def _on_surface(mhv: MHV, G: np.ndarray, bone: int, q: np.ndarray
     between two surfaces).  Returns world points, bone-frame points and the surface's
     unit normals there in the bone frame (a frame without surface: NaN), ``(N, 3)`` each.
     """
-    import igl
-
+    from mhvlib.meshing import closest_point
     from mhvlib.physical import surface_normal
 
     points = G[:, bone, :3, :3] @ q + G[:, bone, :3, 3]
@@ -319,10 +318,10 @@ def _on_surface(mhv: MHV, G: np.ndarray, bone: int, q: np.ndarray
     for k, (V, F) in enumerate(zip(mhv.volumes, mhv.volume_faces)):
         if len(F) == 0:
             continue
-        _, _, C = igl.point_mesh_squared_distance(points[k][None], V, F)
-        points[k] = C[0]
-        local[k] = T_apply_inverse(G[k, bone], C[0])
-        normals[k] = G[k, bone, :3, :3].T @ surface_normal(V, F, C[0])
+        c = closest_point(V, F, points[k])[2]
+        points[k] = c
+        local[k] = T_apply_inverse(G[k, bone], c)
+        normals[k] = G[k, bone, :3, :3].T @ surface_normal(V, F, c)
     return points, local, normals
 
 
