@@ -267,7 +267,8 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
             if use:
                 for k, aim in enumerate(facing_directions([
                         attached_normal(s.skeleton, getattr(s, pose_of), s.track,
-                                        disc % s.track.n_discs) for s in sides])):
+                                        disc % s.track.n_discs) for s in sides],
+                        shares=shares)):
                     aims[k][w] = aim
         sides = [replace(s, aims=tuple(a)) for s, a in zip(sides, aims)]
     say(f"segment {i + 1} ({cmd}): posture editing"
@@ -344,7 +345,8 @@ def _facing(ends: Sequence[End], st: PostureStage, discs: Sequence[int]) -> list
         return [None] * len(ends)
     return facing_directions([
         attached_normal(e.who.video.skeleton, with_delta(st.originals[k][d], st.deltas[k]),
-                        st.tracks[k], d) for k, (e, d) in enumerate(zip(ends, discs))])
+                        st.tracks[k], d) for k, (e, d) in enumerate(zip(ends, discs))],
+        shares=st.shares)
 
 
 def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditParams

@@ -106,13 +106,17 @@ against their source frames distorted 1-10 frames."""
 
 
 def facing_directions(normals: Sequence[np.ndarray | None],
-                      max_turn: float = FACING_TURN_DEG) -> list[np.ndarray | None]:
+                      max_turn: float = FACING_TURN_DEG,
+                      shares: Sequence[float] = (0.5, 0.5)) -> list[np.ndarray | None]:
     """The directions two surface normals turn to so that they face each other, ``(3,)`` each.
 
     Each turns half way, A towards ``t = normalise(n_A − n_B)`` and B towards ``−t``
     (docs/method.md §5.6), as the two contact points meet half way; but by
-    ``max_turn`` degrees at most, along the great circle.  Nones (no normal on
-    either side), or normals pointing the same way, give Nones: nothing to face.
+    ``max_turn`` degrees at most, along the great circle.  With ``shares`` where
+    one end does all the closing (:func:`closing_shares`: the other's part stays),
+    the staying end keeps its normal (None) and the moving one turns towards the
+    reverse of it.  Nones (no normal on either side), or normals pointing the same
+    way, give Nones: nothing to face.
 
     Examples
     --------
@@ -128,8 +132,15 @@ def facing_directions(normals: Sequence[np.ndarray | None],
     if norm < 1e-6:
         return [None, None]
     t = d / norm
+    if shares[1] == 0:  # B stays: A faces B's normal
+        t = -nb
+    elif shares[0] == 0:  # A stays: B faces A's
+        t = na
     out = []
-    for n, goal in ((na, t), (nb, -t)):
+    for n, goal, share in ((na, t, shares[0]), (nb, -t, shares[1])):
+        if share == 0:
+            out.append(None)
+            continue
         angle = float(np.arccos(np.clip(n @ goal, -1.0, 1.0)))
         limit = np.radians(max_turn)
         if angle <= limit or angle < 1e-12:

@@ -39,6 +39,14 @@ def test_each_normal_turns_half_way_to_facing():
     assert _deg(ta, -tb) == pytest.approx(0, abs=1e-9)
     assert facing_directions([na, na]) == [None, None]  # the same way: nothing to face
     assert facing_directions([na, None]) == [None, None]
+    # B's part stays (closing shares (1, 0)): B keeps its normal, A turns to face it alone
+    ta, tb = facing_directions([na, nb], max_turn=90, shares=(1.0, 0.0))
+    assert tb is None and _deg(ta, -nb) == pytest.approx(0, abs=1e-9)
+    ta, tb = facing_directions([na, nb], shares=(1.0, 0.0))
+    assert tb is None and _deg(ta, na) == pytest.approx(FACING_TURN_DEG)
+    assert _deg(ta, -nb) == pytest.approx(90 - FACING_TURN_DEG)
+    ta, tb = facing_directions([na, nb], max_turn=90, shares=(0.0, 1.0))
+    assert ta is None and _deg(tb, -na) == pytest.approx(0, abs=1e-9)
 
 
 def _track(normals):

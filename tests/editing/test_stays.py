@@ -48,3 +48,27 @@ def test_a_hand_is_laid_on_a_shoulder_that_stays(shoulder_edit):
     assert joint_change_deg(r) <= 25
     v = verdict(r, rep)
     assert v.passed, v.failed
+
+
+def test_facing_turns_only_the_hand_that_moves(monkeypatch):
+    """With facing asked for, and the segment faced whatever its captured miss (the hand's tip
+    meets the shoulder's top 60-80 degrees off facing, past FACING_ELIGIBLE_DEG), B's shoulder,
+    which stays, is still as captured: only A's hand is given an aim."""
+    import mhvlib.editing.stages as stages
+    from mhvlib.editing.result import FACING
+
+    monkeypatch.setattr(stages, "FACING_ELIGIBLE_DEG", 180.0)
+    sc = scenarios.hand_on_shoulder(resolution=45.0)
+    from mhvlib.editing import Editor
+
+    ed = Editor.from_videos(sc.videos, sc.interests, sc.lateral, sc.segments)
+    p = physical_params(facing=FACING)
+    st = ed.posture(0, sc.commands, p)
+    assert st.facing and st.shares == (1.0, 0.0) and st.sides[1].aims == (None, None)
+    assert st.sides[0].aims[1] is not None
+    r = ed.edit(sc.commands, sc.disc_counts, p)
+    eb, ob = r.edited[1], r.placed[1]
+    for k in range(len(eb)):
+        src = np.argmin([np.abs(ob.rotations[f] - eb.rotations[k]).max() for f in range(15)])
+        assert np.degrees(np.abs(ob.rotations[src] - eb.rotations[k]).max()) < 0.5
+    assert edit_report(r, sc.lateral)["after"]["max_surface_gap_mm"] <= 5
