@@ -450,10 +450,9 @@ def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
     """
     bone, local = ((int(track.bones[disc]), track.local[disc]) if attachment is None
                    else (int(attachment[0]), np.asarray(attachment[1], dtype=np.float64)))
-    pair = None
-    if (align is not None and track.normals is not None and bone == int(track.bones[disc])
-            and np.all(np.isfinite(track.normals[disc]))):
-        pair = (track.normals[disc], np.asarray(align, dtype=np.float64))
+    normal = track.normal_at(disc) if bone == int(track.bones[disc]) else None
+    pair = (None if align is None or normal is None
+            else (normal, np.asarray(align, dtype=np.float64)))
     res = solve_ik(skeleton, init, bone, target, main, tol=ik_tol, max_iter=ik_iter,
                    local_point=local, align=pair)
     return DiscPose(res.pose, int(disc), res.residual, res.iterations, init)

@@ -255,13 +255,13 @@ class PostureSide:
         contact point ``q`` and the bone-frame normal ``n``, so its Jacobian is the
         difference of the two points' (exact: the translation cancels).
         """
-        normals = self.track.normals
         disc = 0 if which == "start" else self.track.n_discs - 1
-        if normals is None or not np.all(np.isfinite(normals[disc])):
+        n = self.track.normal_at(disc)
+        if n is None:
             return None
         q = self.track.local[disc]
         arrays = self.pose_arrays(x) if arrays is None else arrays
-        p1, J1 = self._attached(x, which, q + normals[disc], arrays)
+        p1, J1 = self._attached(x, which, q + n, arrays)
         p0, J0 = self._attached(x, which, q, arrays)
         return p1 - p0, J1 - J0
 

@@ -77,6 +77,13 @@ class ContactTrack:
         s = np.asarray(s, dtype=np.float64)
         return np.stack([np.interp(s, self.s, self.points[:, d]) for d in range(3)], axis=-1)
 
+    def normal_at(self, disc: int) -> np.ndarray | None:
+        """The bone-frame surface normal at ``disc``'s contact point, ``(3,)``, or None where
+        the track has none (no :attr:`normals`, or a frame without surface there)."""
+        if self.normals is None or not np.all(np.isfinite(self.normals[disc])):
+            return None
+        return self.normals[disc]
+
     def nearest_disc(self, s: float) -> int:
         """The disc whose normalised position is nearest ``s``."""
         return int(np.argmin(np.abs(self.s - float(s))))
@@ -92,10 +99,10 @@ def attached_normal(skeleton: Skeleton, pose: Pose, track: ContactTrack, disc: i
                     ) -> np.ndarray | None:
     """World direction of the track's surface normal at ``disc`` in ``pose``, ``(3,)``;
     None when the track has none there (:attr:`ContactTrack.normals`)."""
-    if track.normals is None or not np.all(np.isfinite(track.normals[disc])):
+    n = track.normal_at(disc)
+    if n is None:
         return None
-    R = skeleton.fk_pose(pose)[int(track.bones[disc]), :3, :3]
-    return R @ track.normals[disc]
+    return skeleton.fk_pose(pose)[int(track.bones[disc]), :3, :3] @ n
 
 
 FACING_TURN_DEG = 10.0

@@ -19,6 +19,7 @@ from mhvlib.physical import (
     foot_skate,
     planted_feet,
 )
+from mhvlib.viz._figures import figure_for
 
 __all__ = ["plot_boundary_jerk", "plot_contact_normals", "plot_feet"]
 
@@ -46,14 +47,10 @@ def plot_feet(result: EditResult, end: int = 0, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
 
     if not 0 <= int(end) < len(result.contact.ends):
         raise ParameterError(f"end must be in [0, {len(result.contact.ends)}), got {end!r}")
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(5, 5))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (5, 5))
     edited = result.edited[int(end)]
     before = retimed_input(result, int(end), placed=True)
     feet = foot_joints(edited.skeleton)
@@ -103,15 +100,11 @@ def plot_boundary_jerk(result: EditResult, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
     import numpy as np
 
     from mhvlib.segmentation import interest_trajectory
 
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 3.6))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (8, 3.6))
     bounds = np.array([s.start for s in result.segments[1:]], dtype=np.int64)
     for b in bounds:
         ax.axvline(b, color="grey", ls=":", lw=0.8)
@@ -155,17 +148,13 @@ def plot_contact_normals(results, ax=None, limit: float = 20.0):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
     import numpy as np
 
     from mhvlib.metrics import contact_normal_angles
 
     if not results:
         raise ParameterError("plot_contact_normals needs at least one labelled edit")
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 3.2))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (8, 3.2))
     for k, (label, result) in enumerate(results.items()):
         angles = contact_normal_angles(result)
         ax.plot(result.contact_frames, angles, "osd^v"[k % 5] + "-", ms=3.5, lw=1.2,

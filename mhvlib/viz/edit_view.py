@@ -13,6 +13,7 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.metrics import baseline_frames
 from mhvlib.video import Video3D
+from mhvlib.viz._figures import figure_for
 from mhvlib.viz.render import FrameRenderer, _bounds, frame_strip, render_frames
 
 __all__ = [
@@ -213,12 +214,8 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None, tight: bo
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
 
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 3.6))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (7, 3.6))
     keys = [k for k in BASELINE_STYLE if k in report]
     single = len(report[keys[0]]["frames"]) == 1
     for x, key in enumerate(keys):
@@ -259,15 +256,11 @@ def plot_disc_positions(result: EditResult, segment: int = 0, ax=None, tight: bo
 
     ``tight=False`` keeps the figure's layout (a figure redrawn in place); returns the figure.
     """
-    import matplotlib.pyplot as plt
 
     if not 0 <= segment < len(result.segment_edits):
         raise ParameterError(f"segment must be in 0..{len(result.segment_edits) - 1}")
     e = result.segment_edits[segment]
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 2.2))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (7, 2.2))
     rows = [("A original", e.tracks[0].s), ("B original", e.tracks[1].s)]
     if e.ends[0].discs is e.ends[1].discs:
         rows.append((f"edited (N = {e.disc_count})", e.ends[0].discs.s))
@@ -305,14 +298,10 @@ def plot_ik_disc(skeleton, start, pose, track, disc: int, target: np.ndarray,
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
 
     from mhvlib.editing.track import attached_point
 
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(4.5, 4))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (4.5, 4))
     main = np.asarray(main, dtype=np.int64)
     chain = np.concatenate([main, [int(track.bones[disc])]])
     chain = chain[np.sort(np.unique(chain, return_index=True)[1])]  # first occurrences, in order

@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from mhvlib.mhv import MHV, ContactPoints, Envelope, disc_outline
+from mhvlib.viz._figures import figure_for
 from mhvlib.viz.render import _polydata, _pv, place_camera
 
 __all__ = ["FACE_COLOURS", "plot_disc_spacing", "plot_mhv", "render_mhv"]
@@ -170,12 +171,8 @@ def plot_disc_spacing(mhvs: Sequence[MHV], labels: Sequence[str] | None = None, 
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
 
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 0.6 + 0.55 * len(mhvs)))
-    else:
-        fig = ax.figure
+    fig, ax = figure_for(ax, (7, 0.6 + 0.55 * len(mhvs)))
     for row, m in enumerate(mhvs):
         x = m.normalized_params
         y = np.full_like(x, len(mhvs) - 1 - row, dtype=float)
