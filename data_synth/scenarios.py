@@ -23,6 +23,8 @@ from data_synth import motions
 from data_synth.capture import placement, record
 from data_synth.performer import make_performer
 from mhvlib.interest import Interest
+from mhvlib.parts import find_part
+from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
 __all__ = ["SCENARIOS", "Scenario", "Separately", "cmu_handshake", "cmu_high_five", "dap",
@@ -186,9 +188,6 @@ def hand_on_shoulder(seed: int = 0, mode: str = "captured-like", resolution: flo
     postures and A does all the reaching.  B's ``0`` face touches on its top
     (lateral up); A's leading face is the hand's.  Not in the paper (issue 15).
     """
-    from mhvlib.parts import find_part
-    from mhvlib.segmentation import Segment
-
     pa = make_performer(1.78, name="A (178 cm)")
     pb = make_performer(1.65, name="B (165 cm)")
     relaxed = {**motions.arm("l", 8, 12), **motions.arm("r", 8, 12)}
