@@ -566,6 +566,14 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     with ``dilation < reach * spacing`` is then the same as with exact
     distances everywhere, at a fraction of the cost (measured: 1.5 s -> 0.1 s
     for one 8k-triangle frame on a 276k-point block).
+
+    The distances are exact (libigl's AABB, ``igl.point_mesh_squared_distance``)
+    and the sign is one fast winding number over the points in the mesh's box
+    (outside it nothing is wound around).  ``igl.signed_distance`` with the
+    fast-winding-number sign, used before, returns *approximate* magnitudes
+    (measured on a synthetic hand: up to 5.4 mm off for points within 6 mm of
+    the surface, 0.9997 for 1 at a unit cube's face), which put envelope vertices
+    up to 9.8 mm off the exact level set; this is exact and about 15 % faster.
     """
     import igl
     from scipy.ndimage import binary_dilation
@@ -575,13 +583,14 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     band = np.zeros(shape, dtype=bool)
     band[tuple(cells.T)] = True
     band = binary_dilation(band, iterations=reach).ravel()
-    w = igl.fast_winding_number(V, F, Q[~band])
-    d = np.empty(len(Q))
-    d[~band] = np.where(w > 0.5, -far, far)
+    box = np.all((Q >= V.min(axis=0)) & (Q <= V.max(axis=0)), axis=1)
+    inside = np.zeros(len(Q), dtype=bool)
+    if box.any():
+        inside[box] = igl.fast_winding_number(V, F, Q[box]) > 0.5
+    d = np.where(inside, -far, far)
     if band.any():
-        dn, _, _, _ = igl.signed_distance(Q[band], V, F,
-                                          igl.SIGNED_DISTANCE_TYPE_FAST_WINDING_NUMBER)
-        d[band] = np.clip(dn, -far, far)
+        u = np.sqrt(igl.point_mesh_squared_distance(Q[band], V, F)[0])
+        d[band] = np.clip(np.where(inside[band], -u, u), -far, far)
     return d
 
 

@@ -132,6 +132,15 @@ def test_envelope_of_a_scenario_segment(handshake_low):
     assert trimesh.Trimesh(env.vertices, env.faces, process=False).is_watertight
     w = igl.fast_winding_number(env.vertices, env.faces, np.concatenate(mhv.volumes))
     assert w.min() > 0.5
+    # the level set is min_k d_k = dilation (one 6 mm cell) with exact distances: off the
+    # cap closing the cut at the elbow, the vertices sit at 6 mm from the nearest frame's
+    # surface (measured at this resolution: 87 % within 0.5 mm, median 0.02 mm off; with
+    # libigl's fast-winding-number signed distance, used before, 75 % and 0.13 mm)
+    d = np.min([np.sqrt(igl.point_mesh_squared_distance(env.vertices, V, F)[0])
+                for V, F in zip(mhv.volumes, mhv.volume_faces) if len(F)], axis=0)
+    err = np.abs(d - 0.006)
+    assert np.median(err) < 5e-5
+    assert np.mean(err < 5e-4) > 0.83
 
 
 def test_a_part_that_stays_has_its_own_direction_as_axis():
