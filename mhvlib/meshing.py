@@ -38,8 +38,13 @@ class Grid:
         self.S[sl] = op(self.S[sl], np.asarray(values).reshape(shape))
 
 
-def contour(grid: Grid, level: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+def contour(grid: Grid, level: float = 0.0, orient: bool = True
+            ) -> tuple[np.ndarray, np.ndarray]:
     """The ``S = level`` surface by ``igl.marching_cubes``, welded and outward-oriented.
+
+    ``igl.marching_cubes`` already orients the faces outwards (towards ``S > level``);
+    ``orient`` checks it by the enclosed volume, which a surface cut open by the grid's
+    box (a part of a larger one) does not have: pass False for those.
 
     Returns
     -------
@@ -54,10 +59,11 @@ def contour(grid: Grid, level: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     GV = np.stack([X.ravel(order="F"), Y.ravel(order="F"), Z.ravel(order="F")], axis=1)
     V, F, _ = igl.marching_cubes(grid.S.ravel(order="F") - level, GV, int(n[0]), int(n[1]),
                                  int(n[2]), 0.0)
-    return weld(np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64))
+    return weld(np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64), orient=orient)
 
 
-def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10, orient: bool = True
+         ) -> tuple[np.ndarray, np.ndarray]:
     """Merge coincident vertices, drop degenerate faces and unused vertices, orient outward.
 
     Parameters
@@ -66,6 +72,8 @@ def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10) -> tuple[np.ndarray, 
     F : (m, 3) int
     tol : float, default: 1e-10
         Vertices closer than this (per coordinate, metres) are merged.
+    orient : bool, default: True
+        Reverse every face when the enclosed volume is negative (a closed surface).
     """
     if len(F) == 0:
         return V[:0], F[:0]
@@ -78,6 +86,8 @@ def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10) -> tuple[np.ndarray, 
     remap = -np.ones(len(V), dtype=np.int64)
     remap[used] = np.arange(len(used))
     V, F = V[used], remap[F]
+    if not orient:
+        return V, F
     volume = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
     return (V, F) if volume >= 0 else (V, F[:, ::-1].copy())
 

@@ -5,7 +5,7 @@ from helpers import INTEREST, line, moving_hand
 from mhvlib.contact import Face
 from mhvlib.errors import GeometryError, MHVError, VideoError
 from mhvlib.interest import Interest
-from mhvlib.mhv import build_mhv, contact_points, disc_outline, envelope
+from mhvlib.mhv import build_mhv, contact_points, disc_outline, envelope, envelope_near
 from mhvlib.segmentation import Segment
 from mhvlib.transforms import Rt_to_T, r_to_R
 
@@ -141,6 +141,26 @@ def test_envelope_of_a_scenario_segment(handshake_low):
     err = np.abs(d - 0.006)
     assert np.median(err) < 5e-5
     assert np.mean(err < 5e-4) > 0.83
+
+
+def test_envelope_near_points_is_the_whole_envelope_there():
+    # a fresh MHV (the module's may have its whole envelope cached, which is then returned)
+    m = build_mhv(moving_hand(PATH), INTEREST)
+    points, radius = contact_points(m, "+").points[-2:], 0.03
+    near = envelope_near(m, points, radius, spacing=0.006)
+    full = envelope(build_mhv(moving_hand(PATH), INTEREST), spacing=0.006)
+    inside = np.min(np.linalg.norm(full.vertices[:, None] - points[None], axis=2), axis=1)
+    want = inside < radius
+    assert 20 < len(near.vertices) == want.sum() < len(full.vertices) / 3
+    order_n = np.lexsort(np.round(near.vertices, 9).T)
+    order_f = np.lexsort(np.round(full.vertices[want], 9).T)
+    np.testing.assert_allclose(near.vertices[order_n], full.vertices[want][order_f], atol=1e-12)
+    assert (near.labels[order_n] == full.labels[want][order_f]).all()
+    assert "+" in near.labels.tolist()  # the points are at the top end
+    assert len(near.faces) and near.faces.max() < len(near.vertices)
+    assert envelope_near(m, points, radius, spacing=0.006) is near  # kept
+    with pytest.raises(MHVError, match="at least one point"):
+        envelope_near(m, np.zeros((0, 3)), radius)
 
 
 def test_a_part_that_stays_has_its_own_direction_as_axis():

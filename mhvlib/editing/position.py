@@ -17,7 +17,7 @@ from scipy.spatial import cKDTree
 from mhvlib._checks import float_array
 from mhvlib.contact import Command, Face
 from mhvlib.errors import GeometryError, ParameterError
-from mhvlib.mhv import MHV, contact_points, envelope
+from mhvlib.mhv import MHV, contact_points, envelope, envelope_near
 from mhvlib.transforms import Rt_to_T, T_apply, rotation_z
 
 __all__ = [
@@ -188,7 +188,10 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
 
     face = Face.parse(face)
     cp = contact_points(mhv, face, lateral)
-    env = envelope(mhv, spacing=spacing)
+    pts = cp.points if discs is None else cp.points[np.asarray(discs, dtype=np.int64)]
+    # only the envelope near the contact points is kept: made only there (the same vertices)
+    env = (envelope(mhv, spacing=spacing) if radius is None or radius <= 0
+           else envelope_near(mhv, pts, radius, spacing=spacing))
     mask = env.labels == face.value
     if face is Face.ZERO:
         n = igl.per_vertex_normals(env.vertices, env.faces)
@@ -199,7 +202,6 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
         raise GeometryError(
             f"the MHV's envelope has no {face} face vertices (labels present: "
             f"{sorted(set(env.labels.tolist()))}); choose a face it has, or a finer spacing")
-    pts = cp.points if discs is None else cp.points[np.asarray(discs, dtype=np.int64)]
     if radius is not None and radius > 0:
         near, _ = cKDTree(pts).query(env.vertices, distance_upper_bound=radius)
         mask &= np.isfinite(near)
