@@ -103,11 +103,14 @@ def skin_between(
 def edges(faces: np.ndarray) -> np.ndarray:
     """Unique undirected edges of a triangle mesh, ``(E, 2) int64``, ``e[:, 0] < e[:, 1]``."""
     F = int_array(faces, (None, 3), "faces", GeometryError)
-    e = np.sort(F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    if len(e) == 0:
-        return e.reshape(0, 2)
-    n = int(e.max()) + 1
-    key = np.unique(e[:, 0] * n + e[:, 1])  # one int64 per edge: a 1-D sort, not a row sort
+    if len(F) == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    a, b = F.ravel(), F[:, [1, 2, 0]].ravel()
+    n = int(F.max()) + 1
+    # one int64 per edge, sorted, and the repeats dropped: a 1-D sort, not a row sort, and not
+    # np.unique, which in numpy 2.4 hashes first (8.3 ms against 0.8 ms for a 39k-face body)
+    key = np.sort(np.minimum(a, b) * n + np.maximum(a, b))
+    key = key[np.concatenate([[True], key[1:] != key[:-1]])]
     return np.stack([key // n, key % n], axis=1)
 
 
