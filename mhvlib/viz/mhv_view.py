@@ -8,7 +8,7 @@ import numpy as np
 
 from mhvlib.mhv import MHV, ContactPoints, Envelope, disc_outline
 from mhvlib.viz._figures import figure_for
-from mhvlib.viz.render import _polydata, _pv, place_camera
+from mhvlib.viz.render import _polydata, _pv, add_shaded, place_camera
 
 __all__ = ["FACE_COLOURS", "plot_disc_spacing", "plot_mhv", "render_mhv"]
 
@@ -74,7 +74,7 @@ def render_mhv(
         mesh = _polydata(env.vertices, env.faces)
         rgb = np.array([pv.Color(FACE_COLOURS[label]).int_rgb for label in env.labels], np.uint8)
         mesh.point_data["rgb"] = rgb
-        pl.add_mesh(mesh, scalars="rgb", rgb=True, opacity=0.45, smooth_shading=True)
+        add_shaded(pl, mesh, env.vertices, env.faces, scalars="rgb", rgb=True, opacity=0.45)
     for c in contacts:
         colour = FACE_COLOURS[c.face.value] if c.face.value != "0" else "#2ca02c"
         pl.add_points(c.points, color=colour, point_size=12, render_points_as_spheres=True)

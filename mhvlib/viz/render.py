@@ -37,6 +37,21 @@ def _polydata(V: np.ndarray, F: np.ndarray):
     return pv.PolyData(np.asarray(V, dtype=np.float64), faces)
 
 
+def add_shaded(pl, mesh, V: np.ndarray, F: np.ndarray, **kwargs):
+    """``pl.add_mesh(mesh, smooth_shading=True, **kwargs)`` with the vertex normals from
+    ``igl.per_vertex_normals`` of ``(V, F)`` (the faces' own orientation) instead of VTK's
+    normals filter, which pyvista runs on every mesh it adds: a body's picture 117 -> 85 ms,
+    the same to a mean of 0.02 of 255 per pixel.  Returns the actor."""
+    import igl
+
+    mesh.point_data["Normals"] = igl.per_vertex_normals(
+        np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64))
+    mesh.point_data.active_normals_name = "Normals"
+    actor = pl.add_mesh(mesh, smooth_shading=False, **kwargs)
+    actor.prop.interpolation = "gouraud"  # interpolates the given normals
+    return actor
+
+
 def place_camera(pl, lo: np.ndarray, hi: np.ndarray, view: Sequence[float]) -> None:
     """Aim a plotter's camera at the box ``[lo, hi]`` from direction ``view``, z up."""
     centre = 0.5 * (np.asarray(lo) + np.asarray(hi))
@@ -155,8 +170,8 @@ class FrameRenderer:
                 if highlight is not None and highlight[k] is not None:
                     colour[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
                 mesh.point_data["rgb"] = colour
-            pl.add_mesh(mesh, scalars="rgb", rgb=True, smooth_shading=True, opacity=opacity,
-                        render=False)
+            add_shaded(pl, mesh, f.vertices, f.faces, scalars="rgb", rgb=True, opacity=opacity,
+                       render=False)
             if show_skeleton:
                 pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3, render=False)
                 pl.add_mesh(pv.PolyData(v.joint_positions()[i]), color="black", point_size=8,
