@@ -278,8 +278,12 @@ def bench_edit(quick: bool, repeat: int) -> float:
 
     t_panel = median_time(redraw, repeat, warmup=len(values))  # every N_2 edited once first
     row("widget panel redraw after an N_2 change", t_panel, None, "<= 250 ms", t_panel <= 0.25,
-        "the edit cached; gap and disc figures and the 3D frame drawn and PNG-encoded, "
-        "no browser")
+        "the edit cached; gap and disc figures drawn and PNG-encoded, no browser; frame 0 "
+        "shown (segment 1: its picture and depth kept)")
+    panel.frame.value = panel.frame.max  # a frame of segment 2, which every N_2 change redoes
+    t_panel2 = median_time(redraw, repeat, warmup=1)
+    row("  the same, frame shown in the changed segment", t_panel2, None, "", None,
+        "the 3D frame rendered and its penetration measured again too")
 
     # 6 scaling in vertices: the same edit with every mesh subdivided
     if not quick:

@@ -19,9 +19,11 @@ from __future__ import annotations
 from functools import cached_property
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from mhvlib._checks import float_array, int_array
 from mhvlib.errors import GeometryError
+from mhvlib.meshing import faces_touching
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
@@ -83,13 +85,39 @@ class MeshQuery:
         lo, hi = self.box
         return in_box(np.ascontiguousarray(points, dtype=np.float64), lo - margin, hi + margin)
 
+    @cached_property
+    def longest_edge(self) -> float:
+        """The longest edge of the mesh, metres."""
+        T = self.vertices[self.faces]
+        return float(np.sqrt(max(np.max(np.einsum("ij,ij->i", T[:, a] - T[:, b],
+                                                   T[:, a] - T[:, b]))
+                                 for a, b in ((0, 1), (1, 2), (2, 0)))))
+
     def squared_distance(self, points: np.ndarray
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Closest squared distance, face and point of every point: ``(k,), (k,), (k, 3)``."""
+        """Closest squared distance, face and point of every point: ``(k,), (k,), (k, 3)``.
+
+        A few points (fewer than a tenth of the vertices: a body's vertices inside another)
+        are measured against the faces near them only, unless the AABB tree is built
+        already: exact, since a point's nearest surface point is no further than its
+        nearest vertex, at ``r``, and the face holding it has every vertex within
+        ``r`` + the longest edge (one frame's penetration depth: the 40 ms tree of a 20k
+        vertex body not built).
+        """
+        import igl
+
         P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
         if not len(P):
             return np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros((0, 3))
-        return self.tree.squared_distance(self.vertices, self.faces, P)
+        if "tree" in self.__dict__ or 10 * len(P) > len(self.vertices):
+            return self.tree.squared_distance(self.vertices, self.faces, P)
+        from mhvlib._kernels import in_box
+
+        r = float(cKDTree(self.vertices).query(P)[0].max()) + self.longest_edge
+        close = in_box(self.vertices, P.min(axis=0) - r, P.max(axis=0) + r)
+        sel = np.flatnonzero(faces_touching(close, self.faces))
+        d2, i, c = igl.point_mesh_squared_distance(P, self.vertices, self.faces[sel])
+        return d2, sel[i], c
 
     def inside(self, points: np.ndarray) -> np.ndarray:
         """``(k,) bool``: the points the surface winds around (winding number above 1/2)."""

@@ -75,3 +75,30 @@ def test_the_closest_point_of_one_query_is_the_whole_trees():
         T = V[F[f]]  # the face returned holds the point
         n = np.cross(T[1] - T[0], T[2] - T[0])
         assert abs((cc - T[0]) @ n) <= 1e-12 * np.linalg.norm(n)
+
+
+def test_a_few_points_are_measured_on_the_faces_near_them_as_on_the_whole_tree():
+    """MeshQuery.squared_distance of fewer points than a tenth of the vertices searches only
+    the faces near them (no tree built): the same distances, faces' points and closest points
+    as libigl's whole-mesh query, for points inside, on and well outside a sphere."""
+    import igl
+
+    sphere = trimesh.creation.icosphere(subdivisions=5, radius=0.1)  # 10k vertices
+    V, F = np.asarray(sphere.vertices), np.asarray(sphere.faces, dtype=np.int64)
+    rng = np.random.default_rng(3)
+    P = rng.normal(size=(300, 3))
+    P *= (rng.uniform(0.0, 0.3, size=300) / np.linalg.norm(P, axis=1))[:, None]
+    q = MeshQuery(V, F)
+    d2, face, c = q.squared_distance(P)
+    assert "tree" not in q.__dict__  # the few-points path ran
+    d2_all, _, c_all = igl.point_mesh_squared_distance(P, V, F)
+    np.testing.assert_allclose(d2, d2_all, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(c, c_all, atol=1e-12)
+    # each reported face holds its closest point
+    on_face = [igl.point_mesh_squared_distance(c[i:i + 1], V, F[face[i]:face[i] + 1])[0][0]
+               for i in range(len(P))]
+    assert max(on_face) < 1e-24
+    many = rng.normal(size=(2000, 3)) * 0.05
+    np.testing.assert_allclose(q.squared_distance(many)[0],
+                               igl.point_mesh_squared_distance(many, V, F)[0], atol=1e-15)
+    assert "tree" in q.__dict__  # many points: the tree, built once and kept

@@ -417,45 +417,101 @@ class EditorPanel:
         return fig
 
     def _draw_frame(self, _change=None) -> None:
-        from mhvlib.viz.edit_view import interest_masks
-        from mhvlib.viz.render import _bounds, side_view
-
         r = self.state.result
         if r is None or getattr(self, "_resizing", False):
             return
         k = int(self.frame.value)
-        key = id(r)
-        if getattr(self, "_bounds_key", None) != key:
-            self._bounds_key, self._texts = key, {}
-            self._scene_bounds = _bounds([r.a, r.b], [list(range(len(r.a)))] * 2)
-            self._masks = [interest_masks(r.a, r.interests[0]), interest_masks(r.b, r.interests[1])]
-            step = max(1, len(r.a) // 8)  # across the pair, hands in front (one camera per edit)
-            self._view = side_view([r.a, r.b], [[j, j] for j in range(0, len(r.a), step)],
-                                   self._masks)
-        img = self._window.render([r.a, r.b], [k, k], highlight=[m[k] for m in self._masks],
-                                  bounds=self._scene_bounds, title=f"frame {k}",
-                                  view=self._view)
-        import matplotlib.image
+        if getattr(self, "_edit_key", None) != id(r):
+            self._edit_key, self._texts = id(r), {}
+            self._aim(r)
+        fa, fb = r.a.frames[k], r.b.frames[k]
+        # what did not change is not drawn or measured again: a frame of a segment the edit
+        # reused (the cache gives back the same frame objects) under the same camera
+        key = (id(fa), id(fb), k, self._camera_version)
+        hit = self._pictures.get(key)
+        if hit is None or hit[0] is not fa or hit[1] is not fb:
+            masks = [self._mask(fa, r.a, r.interests[0]), self._mask(fb, r.b, r.interests[1])]
+            img = self._window.render([r.a, r.b], [k, k], highlight=masks,
+                                      bounds=self._camera[0], title=f"frame {k}",
+                                      view=self._camera[1])
+            import matplotlib.image
 
-        buf = io.BytesIO()
-        matplotlib.image.imsave(buf, img, format="png")
-        self.view.value = buf.getvalue()
+            buf = io.BytesIO()
+            matplotlib.image.imsave(buf, img, format="png")
+            hit = (fa, fb, buf.getvalue())
+            if len(self._pictures) > 4 * len(r.a):
+                self._pictures.clear()
+            self._pictures[key] = hit
+        self.view.value = hit[2]
         if k not in self._texts:  # a frame's queries once per edit: going back costs nothing
-            self._texts[k] = text_html(frame_text(r, k))
+            self._texts[k] = text_html(frame_text(r, k, depth_mm=self._depth(fa, fb)))
         self.frame_text.value = self._texts[k]
 
+    def _aim(self, r: EditResult) -> None:
+        """The camera for this edit: the last one while the scene stays within its box and
+        fills at least 90 % of it and the side view turns by under 5 degrees (an ``N_i``
+        change moves the bodies little), else a new one (and the pictures drawn go)."""
+        from mhvlib.viz.render import _bounds, side_view
 
-def frame_text(result: EditResult, k: int, limit_mm: float = 5.0) -> str:
+        bounds = _bounds([r.a, r.b], [list(range(len(r.a)))] * 2)
+        step = max(1, len(r.a) // 8)  # across the pair, hands in front (one camera per edit)
+        masks = [[self._mask(f, r.a, r.interests[0]) for f in r.a.frames],
+                 [self._mask(f, r.b, r.interests[1]) for f in r.b.frames]]
+        view = np.asarray(side_view([r.a, r.b], [[j, j] for j in range(0, len(r.a), step)],
+                                    masks), dtype=np.float64)
+        old = getattr(self, "_camera", None)
+        if old is not None:
+            (lo, hi), v0 = old[0], old[1]
+            span, new_span = hi - lo, bounds[1] - bounds[0]
+            slack = 0.02 * span
+            cos = float(view @ v0 / (np.linalg.norm(view) * np.linalg.norm(v0)))
+            if (np.all(bounds[0] >= lo - slack) and np.all(bounds[1] <= hi + slack)
+                    and np.all(new_span >= 0.9 * span) and cos >= np.cos(np.radians(5.0))):
+                return
+        self._camera = (bounds, view)
+        self._camera_version = getattr(self, "_camera_version", -1) + 1
+        self._pictures = {}
+
+    def _mask(self, frame, video, interest) -> np.ndarray:
+        """The interest volume's vertex mask of one frame, kept per frame object."""
+        masks = self.__dict__.setdefault("_frame_masks", {})
+        hit = masks.get(id(frame))
+        if hit is None or hit[0] is not frame:
+            if len(masks) > 512:
+                masks.clear()
+            hit = (frame, interest.vertex_mask(frame, video.skeleton))
+            masks[id(frame)] = hit
+        return hit[1]
+
+    def _depth(self, fa, fb) -> float:
+        """How deep two frames pass into each other, mm (:func:`mhvlib.physical.penetration`),
+        kept per pair of frame objects: a frame the edit reused is not measured again."""
+        from mhvlib.physical import penetration
+
+        depths = self.__dict__.setdefault("_depths", {})
+        key = (id(fa), id(fb))
+        hit = depths.get(key)
+        if hit is None or hit[0] is not fa or hit[1] is not fb:
+            if len(depths) > 512:
+                depths.clear()
+            hit = (fa, fb, penetration(fa, fb)[0] * 1000)
+            depths[key] = hit
+        return hit[2]
+
+
+def frame_text(result: EditResult, k: int, limit_mm: float = 5.0,
+               depth_mm: float | None = None) -> str:
     """What the shown frame measures: the deepest vertex of either body inside the other and,
     on a contact frame, the contact gap and the angle between the contact normals.
 
     One frame's queries (tens of milliseconds), so the panel can say it for every frame a
     reader looks at; the whole-edit figures are the report's (:func:`mhvlib.verdict.verdict`).
+    ``depth_mm``: the frames' penetration depth when the caller has it already.
     """
     from mhvlib.physical import contact_normal_angle, penetration
 
     fa, fb = result.a.frames[k], result.b.frames[k]
-    depth = penetration(fa, fb)[0] * 1000
+    depth = penetration(fa, fb)[0] * 1000 if depth_mm is None else float(depth_mm)
     mark = "FAIL" if depth > limit_mm else "pass"
     parts = [f"{mark}  frame {k}: bodies {depth:.1f} mm into each other (at most {limit_mm:g})"]
     where = np.flatnonzero(result.contact_frames == k)

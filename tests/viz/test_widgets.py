@@ -198,3 +198,36 @@ def test_a_kept_figure_redraws_as_a_new_one(handshake_low):
     for a, b in ((panel.gap_plot, fresh.gap_plot), (panel.disc_plot, fresh.disc_plot)):
         pa, pb = (np.asarray(Image.open(io.BytesIO(x.value)).convert("RGB")) for x in (a, b))
         assert pa.shape == pb.shape and np.array_equal(pa, pb)
+
+
+def test_a_frame_the_edit_kept_is_not_drawn_or_measured_again(handshake_low, monkeypatch):
+    """An N_2 change redoes segment 2 only; the frame shown from segment 1 is the same frame
+    object, so under the same camera its picture and depth are kept: no render, no query.
+    A frame of segment 2 is drawn and measured again."""
+    import mhvlib.physical as physical
+    import mhvlib.viz.render as render
+
+    sc = handshake_low
+    editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
+    panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100))
+    renders, depths = [], []
+    real_render, real_depth = render.FrameRenderer.render, physical.penetration
+    monkeypatch.setattr(render.FrameRenderer, "render",
+                        lambda *a, **k: renders.append(1) or real_render(*a, **k))
+    monkeypatch.setattr(physical, "penetration", lambda *a, **k: depths.append(1)
+                        or real_depth(*a, **k))
+    shown, text = panel.view.value, panel.frame_text.value
+    lo, hi = editor.disc_ranges()[1]
+    other = hi if sc.disc_counts[1] != hi else lo
+    assert other != sc.disc_counts[1]
+    panel.sliders[1].value = other
+    assert len(panel.state.result.a) == sc.disc_counts[0] + other - 1
+    assert renders == [] and depths == []  # frame 0 is segment 1's: kept
+    assert panel.view.value == shown and "frame 0" in panel.frame_text.value
+    assert panel.frame_text.value == text
+    k = panel.frame.max - 2  # a frame inside segment 2 (its last does not depend on N_2)
+    panel.frame.value = k
+    assert len(renders) == 1 and len(depths) == 1
+    panel.sliders[1].value = sc.disc_counts[1]  # segment 2 made again: its frames are new
+    assert len(renders) == 2 and len(depths) == 2
+    assert panel.frame.value == k and f"frame {k}" in panel.frame_text.value
