@@ -266,6 +266,22 @@ def bench_edit(quick: bool, repeat: int) -> float:
     row("widget update after an N_2 change", t_upd, None, "<= 50 ms", t_upd <= 0.05,
         "motion editing + surface generation of segment 2, no rendering")
 
+    # 5a a face change of segment 1: position editing and everything after it run again
+    cmds = [list(sc.commands), [str(sc.commands[0]).replace(",0", ",+", 1), *sc.commands[1:]]]
+    turn = [0]
+
+    def face_change():
+        turn[0] += 1
+        ed.forget()  # as the first time each face is chosen (later ones hit the caches):
+        for per_end in ed.mhvs:  # the MHVs' envelopes near the contact points too
+            for m in per_end:
+                m._cache.clear()
+        ed.edit(cmds[turn[0] % 2], sc.disc_counts)
+
+    t_face = median_time(face_change, max(1, repeat // 2))
+    row("widget update after a face change", t_face, None, "<= 700 ms", t_face <= 0.7,
+        f"{cmds[0][0]} <-> {cmds[1][0]}: position, posture, motion, surface; no rendering")
+
     # 5b the editor panel: N_2 changes and the panel draws it (its figures, the 3D view)
     from mhvlib.viz.widgets import EditorPanel, controls_for
 
@@ -318,6 +334,27 @@ def bench_reproduce() -> None:
         t = time.perf_counter() - t0
     row("mhv reproduce all (wall time)", t, None, "<= 15 s", t <= 15,
         "both paper experiments: capture, edit, report, figures, GIF, GLB, MP4")
+
+
+def bench_browser() -> None:
+    """The editor panel in JupyterLab in headless Chromium: an N_2 change until the page shows
+    it (:func:`benchmarks.browser.time_panel`)."""
+    import tempfile
+
+    from benchmarks.browser import missing, time_panel
+
+    why = missing()
+    if why is not None:
+        print(f"{'widget in JupyterLab (browser)':48s} not run: {why}", flush=True)
+        return
+    for frame, name, note in (
+            (None, "widget in JupyterLab: N_2 change until shown", "frame 0 shown (segment 1)"),
+            (20, "  the same, frame shown in the changed segment", "frame 20: the 3D view too")):
+        with tempfile.TemporaryDirectory() as work:
+            t = float(np.median(time_panel(Path(work), frame=frame)))
+        row(name, t, None, "<= 250 ms" if frame is None else "",
+            t <= 0.25 if frame is None else None,
+            f"{note}; text, gap and disc plots changed in the page")
 
 
 def _cycles(sc, cycles: int):
@@ -390,6 +427,7 @@ def main(argv: list[str] | None = None) -> int:
     bench_edit(args.quick, repeat)
     bench_frames(args.quick)
     if not args.quick:
+        bench_browser()
         bench_reproduce()
     if args.long:
         bench_long()

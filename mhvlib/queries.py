@@ -4,8 +4,8 @@ The report measures each played frame pair three ways (surface gap,
 penetration, contact area), and a baseline plays the same captured frame at
 several output frames.  ``igl.signed_distance`` builds libigl's AABB tree (about
 45 ms for a 20k-vertex body) and a winding-number hierarchy on every call;
-here the tree is built once per mesh and kept (:class:`MeshQuery`), and each
-query set's inside test is one fast winding number.
+here the tree and the winding-number hierarchy are built once per mesh and kept
+(:class:`MeshQuery`).
 
 Inside or outside is libigl's **fast winding number** (positive inside a
 closed surface, robust to the self-intersections that skinning makes where
@@ -119,14 +119,24 @@ class MeshQuery:
         d2, i, c = igl.point_mesh_squared_distance(P, self.vertices, self.faces[sel])
         return d2, sel[i], c
 
-    def inside(self, points: np.ndarray) -> np.ndarray:
-        """``(k,) bool``: the points the surface winds around (winding number above 1/2)."""
+    @cached_property
+    def winding(self):
+        """libigl's fast-winding-number hierarchy of the mesh (``igl.FastWindingNumberBVH``),
+        built on first use and kept: about 30 ms for a 20k-vertex body, then well under a
+        millisecond per few hundred points (the same numbers as ``igl.fast_winding_number``,
+        which builds it on every call)."""
         import igl
 
+        h = igl.FastWindingNumberBVH()
+        h.init(self.vertices, self.faces)
+        return h
+
+    def inside(self, points: np.ndarray) -> np.ndarray:
+        """``(k,) bool``: the points the surface winds around (winding number above 1/2)."""
         P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
         if not len(P):
             return np.zeros(0, dtype=bool)
-        return igl.fast_winding_number(self.vertices, self.faces, P) * self.orientation > 0.5
+        return self.winding.winding_number(P) * self.orientation > 0.5
 
     def vertices_inside(self, frame) -> np.ndarray:
         """``(n,) bool``: which of another frame's vertices are inside this mesh (kept).
