@@ -68,10 +68,14 @@ def contour(grid: Grid, level: float = 0.0, orient: bool = True
     """
     import igl
 
-    n = grid.shape
+    n = [int(x) for x in grid.shape]
     gx = [grid.origin[d] + grid.spacing * np.arange(n[d]) for d in range(3)]
-    X, Y, Z = np.meshgrid(*gx, indexing="ij")
-    GV = np.stack([X.ravel(order="F"), Y.ravel(order="F"), Z.ravel(order="F")], axis=1)
+    # the grid points in Fortran order (x fastest), written column by column: a meshgrid and
+    # three Fortran-order copies cost more than the marching cubes themselves
+    GV = np.empty((n[0] * n[1] * n[2], 3))
+    GV[:, 0] = np.tile(gx[0], n[1] * n[2])
+    GV[:, 1] = np.tile(np.repeat(gx[1], n[0]), n[2])
+    GV[:, 2] = np.repeat(gx[2], n[0] * n[1])
     V, F, _ = igl.marching_cubes(grid.S.ravel(order="F") - level, GV, int(n[0]), int(n[1]),
                                  int(n[2]), 0.0)
     return weld(np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64), orient=orient)
@@ -93,9 +97,17 @@ def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10, orient: bool = True
     if len(F) == 0:
         return V[:0], F[:0]
     key = np.round(V / tol).astype(np.int64)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    # np.unique(key, axis=0, return_index=True, return_inverse=True) by a stable lexsort:
+    # the same rows in the same (lexicographic) order, first occurrences, several times faster
+    order = np.lexsort((key[:, 2], key[:, 1], key[:, 0]))
+    k = key[order]
+    start = np.ones(len(k), dtype=bool)
+    start[1:] = np.any(k[1:] != k[:-1], axis=1)
+    first = order[start]
+    inverse = np.empty(len(k), dtype=np.int64)
+    inverse[order] = np.cumsum(start) - 1
     V = V[first]
-    F = inverse.reshape(-1)[F]
+    F = inverse[F]
     F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])]
     used = np.flatnonzero(np.bincount(F.ravel(), minlength=len(V)))  # sorted, as np.unique
     remap = -np.ones(len(V), dtype=np.int64)
