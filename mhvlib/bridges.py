@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import shortest_path
 
-from mhvlib.meshing import faces_touching
+from mhvlib._kernels import faces_touching
 from mhvlib.skeleton import Skeleton
 
 __all__ = ["HOPS", "SIGNIFICANT", "bridge_faces", "cut_bridges", "tree_hops"]
@@ -86,7 +86,7 @@ def bridge_faces(faces: np.ndarray, weights: sp.csr_array, skeleton: Skeleton,
     S = sp.csr_array(W >= significant, dtype=np.float64)  # (n, J): which joints skin a vertex
     touches_in = (S @ inside.astype(np.float64)) > 0
     touches_out = (S @ (~inside).astype(np.float64)) > 0
-    candidate = np.flatnonzero(faces_touching(touches_in, F) & faces_touching(touches_out, F))
+    candidate = np.flatnonzero(faces_touching(F, touches_in) & faces_touching(F, touches_out))
     if not len(candidate):
         return np.zeros(0, dtype=np.int64)
     # a face is a bridge when *every* region joint skinning it is far from *every* other joint

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Grid", "closest_point", "contour", "faces_touching", "submesh", "weld"]
+__all__ = ["Grid", "closest_point", "contour", "submesh", "weld"]
 
 
 class Grid:
@@ -36,21 +36,6 @@ class Grid:
         """``S[sl] = op(S[sl], values)`` with ``values`` from :meth:`block`'s points."""
         shape = tuple(s.stop - s.start for s in sl)
         self.S[sl] = op(self.S[sl], np.asarray(values).reshape(shape))
-
-
-def faces_touching(mask: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """``(m,) bool``: the faces with at least one vertex in ``mask`` (``(n,) bool``).
-
-    ``mask[F].any(axis=1)`` written as two ORs of columns: numpy's reduction along a
-    length-3 axis costs several times more on a body's 40k faces.
-
-    Examples
-    --------
-    >>> faces_touching(np.array([False, True, False, False]), np.array([[0, 1, 2], [0, 2, 3]]))
-    array([ True, False])
-    """
-    F = np.asarray(faces, dtype=np.int64)
-    return mask[F[:, 0]] | mask[F[:, 1]] | mask[F[:, 2]]
 
 
 def contour(grid: Grid, level: float = 0.0, orient: bool = True
@@ -183,14 +168,16 @@ def closest_point(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray
     """
     import igl
 
+    from mhvlib._kernels import faces_touching
+
     V = np.asarray(vertices, dtype=np.float64)
-    F = np.asarray(faces, dtype=np.int64)
+    F = np.ascontiguousarray(faces, dtype=np.int64)
     q = np.asarray(point, dtype=np.float64)
     d2v = np.einsum("ij,ij->i", V - q, V - q)
     T = V[F]
     edge = max(float(np.max(np.einsum("ij,ij->i", T[:, a] - T[:, b], T[:, a] - T[:, b])))
                for a, b in ((0, 1), (1, 2), (2, 0)))
     reach = (np.sqrt(d2v.min()) + np.sqrt(edge)) ** 2
-    cand = np.flatnonzero(faces_touching(d2v <= reach * (1 + 1e-12) + 1e-24, F))
+    cand = np.flatnonzero(faces_touching(F, d2v <= reach * (1 + 1e-12) + 1e-24))
     d2, i, c = igl.point_mesh_squared_distance(q[None], V, F[cand])
     return float(d2[0]), int(cand[int(i[0])]), c[0]

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhvlib._checks import float_array
+from mhvlib._kernels import faces_touching
 from mhvlib.errors import ParameterError
-from mhvlib.meshing import faces_touching
 from mhvlib.naming import find_joint
 from mhvlib.queries import QueryCache
 from mhvlib.skeleton import Skeleton
@@ -240,7 +240,7 @@ def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: floa
 
     point = np.asarray(point, dtype=np.float64)
     close = np.sum((V - point) ** 2, axis=1) <= (radius + reach) ** 2
-    sel = F[faces_touching(close, F)] if close.any() else F
+    sel = F[faces_touching(F, close)] if close.any() else F
     _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
     T = V[sel]
     n = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])  # length: twice the area

@@ -22,8 +22,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from mhvlib._checks import float_array, int_array
+from mhvlib._kernels import faces_touching
 from mhvlib.errors import GeometryError
-from mhvlib.meshing import faces_touching
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
@@ -115,7 +115,7 @@ class MeshQuery:
 
         r = float(cKDTree(self.vertices).query(P)[0].max()) + self.longest_edge
         close = in_box(self.vertices, P.min(axis=0) - r, P.max(axis=0) + r)
-        sel = np.flatnonzero(faces_touching(close, self.faces))
+        sel = np.flatnonzero(faces_touching(self.faces, close))
         d2, i, c = igl.point_mesh_squared_distance(P, self.vertices, self.faces[sel])
         return d2, sel[i], c
 

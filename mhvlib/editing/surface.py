@@ -38,9 +38,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib._kernels import faces_touching
 from mhvlib.bridges import bridge_faces, cut_bridges
 from mhvlib.errors import ParameterError
-from mhvlib.meshing import faces_touching
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.skinning import edge_lengths, edges, length_distortion, relative_transforms, skin
 from mhvlib.transforms import T_apply_inverse
@@ -202,7 +202,7 @@ class SurfaceSources:
             bridge = bridge_faces(f.faces, f.weights, self.skeleton, self.region)
             skin_faces = np.ones(len(f.faces), dtype=bool)
             skin_faces[bridge] = False
-            e = edges(f.faces[skin_faces & faces_touching(moving, f.faces)])  # the region's skin
+            e = edges(f.faces[skin_faces & faces_touching(f.faces, moving)])  # the region's skin
             e = e[moving[e[:, 0]] | moving[e[:, 1]]]
             eb = edges(f.faces[bridge]) if len(bridge) else np.zeros((0, 2), np.int64)
             if len(eb):  # a bridge's edges that are not also the skin's
