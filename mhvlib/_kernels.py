@@ -20,8 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["chain_point_jacobian", "faces_touching", "ik_dls", "in_box", "row_argmax",
-           "signed_volume", "skin_csr", "skin_dense"]
+__all__ = ["chain_point_jacobian", "faces_touching", "ik_dls", "in_box", "min_segment_distance",
+           "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -373,3 +373,38 @@ def faces_touching(F, mask):  # pragma: no cover - compiled
     for f in range(m):
         out[f] = mask[F[f, 0]] or mask[F[f, 1]] or mask[F[f, 2]]
     return out
+
+
+@_jit
+def min_segment_distance(p0, p1, q0, q1):  # pragma: no cover - compiled
+    """The least distance between any segment ``p0[i] p1[i]`` and any ``q0[j] q1[j]``
+    (``(n, 3)``, ``(m, 3)`` float): :func:`mhvlib.metrics.segment_distances`' minimum, the
+    same arithmetic pair by pair, without its ``(n, m, 3)`` temporaries."""
+    best = np.inf
+    for i in range(p0.shape[0]):
+        d1x, d1y, d1z = p1[i, 0] - p0[i, 0], p1[i, 1] - p0[i, 1], p1[i, 2] - p0[i, 2]
+        a = d1x * d1x + d1y * d1y + d1z * d1z
+        for j in range(q0.shape[0]):
+            d2x, d2y, d2z = q1[j, 0] - q0[j, 0], q1[j, 1] - q0[j, 1], q1[j, 2] - q0[j, 2]
+            rx, ry, rz = p0[i, 0] - q0[j, 0], p0[i, 1] - q0[j, 1], p0[i, 2] - q0[j, 2]
+            e = d2x * d2x + d2y * d2y + d2z * d2z
+            f = d2x * rx + d2y * ry + d2z * rz
+            c = d1x * rx + d1y * ry + d1z * rz
+            b = d1x * d2x + d1y * d2y + d1z * d2z
+            denom = a * e - b * b
+            s = min(max((b * f - c * e) / denom, 0.0), 1.0) if denom > 1e-18 else 0.0
+            if e <= 1e-18 and a > 1e-18:  # q a point
+                s = min(max(-c / a, 0.0), 1.0)
+            t = (b * s + f) / e if e > 1e-18 else 0.0
+            if t < 0:
+                s = min(max(-c / a, 0.0), 1.0) if a > 1e-18 else 0.0
+            elif t > 1:
+                s = min(max((b - c) / a, 0.0), 1.0) if a > 1e-18 else 0.0
+            t = min(max(t, 0.0), 1.0)
+            x = rx + s * d1x - t * d2x
+            y = ry + s * d1y - t * d2y
+            z = rz + s * d1z - t * d2z
+            d = math.sqrt(x * x + y * y + z * z)
+            if d < best:
+                best = d
+    return best

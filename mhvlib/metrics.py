@@ -131,9 +131,12 @@ def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray,
     reach = gap + max(_longest(Va, ea), _longest(Vb, eb))
     ea = ea[(np.sqrt(d1)[ea] <= reach).any(axis=1)]  # edges that can come closer than gap
     eb = eb[(np.sqrt(d2)[eb] <= reach).any(axis=1)]
-    if len(ea) and len(eb):
-        d = segment_distances(Va[ea[:, 0]], Va[ea[:, 1]], Vb[eb[:, 0]], Vb[eb[:, 1]])
-        gap = min(gap, float(d.min()))
+    if len(ea) and len(eb):  # segment_distances' minimum, compiled: no (n, m, 3) temporaries
+        from mhvlib._kernels import min_segment_distance
+
+        gap = min(gap, float(min_segment_distance(
+            np.ascontiguousarray(Va[ea[:, 0]]), np.ascontiguousarray(Va[ea[:, 1]]),
+            np.ascontiguousarray(Vb[eb[:, 0]]), np.ascontiguousarray(Vb[eb[:, 1]]))))
     return gap
 
 

@@ -113,3 +113,27 @@ def test_box_and_face_masks_equal_numpys():
     np.testing.assert_array_equal(K.faces_touching(F, inside), inside[F].any(axis=1))
     corner = np.array([[-0.3, -0.5, 0.0], [0.4, 0.2, 0.9]])  # on the box: inside
     assert K.in_box(corner, lo, hi).all()
+
+
+def test_min_segment_distance_is_the_least_of_segment_distances():
+    """The compiled minimum equals the numpy pairwise table's minimum, also with segments
+    shrunk to points and parallel ones (the special cases of the closest-points formula)."""
+    from mhvlib._kernels import min_segment_distance
+    from mhvlib.metrics import segment_distances
+
+    rng = np.random.default_rng(11)
+    for trial in range(30):
+        p0, q0 = rng.normal(size=(7, 3)), rng.normal(size=(5, 3)) + 0.5
+        p1, q1 = p0 + rng.normal(size=(7, 3)) * 0.3, q0 + rng.normal(size=(5, 3)) * 0.3
+        if trial % 3 == 1:
+            p1[:3] = p0[:3]  # points
+            q1[:2] = q0[:2]
+        if trial % 3 == 2:
+            q1[:] = q0 + (p1[0] - p0[0])  # every q parallel to the first p
+        want = float(segment_distances(p0, p1, q0, q1).min())
+        assert min_segment_distance(p0, p1, q0, q1) == pytest.approx(want, rel=1e-12, abs=1e-15)
+    # two crossing segments 0.5 apart (the docstring's), and no segments at all
+    assert min_segment_distance(np.array([[-1.0, 0, 0]]), np.array([[1.0, 0, 0]]),
+                                np.array([[0.0, -1, 0.5]]), np.array([[0.0, 1, 0.5]])) == 0.5
+    assert min_segment_distance(np.zeros((0, 3)), np.zeros((0, 3)), np.ones((1, 3)),
+                                np.ones((1, 3))) == np.inf
