@@ -221,7 +221,9 @@ def contact_area(a: Frame, b: Frame, within: float = 0.002,
         d, _, _ = query.squared_distance(p.vertices[near])
         close = np.zeros(p.n_vertices, dtype=bool)
         close[np.flatnonzero(near)[np.sqrt(d) <= within]] = True
-        total += float(_vertex_areas(p.vertices, p.faces)[close].sum())
+        if close.any():  # the faces around the close vertices only, in their order: the same sums
+            F = p.faces[faces_touching(p.faces, close)]
+            total += float(_vertex_areas(p.vertices, F)[close].sum())
     return total
 
 

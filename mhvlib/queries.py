@@ -86,12 +86,19 @@ class MeshQuery:
         return in_box(np.ascontiguousarray(points, dtype=np.float64), lo - margin, hi + margin)
 
     @cached_property
+    def vertex_tree(self) -> cKDTree:
+        """A KD-tree of the vertices (scipy's), built on first use."""
+        return cKDTree(self.vertices)
+
+    @cached_property
     def longest_edge(self) -> float:
         """The longest edge of the mesh, metres."""
-        T = self.vertices[self.faces]
-        return float(np.sqrt(max(np.max(np.einsum("ij,ij->i", T[:, a] - T[:, b],
-                                                   T[:, a] - T[:, b]))
-                                 for a, b in ((0, 1), (1, 2), (2, 0)))))
+        V, F = self.vertices, self.faces
+        longest = 0.0
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            d = V[F[:, a]] - V[F[:, b]]
+            longest = max(longest, float(np.einsum("ij,ij->i", d, d).max()))
+        return float(np.sqrt(longest))
 
     def squared_distance(self, points: np.ndarray
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -113,7 +120,7 @@ class MeshQuery:
             return self.tree.squared_distance(self.vertices, self.faces, P)
         from mhvlib._kernels import in_box
 
-        r = float(cKDTree(self.vertices).query(P)[0].max()) + self.longest_edge
+        r = float(self.vertex_tree.query(P)[0].max()) + self.longest_edge
         close = in_box(self.vertices, P.min(axis=0) - r, P.max(axis=0) + r)
         sel = np.flatnonzero(faces_touching(self.faces, close))
         d2, i, c = igl.point_mesh_squared_distance(P, self.vertices, self.faces[sel])
