@@ -197,7 +197,8 @@ def surface_source_view(video: Video3D, made, interest, margin: float = 0.1,
                           axis=1)
 
 
-def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None, tight: bool = True):
+def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None, tight: bool = True,
+                     minor: bool = True):
     """Contact gap per contact frame: the edit against both baselines (log scale).
 
     Parameters
@@ -209,6 +210,9 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None, tight: bo
     ax : matplotlib Axes, optional
     tight : bool, default: True
         Lay the figure out again (False keeps its layout: a figure redrawn in place).
+    minor : bool, default: True
+        Minor ticks and grid lines between the decades (the editor panel leaves them out:
+        they are half of the figure's drawing time, 106 -> 57 ms).
 
     Returns
     -------
@@ -245,7 +249,13 @@ def plot_contact_gap(report: dict, threshold_mm: float = 5.0, ax=None, tight: bo
     ax.set_title(f"{report.get('experiment', '')} {' '.join(report['commands'])}".strip())
     if not single:
         ax.legend(fontsize=8, loc="center right")
-    ax.grid(True, which="both", alpha=0.3)
+    if minor:
+        ax.grid(True, which="both", alpha=0.3)
+    else:
+        from matplotlib.ticker import NullLocator
+
+        ax.yaxis.set_minor_locator(NullLocator())
+        ax.grid(True, which="major", alpha=0.3)
     if tight:
         fig.tight_layout()
     return fig

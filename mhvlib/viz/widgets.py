@@ -403,7 +403,7 @@ class EditorPanel:
             rep[key] = {"frames": r.contact_frames.tolist(), "contact_gap_mm": mm.tolist(),
                         "max_contact_gap_mm": float(mm.max())}
         fig, new = self._figure("gap", 1, 3.0)
-        plot_contact_gap(rep, ax=fig.axes[0], tight=new)
+        plot_contact_gap(rep, ax=fig.axes[0], tight=new, minor=False)  # decades: half the time
         return fig
 
     def _disc_figure(self, r: EditResult):

@@ -249,3 +249,26 @@ def test_the_normals_plot_draws_each_edits_angles_per_contact_frame(handshake_ed
     plt.close(fig)
     with pytest.raises(ParameterError, match="at least one"):
         plot_contact_normals({})
+
+
+def test_the_gap_plot_has_minor_grid_lines_unless_asked_not_to():
+    """The report's gap figure has grid lines between the decades; the editor panel's leaves
+    them out (minor=False), which halves its drawing time; the data drawn is the same."""
+    import matplotlib.ticker as mt
+
+    from mhvlib.viz.edit_view import plot_contact_gap
+
+    rep = {"commands": ["C0,0"],
+           "after": {"frames": [0, 1, 2], "contact_gap_mm": [0.1, 0.2, 3.0],
+                     "max_contact_gap_mm": 3.0}}
+    full, light = plot_contact_gap(rep), plot_contact_gap(rep, minor=False)
+    for fig in (full, light):
+        fig.canvas.draw()
+    ax_f, ax_l = full.axes[0], light.axes[0]
+    assert ax_f.get_yscale() == ax_l.get_yscale() == "log"
+    minor_f = [t for t in ax_f.yaxis.get_minor_ticks() if t.gridline.get_visible()]
+    assert len(minor_f) >= 8  # 2..9 in a decade at least
+    assert isinstance(ax_l.yaxis.get_minor_locator(), mt.NullLocator)
+    assert not [t for t in ax_l.yaxis.get_minor_ticks() if t.gridline.get_visible()
+                and ax_l.get_ylim()[0] <= t.get_loc() <= ax_l.get_ylim()[1]]
+    np.testing.assert_array_equal(ax_f.lines[0].get_ydata(), ax_l.lines[0].get_ydata())
