@@ -371,7 +371,7 @@ class EditorPanel:
         finally:
             self._resizing = False
         self.gap_plot.value = _png(self._gap_figure(state), close=False)
-        self.disc_plot.value = _png(self._disc_figure(r), close=False)
+        self.disc_plot.value = self._disc_png(r)
         self._draw_frame()
         return state
 
@@ -406,15 +406,40 @@ class EditorPanel:
         plot_contact_gap(rep, ax=fig.axes[0], tight=new, minor=False)  # decades: half the time
         return fig
 
-    def _disc_figure(self, r: EditResult):
+    def _disc_png(self, r: EditResult) -> bytes:
+        """The disc positions of every segment, one kept figure each, stacked in one PNG: a
+        segment whose tracks and discs did not change (the cache gave back the same objects:
+        segment 1 after an ``N_2`` change) is not drawn again."""
+        from PIL import Image
+
+        kept = self.__dict__.setdefault("_disc_rows", {})
+        rows = []
+        for i, e in enumerate(r.segment_edits):
+            shown = (*e.tracks, *(end.discs for end in e.ends))
+            key = (i, e.disc_count, str(e.command), *map(id, shown))
+            hit = kept.get(key)
+            if hit is None or any(a is not b for a, b in zip(hit[0], shown)):
+                hit = (shown, self._disc_row(r, i))
+                kept[key] = hit
+            rows.append(hit[1])
+        if len(kept) > 8 * len(rows):
+            kept.clear()
+        buf = io.BytesIO()
+        Image.fromarray(np.concatenate(rows, axis=0)).save(buf, format="png", compress_level=1)
+        return buf.getvalue()
+
+    def _disc_row(self, r: EditResult, i: int) -> np.ndarray:
+        """Segment ``i``'s disc positions drawn in its kept figure, ``(h, w, 3) uint8``."""
         from mhvlib.viz.edit_view import plot_disc_positions
 
-        fig, new = self._figure("discs", len(r.segment_edits), 1.9)
-        for i, ax in enumerate(fig.axes):
-            plot_disc_positions(r, i, ax=ax, tight=False)
+        fig, new = self._figure(f"discs {i}", 1, 1.9)
+        if new:
+            fig.set_dpi(90)  # the resolution of the panel's other PNGs (_png)
+        plot_disc_positions(r, i, ax=fig.axes[0], tight=False)
         if new:
             fig.tight_layout()
-        return fig
+        fig.canvas.draw()
+        return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
 
     def _draw_frame(self, _change=None) -> None:
         r = self.state.result

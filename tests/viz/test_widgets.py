@@ -205,12 +205,16 @@ def test_a_frame_the_edit_kept_is_not_drawn_or_measured_again(handshake_low, mon
     object, so under the same camera its picture and depth are kept: no render, no query.
     A frame of segment 2 is drawn and measured again."""
     import mhvlib.physical as physical
+    import mhvlib.viz.edit_view as edit_view
     import mhvlib.viz.render as render
 
     sc = handshake_low
     editor = Editor.from_videos(sc.videos, sc.interests, sc.lateral)
     panel = EditorPanel(editor, controls_for(sc.commands, sc.disc_counts), size=(120, 100))
-    renders, depths = [], []
+    renders, depths, disc_rows = [], [], []
+    real_rows = edit_view.plot_disc_positions
+    monkeypatch.setattr(edit_view, "plot_disc_positions",
+                        lambda r, i, **k: disc_rows.append(i) or real_rows(r, i, **k))
     real_render, real_depth = render.FrameRenderer.render, physical.penetration
     monkeypatch.setattr(render.FrameRenderer, "render",
                         lambda *a, **k: renders.append(1) or real_render(*a, **k))
@@ -223,6 +227,7 @@ def test_a_frame_the_edit_kept_is_not_drawn_or_measured_again(handshake_low, mon
     panel.sliders[1].value = other
     assert len(panel.state.result.a) == sc.disc_counts[0] + other - 1
     assert renders == [] and depths == []  # frame 0 is segment 1's: kept
+    assert disc_rows == [1]  # segment 1's disc positions kept too, segment 2's drawn
     assert panel.view.value == shown and "frame 0" in panel.frame_text.value
     assert panel.frame_text.value == text
     k = panel.frame.max - 2  # a frame inside segment 2 (its last does not depend on N_2)
