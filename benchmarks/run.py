@@ -15,6 +15,7 @@ skipped, not failed.
 from __future__ import annotations
 
 import argparse
+import functools
 import itertools
 import json
 import os
@@ -368,20 +369,30 @@ def _cycles(sc, cycles: int):
     return a, b, ba, bb, list(sc.commands) * cycles, list(sc.disc_counts) * cycles
 
 
+def _edit_cycles(sc, take: tuple, out: list) -> None:
+    """One edit of a take of :func:`_cycles`, kept as ``out[0]``."""
+    from mhvlib.editing import edit_pair
+
+    a, b, ba, bb, cmds, ns = take
+    out[:] = [edit_pair(a, b, cmds, ns, sc.interests[0], sc.interests[1], segments_a=ba,
+                        segments_b=bb)]
+
+
 def bench_frames(quick: bool) -> None:
     """Scaling in frames: a take of k handshake cycles (2 segments each), edited whole."""
     from data_synth import scenarios
-    from mhvlib.editing import edit_pair
 
     sc = scenarios.handshake(seed=0, resolution=45.0)
     times = {}
     for cycles in ((1, 2) if quick else (1, 4, 12)):
-        a, b, ba, bb, cmds, ns = _cycles(sc, cycles)
-        t0 = time.perf_counter()
-        r = edit_pair(a, b, cmds, ns, sc.interests[0], sc.interests[1], segments_a=ba,
-                      segments_b=bb)
-        times[len(r.a)] = time.perf_counter() - t0
-        row(f"edit_pair, {len(a)}+{len(b)} input frames -> {len(r.a)}", times[len(r.a)])
+        take = _cycles(sc, cycles)
+        a, b = take[:2]
+        out = []
+        edit = functools.partial(_edit_cycles, sc, take, out)
+        t = median_time(edit, 1 if quick else 3, warmup=0)  # one run alone was 0.7-1.4x
+        n = len(out[-1].a)
+        times[n] = t
+        row(f"edit_pair, {len(a)}+{len(b)} input frames -> {n}", t)
     ns = sorted(times)
     for x, y in itertools.pairwise(ns):
         growth = (times[y] / times[x]) / (y / x)
