@@ -22,7 +22,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from mhvlib._checks import float_array, int_array
-from mhvlib._kernels import faces_touching
+from mhvlib._kernels import faces_touching, in_box, signed_volume
 from mhvlib.errors import GeometryError
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
@@ -30,8 +30,6 @@ __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
 def orientation(vertices: np.ndarray, faces: np.ndarray) -> float:
     """+1 for a mesh whose faces point outwards (positive enclosed volume), else -1."""
-    from mhvlib._kernels import signed_volume
-
     V = np.ascontiguousarray(vertices, dtype=np.float64)
     F = np.ascontiguousarray(faces, dtype=np.int64)
     return 1.0 if signed_volume(V, F) >= 0 else -1.0
@@ -80,8 +78,6 @@ class MeshQuery:
 
     def near_box(self, points: np.ndarray, margin: float) -> np.ndarray:
         """``(k,) bool``: points within ``margin`` of the bounding box (the rest cannot touch)."""
-        from mhvlib._kernels import in_box
-
         lo, hi = self.box
         return in_box(np.ascontiguousarray(points, dtype=np.float64), lo - margin, hi + margin)
 
@@ -118,8 +114,6 @@ class MeshQuery:
             return np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros((0, 3))
         if "tree" in self.__dict__ or 10 * len(P) > len(self.vertices):
             return self.tree.squared_distance(self.vertices, self.faces, P)
-        from mhvlib._kernels import in_box
-
         r = float(self.vertex_tree.query(P)[0].max()) + self.longest_edge
         close = in_box(self.vertices, P.min(axis=0) - r, P.max(axis=0) + r)
         sel = np.flatnonzero(faces_touching(self.faces, close))

@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -412,18 +413,10 @@ class EditorPanel:
         segment 1 after an ``N_2`` change) is not drawn again."""
         from PIL import Image
 
-        kept = self.__dict__.setdefault("_disc_rows", {})
-        rows = []
-        for i, e in enumerate(r.segment_edits):
-            shown = (*e.tracks, *(end.discs for end in e.ends))
-            key = (i, e.disc_count, str(e.command), *map(id, shown))
-            hit = kept.get(key)
-            if hit is None or any(a is not b for a, b in zip(hit[0], shown)):
-                hit = (shown, self._disc_row(r, i))
-                kept[key] = hit
-            rows.append(hit[1])
-        if len(kept) > 8 * len(rows):
-            kept.clear()
+        rows = [self._kept("_disc_rows", (*e.tracks, *(end.discs for end in e.ends)),
+                           (i, e.disc_count, str(e.command)),
+                           lambda i=i: self._disc_row(r, i), limit=8 * len(r.segment_edits))
+                for i, e in enumerate(r.segment_edits)]
         buf = io.BytesIO()
         Image.fromarray(np.concatenate(rows, axis=0)).save(buf, format="png", compress_level=1)
         return buf.getvalue()
@@ -452,25 +445,39 @@ class EditorPanel:
         fa, fb = r.a.frames[k], r.b.frames[k]
         # what did not change is not drawn or measured again: a frame of a segment the edit
         # reused (the cache gives back the same frame objects) under the same camera
-        key = (id(fa), id(fb), k, self._camera_version)
-        hit = self._pictures.get(key)
-        if hit is None or hit[0] is not fa or hit[1] is not fb:
-            masks = [self._mask(fa, r.a, r.interests[0]), self._mask(fb, r.b, r.interests[1])]
-            img = self._window.render([r.a, r.b], [k, k], highlight=masks,
-                                      bounds=self._camera[0], title=f"frame {k}",
-                                      view=self._camera[1])
-            import matplotlib.image
-
-            buf = io.BytesIO()
-            matplotlib.image.imsave(buf, img, format="png")
-            hit = (fa, fb, buf.getvalue())
-            if len(self._pictures) > 4 * len(r.a):
-                self._pictures.clear()
-            self._pictures[key] = hit
-        self.view.value = hit[2]
+        self.view.value = self._kept("_pictures", (fa, fb), (k, self._camera_version),
+                                     lambda: self._picture(r, k), limit=4 * len(r.a))
         if k not in self._texts:  # a frame's queries once per edit: going back costs nothing
             self._texts[k] = text_html(frame_text(r, k, depth_mm=self._depth(fa, fb)))
         self.frame_text.value = self._texts[k]
+
+    def _picture(self, r: EditResult, k: int) -> bytes:
+        """Frame ``k`` rendered under the panel's camera, as PNG bytes."""
+        import matplotlib.image
+
+        fa, fb = r.a.frames[k], r.b.frames[k]
+        masks = [self._mask(fa, r.a, r.interests[0]), self._mask(fb, r.b, r.interests[1])]
+        img = self._window.render([r.a, r.b], [k, k], highlight=masks, bounds=self._camera[0],
+                                  title=f"frame {k}", view=self._camera[1])
+        buf = io.BytesIO()
+        matplotlib.image.imsave(buf, img, format="png")
+        return buf.getvalue()
+
+    def _kept(self, store: str, objects: tuple, key: tuple, make: Callable[[], object],
+              limit: int = 512):
+        """``make()`` once per ``objects`` (by identity: each kept, so its id stays its own)
+        and ``key``, remembered in the panel's dict ``store`` (emptied at ``limit`` entries).
+        The edit's cache gives back the same frame and stage objects for what an edit did
+        not change, so what was drawn or measured of them is drawn or measured once."""
+        kept = self.__dict__.setdefault(store, {})
+        k = (*map(id, objects), *key)
+        hit = kept.get(k)
+        if hit is None or any(a is not b for a, b in zip(hit[0], objects)):
+            if len(kept) >= limit:
+                kept.clear()
+            hit = (objects, make())
+            kept[k] = hit
+        return hit[1]
 
     def _aim(self, r: EditResult) -> None:
         """The camera for this edit: the last one while the scene stays within its box and
@@ -495,33 +502,19 @@ class EditorPanel:
                 return
         self._camera = (bounds, view)
         self._camera_version = getattr(self, "_camera_version", -1) + 1
-        self._pictures = {}
+        self.__dict__.pop("_pictures", None)  # drawn under the last camera
 
     def _mask(self, frame, video, interest) -> np.ndarray:
         """The interest volume's vertex mask of one frame, kept per frame object."""
-        masks = self.__dict__.setdefault("_frame_masks", {})
-        hit = masks.get(id(frame))
-        if hit is None or hit[0] is not frame:
-            if len(masks) > 512:
-                masks.clear()
-            hit = (frame, interest.vertex_mask(frame, video.skeleton))
-            masks[id(frame)] = hit
-        return hit[1]
+        return self._kept("_frame_masks", (frame, interest), (),
+                          lambda: interest.vertex_mask(frame, video.skeleton))
 
     def _depth(self, fa, fb) -> float:
         """How deep two frames pass into each other, mm (:func:`mhvlib.physical.penetration`),
         kept per pair of frame objects: a frame the edit reused is not measured again."""
         from mhvlib.physical import penetration
 
-        depths = self.__dict__.setdefault("_depths", {})
-        key = (id(fa), id(fb))
-        hit = depths.get(key)
-        if hit is None or hit[0] is not fa or hit[1] is not fb:
-            if len(depths) > 512:
-                depths.clear()
-            hit = (fa, fb, penetration(fa, fb)[0] * 1000)
-            depths[key] = hit
-        return hit[2]
+        return self._kept("_depths", (fa, fb), (), lambda: penetration(fa, fb)[0] * 1000)
 
 
 def frame_text(result: EditResult, k: int, limit_mm: float = 5.0,
