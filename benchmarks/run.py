@@ -297,7 +297,9 @@ def bench_edit(quick: bool, repeat: int) -> float:
     row("widget panel redraw after an N_2 change", t_panel, None, "<= 250 ms", t_panel <= 0.25,
         "the edit cached; gap and disc figures drawn and PNG-encoded, no browser; frame 0 "
         "shown (segment 1: its picture and depth kept)")
-    panel.frame.value = panel.frame.max  # a frame of segment 2, which every N_2 change redoes
+    # a frame inside segment 2, which every N_2 change makes again (not its last frame: the
+    # segment's last disc does not depend on N_2, and its depth would be kept)
+    panel.frame.value = panel.frame.max - 2
     t_panel2 = median_time(redraw, repeat, warmup=1)
     row("  the same, frame shown in the changed segment", t_panel2, None, "", None,
         "the 3D frame rendered and its penetration measured again too")
