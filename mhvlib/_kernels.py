@@ -20,8 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["chain_point_jacobian", "faces_touching", "ik_dls", "in_box", "min_segment_distance",
-           "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
+__all__ = ["bridge_mask", "chain_point_jacobian", "faces_touching", "ik_dls", "in_box",
+           "min_segment_distance", "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -408,3 +408,41 @@ def min_segment_distance(p0, p1, q0, q1):  # pragma: no cover - compiled
             if d < best:
                 best = d
     return best
+
+
+@_jit
+def bridge_mask(F, indptr, indices, data, inside, near, significant):  # pragma: no cover
+    """``(m,) bool``: the faces of ``F (m, 3)`` that are fused bridges
+    (:func:`mhvlib.bridges.bridge_faces`): skinned, with weights ``>= significant`` of the CSR
+    rows ``indptr, indices, data``, both by joints in ``inside (J,) bool`` and by joints out
+    of it, and no such pair of an inside and an outside joint ``near (J, J) bool``."""
+    n = indptr.shape[0] - 1
+    t_in = np.zeros(n, dtype=np.bool_)
+    t_out = np.zeros(n, dtype=np.bool_)
+    for v in range(n):
+        for p in range(indptr[v], indptr[v + 1]):
+            if data[p] >= significant:
+                if inside[indices[p]]:
+                    t_in[v] = True
+                else:
+                    t_out[v] = True
+    m = F.shape[0]
+    out = np.zeros(m, dtype=np.bool_)
+    for f in range(m):
+        a, b, c = F[f, 0], F[f, 1], F[f, 2]
+        if not ((t_in[a] or t_in[b] or t_in[c]) and (t_out[a] or t_out[b] or t_out[c])):
+            continue
+        close = False
+        for i in range(3):
+            x = F[f, i]
+            for p in range(indptr[x], indptr[x + 1]):
+                if data[p] < significant or not inside[indices[p]]:
+                    continue
+                for k in range(3):
+                    y = F[f, k]
+                    for q in range(indptr[y], indptr[y + 1]):
+                        if data[q] >= significant and not inside[indices[q]] \
+                                and near[indices[p], indices[q]]:
+                            close = True
+        out[f] = not close
+    return out

@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import shortest_path
 
-from mhvlib._kernels import faces_touching
+from mhvlib._kernels import bridge_mask
 from mhvlib.skeleton import Skeleton
 
 __all__ = ["HOPS", "SIGNIFICANT", "bridge_faces", "cut_bridges", "tree_hops"]
@@ -56,7 +56,8 @@ def tree_hops(skeleton: Skeleton) -> np.ndarray:
 
 def bridge_faces(faces: np.ndarray, weights: sp.csr_array, skeleton: Skeleton,
                  region: np.ndarray, hops: int = HOPS,
-                 significant: float = SIGNIFICANT) -> np.ndarray:
+                 significant: float = SIGNIFICANT,
+                 tree: np.ndarray | None = None) -> np.ndarray:
     """The faces joining the deformed region to a part of the body far from it.
 
     Parameters
@@ -72,34 +73,31 @@ def bridge_faces(faces: np.ndarray, weights: sp.csr_array, skeleton: Skeleton,
         from every other joint skinning it.
     significant : float, default: 0.1
         Weights below this do not count.
+    tree : (J, J) int, optional
+        :func:`tree_hops` of ``skeleton``, when the caller keeps it (it depends on the
+        skeleton alone: surface generation asks for every source frame).
 
     Returns
     -------
     (b,) int64
         Indices into ``faces``, ascending.
     """
-    F = np.asarray(faces, dtype=np.int64)
+    F = np.ascontiguousarray(faces, dtype=np.int64)
     W = sp.csr_array(weights)
+    if not W.has_canonical_format:  # one entry per vertex and joint, as the kernel reads
+        W = W.copy()
+        W.sum_duplicates()
     J = W.shape[1]
     inside = np.zeros(J, dtype=bool)
     inside[np.asarray(region, dtype=np.int64)] = True
-    S = sp.csr_array(W >= significant, dtype=np.float64)  # (n, J): which joints skin a vertex
-    touches_in = (S @ inside.astype(np.float64)) > 0
-    touches_out = (S @ (~inside).astype(np.float64)) > 0
-    candidate = np.flatnonzero(faces_touching(F, touches_in) & faces_touching(F, touches_out))
-    if not len(candidate):
-        return np.zeros(0, dtype=np.int64)
     # a face is a bridge when *every* region joint skinning it is far from *every* other joint
     # skinning it: near the region's root (an armpit: the upper arm, the clavicle and the chest)
     # some pair is always close
-    near = (tree_hops(skeleton)[np.ix_(inside, ~inside)] < hops).astype(np.float64)
-    Fc = F[candidate]
-    rows = np.repeat(np.arange(len(candidate)), 3)
-    P = sp.csr_array((np.ones(Fc.size), (rows, Fc.ravel())), shape=(len(candidate), W.shape[0]))
-    joints = ((P @ S) > 0).toarray()  # (faces, J): the joints skinning each candidate face
-    j_in, j_out = joints[:, inside].astype(np.float64), joints[:, ~inside].astype(np.float64)
-    close_pairs = ((j_in @ near) * j_out).sum(axis=1)
-    return candidate[(close_pairs == 0) & j_in.any(axis=1) & j_out.any(axis=1)].astype(np.int64)
+    tree = tree_hops(skeleton) if tree is None else np.asarray(tree)
+    near = np.ascontiguousarray(tree < hops)
+    mask = bridge_mask(F, W.indptr.astype(np.int64), W.indices.astype(np.int64),
+                       W.data.astype(np.float64), inside, near, float(significant))
+    return np.flatnonzero(mask).astype(np.int64)
 
 
 def _boundary_loops(F: np.ndarray) -> list[np.ndarray]:

@@ -137,3 +137,60 @@ def test_min_segment_distance_is_the_least_of_segment_distances():
                                 np.array([[0.0, -1, 0.5]]), np.array([[0.0, 1, 0.5]])) == 0.5
     assert min_segment_distance(np.zeros((0, 3)), np.zeros((0, 3)), np.ones((1, 3)),
                                 np.ones((1, 3))) == np.inf
+
+
+def _bridges_by_sparse_products(F, W, skeleton, region, hops=3, significant=0.1):
+    """The fused-bridge test written with sparse products (the code before the kernel)."""
+    from mhvlib._kernels import faces_touching
+    from mhvlib.bridges import tree_hops
+
+    W = sp.csr_array(W)
+    J = W.shape[1]
+    inside = np.zeros(J, dtype=bool)
+    inside[np.asarray(region)] = True
+    S = sp.csr_array(W >= significant, dtype=np.float64)
+    touches_in, touches_out = (S @ inside.astype(float)) > 0, (S @ (~inside).astype(float)) > 0
+    candidate = np.flatnonzero(faces_touching(F, touches_in) & faces_touching(F, touches_out))
+    if not len(candidate):
+        return np.zeros(0, dtype=np.int64)
+    near = (tree_hops(skeleton)[np.ix_(inside, ~inside)] < hops).astype(np.float64)
+    Fc = F[candidate]
+    P = sp.csr_array((np.ones(Fc.size), (np.repeat(np.arange(len(candidate)), 3), Fc.ravel())),
+                     shape=(len(candidate), W.shape[0]))
+    joints = ((P @ S) > 0).toarray()
+    j_in, j_out = joints[:, inside].astype(float), joints[:, ~inside].astype(float)
+    close = ((j_in @ near) * j_out).sum(axis=1)
+    return candidate[(close == 0) & j_in.any(axis=1) & j_out.any(axis=1)]
+
+
+def test_bridge_mask_finds_the_faces_the_sparse_products_find(handshake_low):
+    """bridges.bridge_faces (the compiled bridge_mask) against the sparse-product version, on
+    the synthetic performers' frames (the arm's region and the leg's) and on random weights
+    over a random mesh, where many faces are candidates."""
+    from mhvlib.bridges import bridge_faces
+    from mhvlib.editing.surface import region_joints
+
+    sc = handshake_low
+    sk = sc.a.skeleton
+    regions = [region_joints(sk, sc.interests[0].main_indices(sk)), np.array([1, 2, 3])]
+    found = 0
+    for f in (*sc.a.frames[::5], *sc.b.frames[::7]):
+        for region in regions:
+            got = bridge_faces(f.faces, f.weights, sk, region)
+            np.testing.assert_array_equal(got, _bridges_by_sparse_products(f.faces, f.weights,
+                                                                           sk, region))
+            found += len(got)
+    rng = np.random.default_rng(5)
+    n, J = 300, sk.n_joints
+    W = np.zeros((n, J))
+    for i in range(n):
+        k = rng.choice(J, size=rng.integers(1, 4), replace=False)
+        W[i, k] = rng.random(len(k)) + 0.05
+    W /= W.sum(axis=1, keepdims=True)
+    F = np.array([rng.choice(n, 3, replace=False) for _ in range(600)])
+    for region in (*regions, np.arange(J // 2)):
+        want = _bridges_by_sparse_products(F, W, sk, region)
+        got = bridge_faces(F, sp.csr_array(W), sk, region)
+        np.testing.assert_array_equal(got, want)
+        found += len(got)
+    assert found > 20  # the comparison saw bridges, not only empty answers

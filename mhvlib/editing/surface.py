@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mhvlib._kernels import faces_touching
-from mhvlib.bridges import bridge_faces, cut_bridges
+from mhvlib.bridges import bridge_faces, cut_bridges, tree_hops
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.skinning import edge_lengths, edges, length_distortion, relative_transforms, skin
@@ -171,6 +171,7 @@ class SurfaceSources:
             more = np.zeros((0, 3)) if not len(extra) else np.asarray(extra_points, float)
             self.points = np.concatenate([np.asarray(points, dtype=np.float64), more])
         self._edges: dict[int, _SourceEdges] = {}
+        self._hops: np.ndarray | None = None
         self._point_weights: dict[int, np.ndarray] = {}
 
     def disc_of(self, i: int) -> int:
@@ -199,7 +200,10 @@ class SurfaceSources:
         if i not in self._edges:
             f = self.sources[i]
             moving = f.weight_on(self.region) > 1e-9
-            bridge = bridge_faces(f.faces, f.weights, self.skeleton, self.region)
+            if self._hops is None:  # the skeleton's, once for every source
+                self._hops = tree_hops(self.skeleton)
+            bridge = bridge_faces(f.faces, f.weights, self.skeleton, self.region,
+                                  tree=self._hops)
             skin_faces = np.ones(len(f.faces), dtype=bool)
             skin_faces[bridge] = False
             e = edges(f.faces[skin_faces & faces_touching(f.faces, moving)])  # the region's skin
