@@ -215,7 +215,9 @@ def time_panel(work: Path, values: tuple[int, ...] = (12, 11), frame: int | None
         if frame is not None:
             set_slider(page, "frame", frame)
             page.wait_for_timeout(3000)
-        watched = [".mhv-gap-plot", ".mhv-disc-plot"] + ([".mhv-frame-view"] if frame else [])
+        watched = [".mhv-gap-plot", ".mhv-disc-plot"]
+        if frame is not None:  # a frame of segment 2: its 3D view changes too
+            watched.append(".mhv-frame-view")
         for k in range(repeat + 1):  # the first change is a warm-up (its edit is not cached)
             # a second to look at the result first: a change within the panel's debounce
             # time (0.3 s) of the last edit waits for it, as part of a burst of changes
