@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Grid", "closest_point", "contour", "submesh", "weld"]
+__all__ = ["Grid", "closest_point", "contour", "longest_edge", "submesh", "weld"]
 
 
 class Grid:
@@ -135,6 +135,23 @@ def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
     return np.asarray(vertices)[mask], remap[faces[keep]]
 
 
+def longest_edge(vertices: np.ndarray, faces: np.ndarray) -> float:
+    """The longest edge of a triangle mesh, metres (each side of every face; no edge list).
+
+    Examples
+    --------
+    >>> longest_edge(np.array([[0.0, 0, 0], [3, 0, 0], [0, 4, 0]]), np.array([[0, 1, 2]]))
+    5.0
+    """
+    V = np.asarray(vertices, dtype=np.float64)
+    F = np.asarray(faces, dtype=np.int64)
+    longest = 0.0
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        d = V[F[:, a]] - V[F[:, b]]
+        longest = max(longest, float(np.einsum("ij,ij->i", d, d).max()))
+    return float(np.sqrt(longest))
+
+
 def closest_point(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray
                   ) -> tuple[float, int, np.ndarray]:
     """The surface point of a triangle mesh nearest ``point``: squared distance, face, point.
@@ -174,10 +191,7 @@ def closest_point(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray
     F = np.ascontiguousarray(faces, dtype=np.int64)
     q = np.asarray(point, dtype=np.float64)
     d2v = np.einsum("ij,ij->i", V - q, V - q)
-    T = V[F]
-    edge = max(float(np.max(np.einsum("ij,ij->i", T[:, a] - T[:, b], T[:, a] - T[:, b])))
-               for a, b in ((0, 1), (1, 2), (2, 0)))
-    reach = (np.sqrt(d2v.min()) + np.sqrt(edge)) ** 2
+    reach = (np.sqrt(d2v.min()) + longest_edge(V, F)) ** 2
     cand = np.flatnonzero(faces_touching(F, d2v <= reach * (1 + 1e-12) + 1e-24))
     d2, i, c = igl.point_mesh_squared_distance(q[None], V, F[cand])
     return float(d2[0]), int(cand[int(i[0])]), c[0]

@@ -24,6 +24,7 @@ from scipy.spatial import cKDTree
 from mhvlib._checks import float_array, int_array
 from mhvlib._kernels import faces_touching, in_box, signed_volume
 from mhvlib.errors import GeometryError
+from mhvlib.meshing import longest_edge
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
@@ -88,13 +89,8 @@ class MeshQuery:
 
     @cached_property
     def longest_edge(self) -> float:
-        """The longest edge of the mesh, metres."""
-        V, F = self.vertices, self.faces
-        longest = 0.0
-        for a, b in ((0, 1), (1, 2), (2, 0)):
-            d = V[F[:, a]] - V[F[:, b]]
-            longest = max(longest, float(np.einsum("ij,ij->i", d, d).max()))
-        return float(np.sqrt(longest))
+        """The longest edge of the mesh, metres (:func:`mhvlib.meshing.longest_edge`)."""
+        return longest_edge(self.vertices, self.faces)
 
     def squared_distance(self, points: np.ndarray
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
