@@ -130,7 +130,7 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
            interest: Sequence[np.ndarray], tolerance: float = 1e-3,
            margin: float = 5e-4, reach: float = 0.05,
            normal: np.ndarray | None = None, normal_angle: float = NORMAL_ANGLE_DEG,
-           shares: Sequence[float] = (0.5, 0.5)) -> Push:
+           shares: Sequence[float] = (0.5, 0.5), others: Sequence[Frame] = ()) -> Push:
     """What each performer's contact target must do for the two frames to clear (module doc).
 
     Parameters
@@ -163,6 +163,9 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
         How much of a separation each end makes (summing to 1): half each, or all of it
         by the end that moves when the other stays (:func:`~mhvlib.editing.track.closing_shares`);
         out of a partner's body only the ends with a share follow.
+    others : sequence of Frame, optional
+        Third bodies at the same instant (a group edit's other performers, §5.7): an
+        end with a share whose movable vertex is inside one moves out of it alone.
 
     Returns
     -------
@@ -173,28 +176,39 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
 
     from mhvlib._kernels import in_box
 
-    vec = [np.zeros(3), np.zeros(3)]
-    deepest, apart = 0.0, None
-    for k in (0, 1):
-        p, q = frames[k], frames[1 - k]
+    def deepest_inside(k: int, q: Frame):  # end k's deepest movable vertex inside q
+        p = frames[k]
         lo, hi = q.vertices.min(0) - tolerance, q.vertices.max(0) + tolerance
         cand = np.flatnonzero(np.asarray(movable[k]) & in_box(p.vertices, lo, hi))
         if not len(cand):
-            continue
+            return None
         inside, faces = points_inside(p.vertices[cand], q, reach)
         cand = cand[inside]
         if not len(cand):
-            continue
+            return None
         d2, face, C = igl.point_mesh_squared_distance(p.vertices[cand], q.vertices, faces)
         i = int(np.argmax(d2))
         depth = float(np.sqrt(d2[i]))
         if depth <= tolerance:
-            continue
-        deepest = max(deepest, depth)
+            return None
         out = C[i] - p.vertices[cand[i]]
         n = float(np.linalg.norm(out))
-        push = out / n * (n + margin) if n > 1e-12 else np.zeros(3)
-        if bool(np.asarray(interest[1 - k])[faces[int(face[i])]].any()):
+        return depth, out / n * (n + margin) if n > 1e-12 else np.zeros(3), faces[int(face[i])]
+
+    vec = [np.zeros(3), np.zeros(3)]
+    deepest, apart = 0.0, None
+    for k in (0, 1):
+        for q in others if shares[k] > 0 else ():  # a third body: this end leaves it alone
+            hit = deepest_inside(k, q)
+            if hit is not None:
+                deepest = max(deepest, hit[0])
+                vec[k] = vec[k] + hit[1]
+        hit = deepest_inside(k, frames[1 - k])
+        if hit is None:
+            continue
+        depth, push, corners = hit
+        deepest = max(deepest, depth)
+        if bool(np.asarray(interest[1 - k])[corners].any()):
             # into the partner's hand: the two separate, half each (seen from either
             # side it is the same overlap: the deeper view decides)
             if apart is None or depth > apart[0]:
@@ -223,8 +237,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
                  iterations: int = 3, refine: int = 5, normal: np.ndarray | None = None,
-                 normal_angle: float = NORMAL_ANGLE_DEG, shares: Sequence[float] = (0.5, 0.5)
-                 ) -> tuple[list[tuple], list[np.ndarray], float]:
+                 normal_angle: float = NORMAL_ANGLE_DEG, shares: Sequence[float] = (0.5, 0.5),
+                 others: Sequence[Frame] = ()) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
     Parameters
@@ -255,6 +269,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         whatever the angle (180), and the shallower of the two kept.
     shares : (float, float), default: (0.5, 0.5)
         See :func:`pushes`.
+    others : sequence of Frame, optional
+        Third bodies at this instant, see :func:`pushes`.
 
     Returns
     -------
@@ -274,7 +290,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         frames = [x[0].frame for x in m]
         mv = [masks(k, f) for k, f in enumerate(frames)]
         return pushes(frames, [x[0] for x in mv], [x[1] for x in mv], tolerance, normal=normal,
-                      normal_angle=normal_angle, shares=shares)
+                      normal_angle=normal_angle, shares=shares, others=others)
 
     push = test(made)
     best = (push.depth, list(made), [t.copy() for t in targets], push)
@@ -299,7 +315,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
             # stuck: parts caught on both sides of the other (fingers round a hand) only
             # swap sides along each way out; apart along the normal frees both
             again = clear_frames(*given, masks, redo, tolerance, iterations, refine, normal,
-                                 180.0, shares)
+                                 180.0, shares, others)
             if again[2] < push.depth:
                 return again
     if last is not None and push.depth <= tolerance:

@@ -461,13 +461,15 @@ def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
 def disc_starts(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,
                 main: np.ndarray, start: Pose, end: Pose,
                 sub_delta: tuple[np.ndarray, np.ndarray], s: np.ndarray,
-                with_end: bool = True) -> list[tuple[Pose, int]]:
+                with_end: bool = True, sources: Sequence[int] | None = None
+                ) -> list[tuple[Pose, int]]:
     """Where IK of every new disc starts, and the original disc it drives (§5.3 c).
 
     The first disc starts from ``start``, the last (``with_end``) from ``end``, the
-    others from the original frame nearest on the normalised axis, its ``l_main``
-    shifted by the posture edit blended along the segment and ``l_sub`` changed by
-    ``sub_delta``.  Parameters as :func:`disc_poses`.
+    others from the original frame nearest on the normalised axis (or ``sources[k]``,
+    given: an end whose timing is kept starts every disc from its own frame, §5.7), its
+    ``l_main`` shifted by the posture edit blended along the segment and ``l_sub``
+    changed by ``sub_delta``.  Parameters as :func:`disc_poses`.
     """
     main = np.asarray(main, dtype=np.int64)
     d_st = start.rotations[main] - with_delta(originals[0], sub_delta).rotations[main]
@@ -480,7 +482,7 @@ def disc_starts(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTra
         elif k == n - 1 and with_end:
             out.append((end, track.n_discs - 1))
         else:
-            j = track.nearest_disc(s[k])
+            j = track.nearest_disc(s[k]) if sources is None else int(sources[k])
             base = with_delta(originals[j], sub_delta)
             rot = np.array(base.rotations)
             rot[main] += (1 - s[k]) * d_st + s[k] * d_en

@@ -16,6 +16,7 @@ import numpy as np
 
 from mhvlib.contact import Command, parse_commands
 from mhvlib.editing.motion import check_disc_counts
+from mhvlib.editing.position import PositionResult
 from mhvlib.editing.result import EditParams, EditResult, EndEdit, SegmentEdit, output_segments
 from mhvlib.editing.scene import Contact, Performer, laterals, make_performer
 from mhvlib.editing.stages import (
@@ -37,6 +38,9 @@ from mhvlib.video import Video3D
 __all__ = ["EditParams", "EditResult", "Editor", "SegmentEdit", "edit_pair", "output_segments"]
 
 STAGES = ("position", "posture", "motion", "surface")
+
+ROLE_PAIRS = (("edit", "edit"), ("edit", "kept"), ("timed", "kept"))
+"""The contact end roles an :class:`Editor` takes (:data:`~mhvlib.editing.stages.ROLES`)."""
 
 
 class Editor:
@@ -67,12 +71,41 @@ class Editor:
         Its ends; default: performer 0's part 0 with performer 1's part 0.
     progress : callable, optional
         Called with a short message at every stage.
+    roles : (str, str), optional
+        Per contact end, what the edit may change (:data:`~mhvlib.editing.stages.ROLES`,
+        docs/method.md §5.7): ``("edit", "edit")``, the default, is the paper's edit;
+        ``("edit", "kept")`` fits the first end's performer to a partner kept as it is
+        (placed, posed and timed to it: each ``N_i`` is the kept end's own count);
+        ``("timed", "kept")`` edits only the first end's own chain, its performer already
+        placed and timed by an earlier contact (a second hand).
+        :func:`~mhvlib.editing.group.edit_group` chooses them.
+    position : PositionResult, optional
+        Position editing done already, applied instead of the first command's
+        (:func:`~mhvlib.editing.position.edit_position_contacts`: from every contact
+        between the two performers).
+    others : sequence of Video3D, optional
+        Third bodies on the kept end's timeline (a group's other performers, edited
+        already): clearance keeps the edited end out of them too (§5.5, §5.7).  Only with
+        a kept end.
     """
 
     def __init__(self, performers: Sequence[Performer], contact: Contact | None = None,
-                 progress: Callable[[str], None] | None = None) -> None:
+                 progress: Callable[[str], None] | None = None,
+                 roles: Sequence[str] = ("edit", "edit"),
+                 position: PositionResult | None = None,
+                 others: Sequence[Video3D] = ()) -> None:
+        self._given_position = position
+        self.others = tuple(others)
         self.performers = tuple(performers)
         self.contact = Contact() if contact is None else Contact(contact.ends)
+        self.roles = tuple(roles)
+        if self.roles not in ROLE_PAIRS:
+            raise ParameterError(f"contact end roles {self.roles} are not one of {ROLE_PAIRS}: "
+                                 "the end that is kept is the second, and only an end fitted "
+                                 "to a kept one may be timed already")
+        if self.others and self.roles[1] != "kept":
+            raise ParameterError("third bodies (others) are cleared against only when the "
+                                 "second end is kept: they must be on its timeline")
         rates = {p.video.fps for p in self.performers}
         if len(rates) > 1:
             raise VideoError(f"the performers run at {sorted(rates)} fps; resample them to one "
@@ -94,6 +127,11 @@ class Editor:
                 f"A has {counts[0]} motion segments and B {counts[1]}; the method pairs "
                 "segments one to one (docs/method.md §5): give segment boundaries "
                 "(segments_a / segments_b) so that both have the same number")
+        if self.roles[0] == "timed" and ends[0].part.disc_counts != ends[1].part.disc_counts:
+            raise ParameterError(
+                f"a timed end has segments of {list(ends[0].part.disc_counts)} frames and the "
+                f"kept end {list(ends[1].part.disc_counts)}: both are on one timeline, so give "
+                "both the same segments (the earlier edit's output segments)")
         self._say = progress or (lambda _msg: None)
         self.mhv_seconds = 0.0
         self._cache: dict = {}
@@ -139,7 +177,10 @@ class Editor:
         return len(self._ends[0].part.segments)
 
     def disc_ranges(self) -> list[tuple[int, int]]:
-        """The allowed ``N_i`` per segment, ``[(lo, hi), ...]``."""
+        """The allowed ``N_i`` per segment, ``[(lo, hi), ...]``: between the two originals'
+        counts, or the kept end's own count when one end is kept (``roles``)."""
+        if self.roles[1] == "kept":
+            return [(c, c) for c in self._ends[1].part.disc_counts]
         return [(min(c), max(c)) for c in zip(*(e.part.disc_counts for e in self._ends))]
 
     def forget(self, stages: Sequence[str] = STAGES, segment: int | None = None) -> None:
@@ -163,7 +204,8 @@ class Editor:
 
     def _position(self, cmd: Command, p: EditParams) -> Placement:
         return self._cached(("position", cmd.a, cmd.b, p.envelope_spacing, p.rotate), "position",
-                            lambda: place(self._ends, self.performers, cmd, p, self._say))
+                            lambda: place(self._ends, self.performers, cmd, p, self._say,
+                                          self.roles, self._given_position))
 
     def _posture_key(self, i: int, cmds: tuple[Command, ...], p: EditParams) -> tuple:
         return ("posture", i, cmds[0].a, cmds[0].b, cmds[:i + 1], p.envelope_spacing, p.rotate,
@@ -174,7 +216,7 @@ class Editor:
         def make() -> PostureStage:
             prev = (self._posture(i - 1, cmds, p), self._boundary(i - 1, cmds, p)) if i else None
             return posture_stage(i, self._ends, self._position(cmds[0], p), cmds,
-                                 *(prev or (None, None)), p, self._say)
+                                 *(prev or (None, None)), p, self._say, self.roles)
 
         return self._cached(self._posture_key(i, cmds, p), f"posture {i + 1}", make)
 
@@ -182,7 +224,8 @@ class Editor:
         # part of posture editing for the cache: same key, and not listed in `ran`
         key = ("boundary", self._posture_key(i, cmds, p))
         if key not in self._cache:
-            self._cache[key] = boundary_stage(self._ends, self._posture(i, cmds, p), cmds[i], p)
+            self._cache[key] = boundary_stage(self._ends, self._posture(i, cmds, p), cmds[i], p,
+                                              self.others)
         return self._cache[key]
 
     def _motion(self, i: int, cmds: tuple[Command, ...], n: int, p: EditParams) -> Stage:
@@ -195,7 +238,7 @@ class Editor:
         return self._cached(key, f"surface {i + 1}", lambda: surface_stage(
             i, self._ends, self._posture(i, cmds, p), self._motion(i, cmds, n, p),
             self._boundary(i - 1, cmds, p) if i else None, self._boundary(i, cmds, p), p,
-            self._say))
+            self._say, self.others))
 
     # ------------------------------------------------------------------ one stage at a time
     def position(self, commands: Sequence[str | Command] | str,
@@ -222,7 +265,7 @@ class Editor:
     def _stage(self, i: int, commands, n: int | None = None) -> tuple:
         if not isinstance(i, (int, np.integer)) or not 0 <= i < self.n_segments:
             raise ParameterError(f"segment index {i!r} is not in 0..{self.n_segments - 1}")
-        cmds, ranges = self._commands(commands), [tuple(e.part.disc_counts[i] for e in self._ends)]
+        cmds, ranges = self._commands(commands), [self.disc_ranges()[i]]
         return int(i), cmds, None if n is None else check_disc_counts([n], ranges)[0]
 
     def _commands(self, commands: Sequence[str | Command] | str) -> tuple[Command, ...]:
@@ -248,8 +291,7 @@ class Editor:
         t_all = time.perf_counter()
         self.ran = []
         cmds = self._commands(commands)
-        ns = check_disc_counts(disc_counts, [tuple(e.part.disc_counts[i] for e in self._ends)
-                                             for i in range(self.n_segments)])
+        ns = check_disc_counts(disc_counts, self.disc_ranges())
         rt = {"mhv": 0.0 if self._mhv_reported else self.mhv_seconds}  # the first edit pays it
         self._mhv_reported = True
         pos = self._position(cmds[0], p)

@@ -9,6 +9,7 @@ improves by less than ``tol`` or ``max_iter`` is reached.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,11 +25,13 @@ __all__ = [
     "PlanarICPResult",
     "PositionResult",
     "edit_position",
+    "edit_position_contacts",
     "face_point_set",
     "facing_transform",
     "planar_icp",
     "planar_icp_translation",
     "planar_procrustes",
+    "unmoved",
 ]
 
 
@@ -209,7 +212,8 @@ def face_point_set(mhv: MHV, face: Face | str, lateral: str | np.ndarray | None 
 
 
 def facing_transform(points_a: np.ndarray, centre_a: np.ndarray, points_b: np.ndarray,
-                     centre_b: np.ndarray, rotate: bool = True) -> np.ndarray:
+                     centre_b: np.ndarray, rotate: bool = True,
+                     approach: np.ndarray | None = None) -> np.ndarray:
     """The planar motion of A that makes the two performers face each other across the contact.
 
     A turns about z so that its reach (from its body centre to its contact
@@ -226,10 +230,17 @@ def facing_transform(points_a: np.ndarray, centre_a: np.ndarray, points_b: np.nd
         Where each performer stands (e.g. :attr:`mhvlib.mhv.MHV.body_centre`).
     rotate : bool, default: True
         False keeps A's facing (translation only).
+    approach : (3,) float, optional
+        The horizontal direction from B's contact towards where A stands (a side face's
+        lateral, §5.7: C slapping the side of B's hand comes from that side, not from
+        across B's reach, where the partner B already touches stands); A's reach then
+        points against it.  Default: A reaches towards B's body centre.
     """
     Pa, Pb = np.asarray(points_a, float), np.asarray(points_b, float)
     reach_a = (Pa.mean(axis=0) - np.asarray(centre_a, float))[:2]
     reach_b = -(Pb.mean(axis=0) - np.asarray(centre_b, float))[:2]
+    if approach is not None and np.linalg.norm(np.asarray(approach, float)[:2]) > 1e-6:
+        reach_b = -np.asarray(approach, float)[:2]
     angle = 0.0
     if rotate and np.linalg.norm(reach_a) > 1e-6 and np.linalg.norm(reach_b) > 1e-6:
         angle = float(np.arctan2(reach_b[1], reach_b[0]) - np.arctan2(reach_a[1], reach_a[0]))
@@ -245,7 +256,8 @@ ROTATE = ("facing", "icp", "none")
 def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
                   lateral_a: str | np.ndarray | None = None,
                   lateral_b: str | np.ndarray | None = None, spacing: float = 0.006,
-                  rotate: str = "facing", max_iter: int = 100) -> PositionResult:
+                  rotate: str = "facing", max_iter: int = 100,
+                  approach: np.ndarray | None = None) -> PositionResult:
     """Position editing (docs/method.md §5.1): the planar motion of A bringing the faces together.
 
     ICP of A's contact-face points onto B's, started from :func:`facing_transform`, then the
@@ -271,6 +283,8 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
         How A may turn: to face B (then ICP translates), by planar ICP from
         the facing start, or not at all (translation only).
     max_iter : int, default: 100
+    approach : (3,) float, optional
+        Where A comes from, seen from B's contact (:func:`facing_transform`).
     """
     if rotate not in ROTATE:
         raise ParameterError(f"rotate must be one of {ROTATE}, got {rotate!r}")
@@ -285,7 +299,7 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
     # the discs that touch decide where the bodies stand (for C+,+ the end, not the whole
     # trajectory, which in a take where both walk in starts far apart)
     T0 = facing_transform(ca.points[ka], mhv_a.body_centre, cb.points[kb], mhv_b.body_centre,
-                          rotate != "none")
+                          rotate != "none", approach)
     if rotate == "icp":
         icp = planar_icp(Pa, Pb, max_iter=max_iter, init=T0)
     else:
@@ -301,6 +315,80 @@ def edit_position(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str
     before = float(np.linalg.norm(ca.points[disc] - cb.points[disc]))
     after = float(np.linalg.norm(T_apply(T, ca.points[disc]) - cb.points[disc]))
     return PositionResult(T, T0, icp, (Pa, Pb), before, after)
+
+
+SPREAD_M = 0.05
+"""Several contacts between two performers decide A's turn when their points on B are at
+least this far apart in the floor plane (:func:`edit_position_contacts`)."""
+
+
+def edit_position_contacts(contacts: Sequence[tuple], spacing: float = 0.006,
+                           rotate: str = "facing", max_iter: int = 100,
+                           approach: np.ndarray | None = None) -> PositionResult:
+    """Position editing from several contacts between the same two performers (§5.7).
+
+    One contact: :func:`edit_position`.  Several (both hands of A on B's two shoulders):
+    the facing rule does not hold (A may stand behind B, both facing one way), but the
+    contacts' points fix the planar motion by themselves.  It is the least-squares
+    rotation about z and shift (:func:`planar_procrustes`) taking A's contact points of
+    the touching discs, one mean point per contact, onto B's.  When B's points are less
+    than :data:`SPREAD_M` apart (two hands meeting one hand), the first contact decides,
+    as alone.  ``rotate="none"`` keeps A's facing and shifts the centroids together.
+
+    Parameters
+    ----------
+    contacts : sequence of (MHV, MHV, face, face, lateral, lateral)
+        Per contact, :func:`edit_position`'s first six arguments: A's first MHV of the
+        part, B's, the first command's faces, the laterals.
+    spacing, rotate, max_iter, approach
+        As :func:`edit_position` (``approach`` for the first contact when it decides).
+    """
+    contacts = list(contacts)
+    if not contacts:
+        raise ParameterError("position editing needs at least one contact")
+    if rotate not in ROTATE:
+        raise ParameterError(f"rotate must be one of {ROTATE}, got {rotate!r}")
+    src, dst = [], []
+    for mhv_a, mhv_b, face_a, face_b, lat_a, lat_b in contacts:
+        fa, fb = Face.parse(face_a), Face.parse(face_b)
+        cmd = Command(fa, fb)
+        ka, kb = cmd.contact_frames(mhv_a.n_discs), cmd.contact_frames(mhv_b.n_discs)
+        src.append(contact_points(mhv_a, fa, lat_a).points[ka].mean(axis=0))
+        dst.append(contact_points(mhv_b, fb, lat_b).points[kb].mean(axis=0))
+    P, Q = np.array(src), np.array(dst)
+    spread = max((float(np.linalg.norm((q - r)[:2])) for q in Q for r in Q), default=0.0)
+    if len(contacts) == 1 or spread < SPREAD_M:
+        return edit_position(*contacts[0], spacing=spacing, rotate=rotate, max_iter=max_iter,
+                             approach=approach)
+    if rotate == "none":
+        angle, shift = 0.0, (Q.mean(axis=0) - P.mean(axis=0))[:2]
+    else:
+        angle, shift = planar_procrustes(P, Q)
+    T = Rt_to_T(rotation_z(angle), np.array([shift[0], shift[1], 0.0]))
+    moved = T_apply(T, P)
+    rms0 = float(np.sqrt(np.mean(np.sum((P - Q)[:, :2] ** 2, axis=1))))
+    rms = float(np.sqrt(np.mean(np.sum((moved - Q)[:, :2] ** 2, axis=1))))
+    icp = PlanarICPResult(T, angle, np.asarray(shift, float), rms, np.array([rms0, rms]), True)
+    return PositionResult(T, T, icp, (P, Q), float(np.linalg.norm(P[0] - Q[0])),
+                          float(np.linalg.norm(moved[0] - Q[0])))
+
+
+def unmoved(mhv_a: MHV, mhv_b: MHV, face_a: Face | str, face_b: Face | str,
+            lateral_a: str | np.ndarray | None = None,
+            lateral_b: str | np.ndarray | None = None) -> PositionResult:
+    """Position editing that moves nothing: A was placed by an earlier contact (a second
+    hand of a performer already edited, docs/method.md §5.7).
+
+    The :class:`PositionResult` of the identity, with the first touching discs' contact
+    point gap (before and after are the same) and no ICP iterations.
+    """
+    fa, fb = Face.parse(face_a), Face.parse(face_b)
+    ca, cb = contact_points(mhv_a, fa, lateral_a), contact_points(mhv_b, fb, lateral_b)
+    disc = -1 if Command(fa, fb).touching_disc(2) else 0
+    gap = float(np.linalg.norm(ca.points[disc] - cb.points[disc]))
+    eye = np.eye(4)
+    icp = PlanarICPResult(eye, 0.0, np.zeros(2), gap, np.array([gap]), True)
+    return PositionResult(eye, eye, icp, (np.zeros((0, 3)), np.zeros((0, 3))), gap, gap)
 
 
 def planar_icp_translation(source: np.ndarray, target: np.ndarray, max_iter: int = 100,

@@ -192,13 +192,19 @@ def make_performer(video: Video3D, interests: Interest | Sequence[Interest],
         The body parts of interest.
     lateral : "palm", (3,) array, or one per part (a tuple), default: "palm"
     segments : boundaries or Segments, or one per part (a list of those), optional
-        See :func:`resolve_segments`; default: automatic.
+        See :func:`resolve_segments`; default: automatic.  One part's may also be given
+        as a list of one entry (``[None]``, ``[[Segment(0, 7)]]``).
     """
     ints = (interests,) if isinstance(interests, Interest) else tuple(interests)
     if not ints:
         raise ParameterError("a performer needs at least one interest volume")
     lats = laterals(lateral, len(ints))
-    segs_given = [segments] if len(ints) == 1 else list(segments or [None] * len(ints))
+    per_part = (segments is not None and not isinstance(segments, (str, bytes))
+                and len(segments) == len(ints)
+                and all(g is None or not isinstance(g, (Segment, int, np.integer))
+                        for g in segments))  # one entry per part, not one part's segments
+    segs_given = (list(segments) if per_part else [segments] if len(ints) == 1
+                  else list(segments or [None] * len(ints)))
     if len(segs_given) != len(ints):
         raise ParameterError(f"{len(ints)} interest volumes but {len(segs_given)} segment lists")
     parts = []

@@ -34,7 +34,7 @@ from mhvlib.editing.motion import (
     solve_disc,
     with_delta,
 )
-from mhvlib.editing.position import PositionResult, edit_position
+from mhvlib.editing.position import PositionResult, edit_position, unmoved
 from mhvlib.editing.posture import PostureResult, edit_posture, make_side, skip_posture
 from mhvlib.editing.result import EditParams
 from mhvlib.editing.scene import Part, Performer
@@ -58,12 +58,15 @@ from mhvlib.transforms import T_apply_inverse
 from mhvlib.video import Video3D
 
 __all__ = [
+    "ROLES",
     "End",
     "Placement",
     "PostureStage",
     "Stage",
     "boundary_stage",
+    "kept_frame",
     "motion_stage",
+    "own_discs",
     "place",
     "posture_stage",
     "surface_stage",
@@ -145,6 +148,8 @@ class PostureStage:
     shares : (float, float)
         Each end's part of closing the contact (:func:`~mhvlib.editing.track.closing_shares`):
         half each, or all of it by the end that moves when the other's part stays.
+    roles : tuple of str
+        Per end, what the edit may change (:data:`ROLES`).
     """
 
     tracks: tuple[ContactTrack, ...]
@@ -161,6 +166,7 @@ class PostureStage:
     facing: bool = False
     mismatch: float | None = None
     shares: tuple[float, float] = (0.5, 0.5)
+    roles: tuple[str, ...] = ("edit", "edit")
 
 
 @dataclass(frozen=True, eq=False)
@@ -190,15 +196,36 @@ class Stage:
     seconds: float = 0.0
 
 
+ROLES = ("edit", "kept", "timed")
+"""What an edit may do to a contact end (docs/method.md §5.7): ``"edit"`` everything (the
+paper's), ``"kept"`` nothing (the end's performer is given as the output: a partner edited
+before, or one the user keeps), ``"timed"`` only its own part's chain (its performer was
+placed and timed by an earlier contact: a second hand)."""
+
+
 def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p: EditParams,
-          say: Say) -> Placement:
+          say: Say, roles: Sequence[str] = ("edit", "edit"),
+          given: PositionResult | None = None) -> Placement:
     """Position editing on the first segments (§5.1): the first end's performer is moved,
-    and a lateral vector of its parts turns with it (it was given in its capture's frame)."""
+    and a lateral vector of its parts turns with it (it was given in its capture's frame).
+
+    A first end that is ``"timed"`` (:data:`ROLES`) is where an earlier contact put it:
+    nothing is moved (:func:`~mhvlib.editing.position.unmoved`); ``given``, position
+    editing done already (from several contacts,
+    :func:`~mhvlib.editing.position.edit_position_contacts`), is applied as it is."""
     t = time.perf_counter()
-    say("position editing (facing, then planar ICP)")
     e0, e1 = ends
-    pos = edit_position(e0.part.mhvs[0], e1.part.mhvs[0], cmd.a, cmd.b, e0.part.lateral,
-                        e1.part.lateral, p.envelope_spacing, p.rotate)
+    if given is not None:
+        say("position editing: from every contact with the partner")
+        pos = given
+    elif roles[0] == "timed":
+        say("position editing: none (the performer was placed by an earlier contact)")
+        pos = unmoved(e0.part.mhvs[0], e1.part.mhvs[0], cmd.a, cmd.b, e0.part.lateral,
+                      e1.part.lateral)
+    else:
+        say("position editing (facing, then planar ICP)")
+        pos = edit_position(e0.part.mhvs[0], e1.part.mhvs[0], cmd.a, cmd.b, e0.part.lateral,
+                            e1.part.lateral, p.envelope_spacing, p.rotate)
     videos = tuple(w.video.transformed(pos.transform) if k == e0.performer else w.video
                    for k, w in enumerate(performers))
     mhvs = tuple(tuple(m.transformed(pos.transform) for m in e.part.mhvs)
@@ -211,17 +238,21 @@ def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p:
 
 def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Sequence[Command],
                   prev: PostureStage | None, last: Stage | None, p: EditParams,
-                  say: Say) -> PostureStage:
+                  say: Say, roles: Sequence[str] = ("edit", "edit")) -> PostureStage:
     """Segment ``i``'s contact tracks, posture editing (§5.2) and edited contact points.
 
     ``prev`` and ``last`` are segment ``i − 1``'s posture stage and last disc
-    (None for the first segment): a later segment starts where it ended.
+    (None for the first segment): a later segment starts where it ended.  ``roles``
+    (:data:`ROLES`): a ``"kept"`` end is not varied and the other end does all the
+    closing; a ``"timed"`` end varies its own chain's postures only, not ``l_sub`` (its
+    torso carries contacts edited before, §5.7).
     """
     t = time.perf_counter()
     cmd, faces = cmds[i], (cmds[i].a, cmds[i].b)
     n = pair_normal(placement.mhvs[0][i], placement.mhvs[1][i], cmd.a, cmd.b,
                     placement.laterals[0], placement.laterals[1])
-    shares = closing_shares([placement.mhvs[k][i] for k in range(len(ends))])
+    shares = ((1.0, 0.0) if roles[1] == "kept"
+              else closing_shares([placement.mhvs[k][i] for k in range(len(ends))]))
     tracks, originals, sides, gens = [], [], [], []
     for k, (end, normal) in enumerate(zip(ends, (n, -n))):
         sk, seg, mhv = end.who.video.skeleton, end.part.segments[i], placement.mhvs[k][i]
@@ -239,7 +270,8 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         moves = shares[k] > 0  # a part that stays keeps its captured postures
         sides.append(make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
                                p.posture, moves and prev is None and cmd.uses_start,
-                               moves and cmd.uses_end, moves and prev is None))
+                               moves and cmd.uses_end,
+                               moves and prev is None and roles[k] == "edit"))
         video = placement.videos[end.performer]
         w = max(seg.n_frames, round(NEIGHBOURS_S * video.fps))
         before = range(max(0, seg.start - w), seg.start)
@@ -294,7 +326,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         starts = [meet, meet.copy()]
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
-                        tuple(sides), faced, mismatch, shares)
+                        tuple(sides), faced, mismatch, shares, tuple(roles))
 
 
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
@@ -305,6 +337,23 @@ def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
     if not len(F):
         return point
     return closest_point(V, F, point)[2]
+
+
+def kept_frame(st: PostureStage, k: int, disc: int) -> tuple[SurfaceFrame, float]:
+    """End ``k``'s captured frame of original disc ``disc``, as it is (a ``"kept"`` end,
+    :data:`ROLES`): its own mesh, no distortion, its contact point, IK residual 0."""
+    g = st.gens[k]
+    vf = g.video_frames
+    return SurfaceFrame(g.sources[disc], disc, 0.0, 0.0, (), False,
+                        np.array(st.tracks[k].points[disc]),
+                        None if vf is None else vf[disc], None if vf is None else ()), 0.0
+
+
+def own_discs(track: ContactTrack) -> DiscResult:
+    """A contact end's own disc positions as the new discs (its timing kept: a ``"kept"`` or
+    ``"timed"`` end, :data:`ROLES`), each new disc its own original's."""
+    s = np.array(track.s, dtype=np.float64)
+    return DiscResult(s, s.copy(), 0.0, 0, 0, (np.arange(len(s), dtype=np.int64),))
 
 
 def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarray,
@@ -349,10 +398,20 @@ def _facing(ends: Sequence[End], st: PostureStage, discs: Sequence[int]) -> list
         shares=st.shares)
 
 
-def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditParams
-                   ) -> Stage:
+def _others_at(st: PostureStage, others: Sequence[Video3D], disc: int) -> list:
+    """The third bodies' frames at original disc ``disc`` of the kept end (second), whose
+    video frames are the timeline's (§5.7); none without a kept end."""
+    if not others or st.roles[1] != "kept":
+        return []
+    t = st.gens[1].video_frames[disc]
+    return [v.frames[min(t, len(v) - 1)] for v in others]
+
+
+def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditParams,
+                   others: Sequence[Video3D] = ()) -> Stage:
     """The segment's last disc per end (IK from the edited end posture, then its mesh),
-    cleared of penetration (§5.5); where it touches, the normals turned to face (§5.6)."""
+    cleared of penetration (§5.5), of the partner and of ``others`` (third bodies on the
+    kept end's timeline, §5.7); where it touches, the normals turned to face (§5.6)."""
     t = time.perf_counter()
     made = []
     last = [tr.n_discs - 1 for tr in st.tracks]
@@ -360,17 +419,23 @@ def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditP
              else [None] * len(ends))
     for k, end in enumerate(ends):
         tr = st.tracks[k]
+        if st.roles[k] == "kept":
+            made.append(kept_frame(st, k, tr.n_discs - 1))
+            continue
         dp = solve_disc(end.who.video.skeleton, st.posture.ends[k], tr, tr.n_discs - 1,
                         st.ends[k], end.part.main, p.ik_tol, p.ik_iter, align=align[k])
         made.append(disc_mesh(end, k, st, dp, st.ends[k], p))
-    made = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p)
+    made = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p,
+                      _others_at(st, others, st.tracks[-1].n_discs - 1))
     return Stage(frames=tuple(made), seconds=time.perf_counter() - t)
 
 
 def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFrame, float]],
-               targets: Sequence[np.ndarray], p: EditParams) -> list[tuple[SurfaceFrame, float]]:
+               targets: Sequence[np.ndarray], p: EditParams, others: Sequence = ()
+               ) -> list[tuple[SurfaceFrame, float]]:
     """One disc's frames of both ends, their contact targets moved until neither passes into
-    the other (:func:`mhvlib.editing.clearance.clear_frames`)."""
+    the other nor into ``others`` (third bodies' frames at this instant,
+    :func:`mhvlib.editing.clearance.clear_frames`)."""
     def masks(k: int, frame) -> tuple[np.ndarray, np.ndarray]:
         sk = ends[k].who.video.skeleton
         return (movable_vertices(frame, sk, ends[k].part.main),
@@ -385,7 +450,7 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
         return disc_mesh(end, k, st, dp, target, p)
 
     out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter,
-                             normal=st.normal, shares=st.shares)
+                             normal=st.normal, shares=st.shares, others=others)
     return out
 
 
@@ -396,17 +461,25 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
     tracks = st.tracks
     say(f"segment {i + 1}: motion editing, N = {n} "
         f"(originals {', '.join(str(tr.n_discs) for tr in tracks)})")
+    timed = [r != "edit" for r in st.roles]  # its timing is kept (ROLES)
     if cmd.is_continuous:  # one set of discs for both: they move together
-        d = optimise_discs(n, [tr.s for tr in tracks], p.motion_lambda, p.motion_weights)
-        discs = (d,) * len(tracks)
+        if any(timed):  # on the timeline of the end whose timing is kept
+            d = own_discs(tracks[timed.index(True)])
+            discs = tuple(own_discs(tr) if t else d for tr, t in zip(tracks, timed))
+        else:
+            d = optimise_discs(n, [tr.s for tr in tracks], p.motion_lambda, p.motion_weights)
+            discs = (d,) * len(tracks)
         targets = contact_targets(tracks, d.s, st.starts, st.ends, True, st.shares)
     else:  # each on its own: only N_i ties them (eq. 17-19)
-        discs = tuple(optimise_discs(n, [tr.s], p.motion_lambda) for tr in tracks)
+        discs = tuple(own_discs(tr) if t else optimise_discs(n, [tr.s], p.motion_lambda)
+                      for tr, t in zip(tracks, timed))
         targets = [contact_targets([tr], d.s, [s0], [s1], False)[0]
                    for tr, d, s0, s1 in zip(tracks, discs, st.starts, st.ends)]
     starts = [disc_starts(end.who.video.skeleton, st.originals[k], tracks[k], end.part.main,
                           st.posture.starts[k], st.posture.ends[k], st.deltas[k],
-                          discs[k].s[:-1], with_end=False) for k, end in enumerate(ends)]
+                          discs[k].s[:-1], with_end=False,
+                          sources=range(n - 1) if timed[k] else None)
+              for k, end in enumerate(ends)]
     align = [[None] * (n - 1) for _ in ends]
     for j in range(n - 1):  # where the pair touches, its normals turn to face (§5.6)
         if cmd.is_continuous or (j == 0 and st.first and cmd.uses_start):
@@ -414,6 +487,8 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
             for k in range(len(ends)):
                 align[k][j] = facing[k]
     poses = tuple(
+        [DiscPose(st.originals[k][j], j, 0.0, 0, st.originals[k][j]) for j in range(n - 1)]
+        if st.roles[k] == "kept" else
         disc_poses(end.who.video.skeleton, st.originals[k], tracks[k], end.part.main,
                    st.posture.starts[k], st.posture.ends[k], st.deltas[k], discs[k].s[:-1],
                    targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False,
@@ -423,21 +498,24 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
 
 
 def surface_stage(i: int, ends: Sequence[End], st: PostureStage, mo: Stage,
-                  before: Stage | None, last: Stage, p: EditParams, say: Say) -> Stage:
+                  before: Stage | None, last: Stage, p: EditParams, say: Say,
+                  others: Sequence[Video3D] = ()) -> Stage:
     """A mesh for every disc of segment ``i`` (§5.4), per end.
 
     ``before`` is the previous segment's last disc (its mesh is this
-    segment's first frame), ``last`` this segment's.
+    segment's first frame), ``last`` this segment's; ``others``, third bodies the frames
+    are cleared of (:func:`boundary_stage`).
     """
     t = time.perf_counter()
     say(f"segment {i + 1}: surface generation ({len(mo.poses[0]) + 1} frames each)")
     made = [[before.frames[k] if j == 0 and before is not None  # the shared frame
+             else kept_frame(st, k, j) if st.roles[k] == "kept"
              else disc_mesh(end, k, st, dp, tg, p)
              for j, (dp, tg) in enumerate(zip(mo.poses[k], mo.targets[k][:-1]))]
             for k, end in enumerate(ends)]
     for j in range(1 if before is not None else 0, len(made[0])):  # clear (§5.5)
         pair = clear_disc(ends, st, [made[0][j], made[1][j]],
-                          [mo.targets[0][j], mo.targets[1][j]], p)
+                          [mo.targets[0][j], mo.targets[1][j]], p, _others_at(st, others, j))
         made[0][j], made[1][j] = pair
     frames, residuals = [], []
     for k in range(len(ends)):

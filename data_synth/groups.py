@@ -1,0 +1,180 @@
+"""Scenes with more hands or more people than the paper's (docs/method.md §5.7), as data.
+
+Each performer is captured *separately*, in its own place, facing and tempo,
+as in :mod:`data_synth.scenarios`; a :class:`GroupScenario` carries the
+parts of interest per performer, the contacts between them with one command
+per segment, and ``N_i`` of the first contact.
+:func:`mhvlib.editing.group.edit_group` edits it.
+
+* :func:`hands_on_shoulders`: both of A's hands on standing B's shoulders, from
+  behind (two MHVs of one performer against two of another);
+* :func:`high_five_and_shoulder`: A and B high-five while C lays a hand on B's
+  left shoulder (three performers);
+* :func:`three_way_high_five`: A and B slap, and C slaps the side of B's hand
+  at the same instant (three raised hands).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from data_synth import motions
+from data_synth.capture import placement, record
+from data_synth.performer import make_performer as synth_performer
+from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
+from mhvlib.interest import Interest
+from mhvlib.parts import find_part
+from mhvlib.segmentation import Segment
+from mhvlib.video import Video3D
+
+__all__ = ["GROUPS", "GroupScenario", "hands_on_shoulders", "high_five_and_shoulder",
+           "three_way_high_five"]
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class GroupScenario:
+    """Separately captured performers and the contacts a group edit makes between them.
+
+    Attributes
+    ----------
+    name : str
+    videos : tuple of Video3D
+        One per performer.
+    parts : tuple of tuple of Interest
+        Per performer, its parts of interest (a contact end's ``part`` indexes them).
+    laterals : tuple of tuple
+        Per performer, per part, the lateral direction of a ``0`` face (``"palm"`` or a
+        vector in the performer's capture).
+    segments : tuple of tuple
+        Per performer, per part, its motion segments (a tuple of Segment) or None
+        (automatic).
+    contacts : tuple of Contact
+        With one command per segment each.
+    disc_counts : tuple of int
+        ``N_i`` of the first contact.
+    stays : int or None
+        The performer position editing keeps in place in the first contact.
+    description : str
+    """
+
+    name: str
+    videos: tuple[Video3D, ...]
+    parts: tuple[tuple[Interest, ...], ...]
+    laterals: tuple[tuple, ...]
+    segments: tuple[tuple, ...]
+    contacts: tuple[Contact, ...]
+    disc_counts: tuple[int, ...]
+    stays: int | None = 0
+    description: str = ""
+
+    def performers(self) -> list[Performer]:
+        """Every performer with its parts' segments and MHVs (as captured)."""
+        return [make_performer(v, list(p), tuple(lat), list(s))
+                for v, p, lat, s in zip(self.videos, self.parts, self.laterals, self.segments)]
+
+
+def _contact(a: tuple[int, int], b: tuple[int, int], commands: Sequence[str]) -> Contact:
+    return Contact((ContactEnd(*a), ContactEnd(*b)), tuple(commands))
+
+
+def _relaxed() -> dict:
+    return {**motions.arm("l", 8, 12), **motions.arm("r", 8, 12)}
+
+
+def hands_on_shoulders(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
+                       fps: float = 10.0) -> GroupScenario:
+    """Both of A's hands laid on standing B's shoulders from behind (``C+,0`` twice).
+
+    A (178 cm) raises both arms forward (8 frames) and lowers them a little (7 frames,
+    not edited); B (165 cm) stands still for 15 frames, captured elsewhere and turned.
+    A's right hand goes on B's right shoulder, the left on the left; B's shoulders are
+    parts that stay, touched on top.  Position editing places A from both contacts
+    (A stands behind B, both facing one way: the facing rule of one contact does not
+    hold, the two contacts' points decide).  The second contact edits A's left arm only.
+    """
+    pa = synth_performer(1.78, name="A (178 cm)")
+    pb = synth_performer(1.65, name="B (165 cm)")
+    both = [{**motions.arm("l", f, e, adduction=8, twist=90),
+             **motions.arm("r", f, e, adduction=8, twist=90)} for f, e in ((62, 45), (45, 40))]
+    ma = motions.keyframe_motion(pa.skeleton, [_relaxed(), *both], (8, 7),
+                                 name="hands on shoulders")
+    mb = motions.keyframe_motion(pb.skeleton, [_relaxed(), _relaxed()], (15,), name="stand")
+    a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
+    b = record(pb, mb, fps, mode, placement(1.2, 0.4, 25.0), seed + 1, resolution, name="B")
+    reach, stand = (Segment(0, 7),), (Segment(0, 14),)
+    return GroupScenario(
+        "hands_on_shoulders", (a, b),
+        ((pa.hand("r"), pa.hand("l")),
+         (find_part(pb.skeleton, "right shoulder"), find_part(pb.skeleton, "left shoulder"))),
+        (("palm", "palm"), (UP, UP)), ((reach, reach), (stand, stand)),
+        (_contact((0, 0), (1, 0), ["C+,0"]), _contact((0, 1), (1, 1), ["C+,0"])), (8,), 1,
+        "Both of A's hands on B's shoulders from behind: two contacts of one performer.")
+
+
+def high_five_and_shoulder(seed: int = 0, mode: str = "captured-like",
+                           resolution: float = 150.0, fps: float = 10.0) -> GroupScenario:
+    """A and B high-five (``C+,+``) while C lays the right hand on B's left shoulder (``C+,0``).
+
+    A and B are the paper's high five (:func:`data_synth.scenarios.high_five`); C
+    (178 cm) reaches out in 9 frames, captured on its own elsewhere.  The first contact
+    makes the slap; C is placed to B and fitted to B's timeline, so the hand arrives
+    on the shoulder at the slap.
+    """
+    pa = synth_performer(1.68, name="A (168 cm)")
+    pb = synth_performer(1.70, name="B (170 cm)")
+    pc = synth_performer(1.78, name="C (178 cm)")
+    ma = motions.high_five(pa.skeleton, (8,), start=(30, 120), end=(125, 5), bias=0.9)
+    mb = motions.high_five(pb.skeleton, (13,), start=(25, 125), end=(118, 12), bias=1.3)
+    reach = [_relaxed(), {**_relaxed(), **motions.arm("r", 70, 40, adduction=30, twist=90)},
+             {**_relaxed(), **motions.arm("r", 45, 30, adduction=30, twist=90)}]
+    mc = motions.keyframe_motion(pc.skeleton, reach, (9, 7), name="hand on shoulder")
+    a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
+    b = record(pb, mb, fps, mode, placement(1.1, 0.2, 170.0), seed + 1, resolution, name="B")
+    c = record(pc, mc, fps, mode, placement(-0.5, 1.5, 30.0), seed + 2, resolution, name="C")
+    return GroupScenario(
+        "high_five_and_shoulder", (a, b, c),
+        ((pa.hand("r"),), (pb.hand("r"), find_part(pb.skeleton, "left shoulder")),
+         (pc.hand("r"),)),
+        (("palm",), ("palm", UP), ("palm",)), ((None,), (None, (Segment(0, 12),)),
+                                              ((Segment(0, 8),),)),
+        (_contact((0, 0), (1, 0), ["C+,+"]), _contact((2, 0), (1, 1), ["C+,0"])), (8,), 0,
+        "Three performers: A and B high-five while C lays a hand on B's shoulder.")
+
+
+def three_way_high_five(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
+                        fps: float = 10.0) -> GroupScenario:
+    """Three raised right hands: A and B slap palm to palm (``C+,+``), and C's palm slaps
+    the side of B's hand at the same instant (``C+,0``, B's lateral towards C).
+
+    Three performers of 168-175 cm, each captured alone raising the right hand (8, 13
+    and 10 frames).  B's ``0`` face for C is the little-finger side of its raised hand:
+    the lateral is B's own left, given in B's capture (B faces about −x there).
+    """
+    pa = synth_performer(1.68, name="A (168 cm)")
+    pb = synth_performer(1.70, name="B (170 cm)")
+    pc = synth_performer(1.75, name="C (175 cm)")
+    ma = motions.high_five(pa.skeleton, (8,), start=(30, 120), end=(125, 5), bias=0.9)
+    mb = motions.high_five(pb.skeleton, (13,), start=(25, 125), end=(118, 12), bias=1.3)
+    mc = motions.high_five(pc.skeleton, (10,), start=(28, 115), end=(120, 10), bias=1.1)
+    yaw_b = 170.0
+    a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
+    b = record(pb, mb, fps, mode, placement(1.1, 0.2, yaw_b), seed + 1, resolution, name="B")
+    c = record(pc, mc, fps, mode, placement(0.3, -1.4, 75.0), seed + 2, resolution, name="C")
+    left_b = np.array([-np.sin(np.radians(yaw_b)), np.cos(np.radians(yaw_b)), 0.0])
+    return GroupScenario(
+        "three_way_high_five", (a, b, c),
+        ((pa.hand("r"),), (pb.hand("r"), pb.hand("r")), (pc.hand("r"),)),
+        (("palm",), ("palm", left_b), ("palm",)), ((None,), (None, None), (None,)),
+        (_contact((0, 0), (1, 0), ["C+,+"]), _contact((2, 0), (1, 1), ["C+,0"])), (8,), 0,
+        "Three-way high five: A and B slap, C slaps the side of B's hand at the same time.")
+
+
+GROUPS = {"hands_on_shoulders": hands_on_shoulders,
+          "high_five_and_shoulder": high_five_and_shoulder,
+          "three_way_high_five": three_way_high_five}
+"""Every group scenario by name."""
