@@ -11,7 +11,9 @@ per segment, and ``N_i`` of the first contact.
 * :func:`high_five_and_shoulder`: A and B high-five while C lays a hand on B's
   left shoulder (three performers);
 * :func:`three_way_high_five`: A and B slap, and C slaps the side of B's hand
-  at the same instant (three raised hands).
+  at the same instant (three raised hands);
+* :func:`cmu_shoulder_rub`: real capture (CMU 22/23), both of A's hands rubbing
+  seated B's shoulders (two sliding contacts).
 """
 
 from __future__ import annotations
@@ -30,8 +32,8 @@ from mhvlib.parts import find_part
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
-__all__ = ["GROUPS", "GroupScenario", "hands_on_shoulders", "high_five_and_shoulder",
-           "three_way_high_five"]
+__all__ = ["GROUPS", "RUB_END_S", "RUB_START_S", "GroupScenario", "cmu_shoulder_rub",
+           "hands_on_shoulders", "high_five_and_shoulder", "rub_report", "three_way_high_five"]
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -60,6 +62,8 @@ class GroupScenario:
     stays : int or None
         The performer position editing keeps in place in the first contact.
     description : str
+    kept : tuple of int
+        Performers kept exactly as captured (:func:`~mhvlib.editing.group.edit_group`).
     """
 
     name: str
@@ -71,11 +75,22 @@ class GroupScenario:
     disc_counts: tuple[int, ...]
     stays: int | None = 0
     description: str = ""
+    kept: tuple[int, ...] = ()
 
     def performers(self) -> list[Performer]:
         """Every performer with its parts' segments and MHVs (as captured)."""
         return [make_performer(v, list(p), tuple(lat), list(s))
                 for v, p, lat, s in zip(self.videos, self.parts, self.laterals, self.segments)]
+
+    def edit(self, params=None, progress=None):
+        """:func:`~mhvlib.editing.group.edit_group` of this scene (default: the physical
+        parameters, :func:`~mhvlib.editing.result.physical_params`)."""
+        from mhvlib.editing.group import edit_group
+        from mhvlib.editing.result import physical_params
+
+        return edit_group(self.performers(), self.contacts, self.disc_counts,
+                          physical_params() if params is None else params,
+                          stays=self.stays, kept=self.kept, progress=progress)
 
 
 def _contact(a: tuple[int, int], b: tuple[int, int], commands: Sequence[str]) -> Contact:
@@ -174,7 +189,82 @@ def three_way_high_five(seed: int = 0, mode: str = "captured-like", resolution: 
         "Three-way high five: A and B slap, C slaps the side of B's hand at the same time.")
 
 
+RUB_START_S, RUB_END_S = 0.5, 2.2
+"""The shoulder rub's phases, seconds (data/cmu/README.md): the hands placed (to 0.5 s),
+then rubbing (to 2.2 s); the edit is one segment to 2.2 s, the rest of the take is not
+edited."""
+
+
+def cmu_shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
+                     step: int = 6, separately=None) -> GroupScenario:
+    """CMU subjects 22 and 23, take 09: A rubs seated B's shoulders with both hands.
+
+    Captured together (data/cmu/README.md): the skeletons' hands stay 16-17 cm from B's
+    shoulder joints (no flesh, no wrist bone).  The edit lays both hands on B's
+    shoulders over the first 2.2 s (placed to 0.5 s, then rubbing with a period of about
+    0.58 s: one segment), as two sliding continuous contacts (``C0,0``,
+    :attr:`Contact.slides`): each hand
+    keeps its own rubbing motion and is brought onto the shoulder along the contact
+    normal (docs/method.md §5.7).  B sits still and is kept as captured; A is placed
+    from both contacts (behind B), posed and, with ``separately``
+    (:class:`data_synth.scenarios.Separately`: B moved, turned and time-warped first),
+    timed to B.  The ``0`` faces touch on B's back and A's front
+    (:func:`mhvlib.parts.body_forward`): B's shoulders are rubbed from behind, wherever
+    the partner stood in its own take.
+    """
+    from data_synth.scenarios import _cmu_pair
+    from mhvlib.interest import find_hand
+    from mhvlib.parts import body_forward
+
+    a, b = _cmu_pair(("22_09", "23_09"), step, resolution, seed, mode, separately)
+    end_a = end_b = round(RUB_END_S * a.fps)
+    if separately is not None:  # B's frame at 2.2 s of its own (warped) take
+        times = separately.source_times(10 * RUB_END_S, b.fps)  # source time per frame
+        end_b = min(int(np.searchsorted(times, RUB_END_S)), len(b) - 1)
+    seg_a, seg_b = (Segment(0, end_a),), (Segment(0, end_b),)
+    front, back = body_forward(a), -body_forward(b)
+    tag = "separately" if separately is not None else "as captured"
+    return GroupScenario(
+        "cmu_shoulder_rub", (a, b),
+        ((find_hand(a.skeleton, "right"), find_hand(a.skeleton, "left")),
+         (find_part(b.skeleton, "right shoulder"), find_part(b.skeleton, "left shoulder"))),
+        ((front, front), (back, back)), ((seg_a, seg_a), (seg_b, seg_b)),
+        (Contact((ContactEnd(0, 0), ContactEnd(1, 0)), ("C0,0",), True),
+         Contact((ContactEnd(0, 1), ContactEnd(1, 1)), ("C0,0",), True)),
+        (seg_b[0].n_frames,), None,
+        f"CMU 22/23 take 09: a real shoulder rub, {tag}, both hands laid on the shoulders.",
+        (1,))
+
+
+def rub_report(result, start_s: float = RUB_START_S, stop_s: float = RUB_END_S) -> dict:
+    """The shoulder rub against its facts (data/cmu/README.md), from a group edit of
+    :func:`cmu_shoulder_rub`: per hand, the largest surface gap and penetration over the
+    rubbing phase (``start_s`` to ``stop_s`` of the output), and the up-and-down period of
+    the hand joint's height there, captured and edited
+    (:func:`mhvlib.metrics.oscillation_period`)."""
+    from mhvlib.editing.group import group_report
+    from mhvlib.metrics import oscillation_period
+
+    rep = group_report(result)
+    a, step = result.videos[0], result.steps[0]
+    captured = step.performers[0].video
+    fps = a.fps
+    lo, hi = round(start_s * fps), min(round(stop_s * fps), len(a) - 1)
+    out = {}
+    for c, name, side in zip(rep["contacts"], ("right", "left"), ("RightHand", "LeftHand")):
+        j = a.skeleton.index(side)
+        gap = np.array(c["surface_gap_mm"], dtype=float)[lo:hi + 1]
+        out[name] = {
+            "max_surface_gap_mm": round(float(np.nanmax(gap)), 3),
+            "max_penetration_mm": round(float(np.max(c["penetration_mm"][lo:hi + 1])), 3),
+            "period_captured_s": round(oscillation_period(
+                captured.joint_positions()[lo:hi + 1, j, 2], fps), 3),
+            "period_edited_s": round(oscillation_period(a.joint_positions()[lo:hi + 1, j, 2],
+                                                        fps), 3)}
+    return {"rubbing_s": [start_s, stop_s], "hands": out, "group": rep}
+
+
 GROUPS = {"hands_on_shoulders": hands_on_shoulders,
           "high_five_and_shoulder": high_five_and_shoulder,
-          "three_way_high_five": three_way_high_five}
+          "three_way_high_five": three_way_high_five, "cmu_shoulder_rub": cmu_shoulder_rub}
 """Every group scenario by name."""

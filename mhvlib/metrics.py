@@ -47,6 +47,7 @@ __all__ = [
     "joint_change_deg",
     "motion_report",
     "original_contact_points",
+    "oscillation_period",
     "pair_metrics",
     "penetration_depth",
     "physical_report",
@@ -284,6 +285,47 @@ def original_contact_points(result: EditResult, lateral: object | None = None
     return out[0], out[1]
 
 
+def oscillation_period(signal: np.ndarray, fps: float, shortest: float = 0.3,
+                       longest: float = 1.2, steps: int = 451) -> float:
+    """The period of a back-and-forth motion in a signal, seconds (a rub's, a wave's).
+
+    The straight-line trend is removed and the period of most power is taken from the
+    Lomb-Scargle periodogram (:func:`scipy.signal.lombscargle`) over ``steps`` periods
+    from ``shortest`` to ``longest`` seconds: a least-squares sine fit per period, which
+    holds on the two or three cycles a take has, where the autocorrelation's peaks are
+    not yet sharp.
+
+    Parameters
+    ----------
+    signal : (F,) float
+        E.g. a hand's height over the frames of the motion.
+    fps : float
+    shortest, longest : float, default: 0.3, 1.2
+        Seconds.
+    steps : int, default: 451
+
+    Examples
+    --------
+    >>> t = np.arange(40) / 20.0
+    >>> round(oscillation_period(0.02 * np.sin(2 * np.pi * t / 0.58) + 0.1 * t, 20.0), 2)
+    0.58
+    """
+    from scipy.signal import lombscargle
+
+    x = np.asarray(signal, dtype=np.float64)
+    if x.ndim != 1 or len(x) < 4 or not np.isfinite(x).all():
+        raise ParameterError(f"a period needs a finite 1-D signal of 4 samples or more, got "
+                             f"shape {x.shape}")
+    if not (fps > 0 and 0 < shortest < longest):
+        raise ParameterError(f"give fps > 0 and 0 < shortest < longest, got {fps}, "
+                             f"{shortest}, {longest}")
+    t = np.arange(len(x)) / float(fps)
+    x = x - np.polyval(np.polyfit(t, x, 1), t)
+    periods = np.linspace(shortest, longest, int(steps))
+    power = lombscargle(t, x - x.mean(), 2 * np.pi / periods)
+    return float(periods[int(np.argmax(power))])
+
+
 def rotation_angles_deg(reference: np.ndarray, rotations: np.ndarray) -> np.ndarray:
     """Angle of the relative rotation between two sets of rotation vectors, degrees.
 
@@ -336,17 +378,25 @@ def joint_change_deg(result: EditResult) -> float:
     Output frame ``k`` of a segment sits at disc position ``s(k)``; the
     original's pose there is interpolated between its two discs around
     ``s(k)`` (:func:`interpolated_original`), so a retimed but otherwise
-    unchanged motion measures 0.  Every joint but the root (which position
-    editing turns) counts (:func:`rotation_angles_deg`).
+    unchanged motion measures 0; discs that follow the original's own time
+    (:func:`~mhvlib.editing.motion.time_discs`) are compared with the frame they start from.
+    Every joint but the root (which position editing turns) counts
+    (:func:`rotation_angles_deg`).
     """
     worst = 0.0
     for c, (perf, part) in enumerate(result.end_parts()):
         video, source = result.videos[perf], result.placed[perf]
         start = 0
         for e, seg in zip(result.segment_edits, part.segments):
-            s_new = e.ends[c].discs.s
+            d = e.ends[c].discs
+            s_new = d.s
             rot = source.rotations[seg.start:seg.stop + 1]
-            ref = interpolated_original(rot, e.ends[c].track.s, s_new)
+            if d.frames is None:
+                ref = interpolated_original(rot, e.ends[c].track.s, s_new)
+            else:  # discs in the original's own time (a kept, timed or sliding end): the
+                # frame each started from (between two frames a captured flip of an
+                # unedited joint, a thumb through 180°, would read as a change)
+                ref = rot[np.rint(d.frames).astype(np.int64)]
             out = video.rotations[start:start + len(s_new)]
             worst = max(worst, float(rotation_angles_deg(ref[:, 1:], out[:, 1:]).max()))
             start += len(s_new) - 1

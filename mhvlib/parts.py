@@ -33,12 +33,15 @@ find_hand's arm for hands and forearms.
 
 from __future__ import annotations
 
+import numpy as np
+
 from mhvlib.errors import ParameterError, SkeletonError
 from mhvlib.interest import Interest, find_hand
 from mhvlib.naming import normalise
 from mhvlib.skeleton import Skeleton
+from mhvlib.video import Video3D
 
-__all__ = ["PARTS", "arm_chain", "find_part"]
+__all__ = ["PARTS", "arm_chain", "body_forward", "find_part"]
 
 PARTS = ("hand", "forearm", "upper arm", "shoulder", "chest", "upper back", "head")
 """The parts :func:`find_part` knows; the first four take a side."""
@@ -72,6 +75,36 @@ def arm_chain(skeleton: Skeleton, side: str = "right") -> tuple[int, list[int], 
                             "upper arm that branches from the spine; build the Interest from the "
                             "bone names yourself")
     return j, chain[::-1], fore
+
+
+def body_forward(video: Video3D) -> np.ndarray:
+    """The way a performer faces over a take: a horizontal unit vector, ``(3,)``.
+
+    Square to the line between the two upper arms' roots (the last joint of each
+    :func:`arm_chain`, the shoulder joints), to the front: ``(left − right) × up``,
+    the median over the frames.  For a part touched from a side of the body (a
+    shoulder rubbed from behind: lateral ``−body_forward``) rather than from where the
+    partner happens to stand, which a separately captured take does not know.
+
+    Raises
+    ------
+    SkeletonError
+        The rig has no two arms (:func:`arm_chain`).
+    ParameterError
+        The shoulders stand one above the other in every frame.
+    """
+    sk = video.skeleton
+    left, right = (arm_chain(sk, side)[1][-1] for side in ("left", "right"))
+    P = video.joint_positions()
+    f = np.cross(P[:, left] - P[:, right], np.array([0.0, 0.0, 1.0]))
+    f[:, 2] = 0.0
+    n = np.linalg.norm(f, axis=1)
+    ok = n > 1e-6
+    if not ok.any():
+        raise ParameterError("the shoulders are one above the other in every frame; give the "
+                             "direction yourself")
+    d = np.median(f[ok] / n[ok, None], axis=0)
+    return d / np.linalg.norm(d)
 
 
 def _head(skeleton: Skeleton) -> int:

@@ -27,7 +27,7 @@ LAYERS = {
     8: ("editing.result",),
     9: ("editing.stages",),
     10: ("editing.pipeline", "editing"),
-    11: ("metrics", "verdict", "plan", "baseline"),
+    11: ("metrics", "verdict", "plan", "baseline", "editing.group"),
     12: ("viz",),
     13: ("cli",),
 }

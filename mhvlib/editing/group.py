@@ -102,7 +102,7 @@ def _turned(lateral: object, T: np.ndarray) -> object:
 def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
                disc_counts: Sequence[int], params: EditParams | None = None,
                segments: Sequence[Sequence[int] | None] | None = None,
-               stays: int | None = 0,
+               stays: int | None = 0, kept: Sequence[int] = (),
                progress: Callable[[str], None] | None = None) -> GroupResult:
     """Edit several performers into several consistent contacts (docs/method.md §5.7).
 
@@ -117,7 +117,8 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
         earlier contact edited (so the group is edited as one connected scene).
     disc_counts : sequence of int
         ``N_i`` per segment of the first contact (docs/method.md §5.3); the later
-        contacts run on its timeline.
+        contacts run on its timeline.  Not used when the first contact has a ``kept``
+        performer (its own counts are the timeline's).
     params : EditParams, optional
         For every step.
     segments : sequence of (boundaries or None), optional
@@ -129,6 +130,10 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
         The performer position editing keeps in place in the first contact (it must be
         one of its ends); None: the paper's rule, its first end's performer moves.
         Performers brought in later are placed to the ones already edited.
+    kept : sequence of int, optional
+        Performers kept exactly as captured, in place, pose and time (a seated person
+        being touched): the first contact then fits its other end to one of them (role
+        ``"kept"``, its segments the timeline); at most one may be in the first contact.
     progress : callable, optional
         Called with a short message at every step and stage.
 
@@ -174,9 +179,18 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
             if stays is not None and stays not in (ends[0].performer, ends[1].performer):
                 raise ParameterError(f"stays={stays} is not an end of the first contact "
                                      f"(performers {ends[0].performer} and {ends[1].performer})")
-            if stays is not None and ends[0].performer == stays:  # the second end stays put
-                ends, cmds = (ends[1], ends[0]), _swapped(cmds)
-            role = ("edit", "edit")
+            held = [e.performer in kept for e in ends]
+            if all(held):
+                raise ParameterError(f"both performers of the first contact are kept "
+                                     f"({list(kept)}); one of them must be edited")
+            if any(held):  # the kept one is the second end and the timeline is its own
+                if held[0]:
+                    ends, cmds = (ends[1], ends[0]), _swapped(cmds)
+                role = ("edit", "kept")
+            else:
+                if stays is not None and ends[0].performer == stays:  # the second stays put
+                    ends, cmds = (ends[1], ends[0]), _swapped(cmds)
+                role = ("edit", "edit")
             step_perfs = [Performer(perfs[e.performer].video,
                                     (perfs[e.performer].parts[e.part],)) for e in ends]
         else:
@@ -187,7 +201,7 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
                     f"{ends[1].performer}, neither edited by an earlier contact; order the "
                     "contacts so that each later one joins the scene made so far")
             if all(known):
-                keep = _kept_end(perfs, ends, used)
+                keep = _kept_end(perfs, ends, used, kept)
                 role = ("timed", "kept")
             else:
                 keep = known.index(True)
@@ -221,9 +235,10 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
             given_pos = _position_from_contacts(perfs, cons, ends, videos, transforms, timeline,
                                                 given, p)
         others = [v for k, v in videos.items() if k not in (ends[0].performer, ends[1].performer)]
-        ed = Editor(step_perfs, Contact((ContactEnd(0), ContactEnd(1))), say, role, given_pos,
+        ed = Editor(step_perfs, Contact((ContactEnd(0), ContactEnd(1)), slides=con.slides), say,
+                    role, given_pos,
                     others if role[1] == "kept" else ())
-        ns = disc_counts if c == 0 else [lo for lo, _ in ed.disc_ranges()]
+        ns = disc_counts if role == ("edit", "edit") else [lo for lo, _ in ed.disc_ranges()]
         res = ed.edit(cmds, ns, p)
         if c == 0:
             timeline = res.segments
@@ -286,9 +301,16 @@ def _position_from_contacts(perfs: Sequence[Performer], cons: Sequence[Contact],
 
 
 def _kept_end(perfs: Sequence[Performer], ends: Sequence[ContactEnd],
-              used: set[tuple[int, int]]) -> int:
-    """Of a contact between two performers edited already, the end kept as it is: the one
-    whose part an earlier contact edited, else a part that stays, else the second."""
+              used: set[tuple[int, int]], kept: Sequence[int] = ()) -> int:
+    """Of a contact between two performers edited already, the end kept as it is: a
+    performer kept as captured, else the one whose part an earlier contact edited, else a
+    part that stays, else the second."""
+    held = [e.performer in kept for e in ends]
+    if all(held):
+        raise ParameterError(f"both ends of a contact are kept performers ({list(kept)}); "
+                             "one of them must be edited")
+    if any(held):
+        return held.index(True)
     before = [(e.performer, e.part) in used for e in ends]
     if all(before):
         raise ParameterError(
@@ -330,9 +352,10 @@ def group_report(result: GroupResult) -> dict:
         ea, eb = res.videos
         m = pair_metrics(list(ea.frames), list(eb.frames), res.points[0], res.points[1],
                          res.contact_frames, *res.interests, ea, eb, cache)
-        out.append({"contact": c + 1, "performers": [e.performer for e in ends],
-                     "commands": [str(x) for x in res.commands], "roles": list(role),
-                     **m.as_dict()})
+        entry = {"contact": c + 1, "performers": [e.performer for e in ends],
+                 "commands": [str(x) for x in res.commands], "roles": list(role),
+                 "slides": res.contact.slides, **m.as_dict()}
+        out.append(entry)
     from mhvlib.metrics import penetration_depth
 
     pairs = {}

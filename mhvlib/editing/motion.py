@@ -59,7 +59,10 @@ __all__ = [
     "nearest_discs",
     "optimise_discs",
     "resample",
+    "smooth_path",
     "solve_disc",
+    "time_discs",
+    "timed_targets",
     "with_delta",
 ]
 
@@ -140,6 +143,9 @@ class DiscResult:
     settled : bool
         The correspondence no longer changed (False: ``max_rounds`` ended an
         oscillation between two correspondences, and ``s`` is the last solve's).
+    frames : (N,) float64 or None
+        For discs that follow their original's own time instead of its axis
+        (:func:`time_discs`): each new disc's place among the original discs, fractional.
     """
 
     s: np.ndarray
@@ -149,6 +155,78 @@ class DiscResult:
     iterations: int
     correspondence: tuple[np.ndarray, ...]
     settled: bool = True
+    frames: np.ndarray | None = None
+
+
+def time_discs(s: np.ndarray, n: int) -> DiscResult:
+    """New discs that follow an original's own time, uniformly (docs/method.md §5.7).
+
+    For an end whose timing is kept (``n`` equal to its own count: every disc its own
+    frame) or that slides along its partner (a hand rubbing a shoulder goes back and forth
+    along its axis, where disc positions, made non-decreasing, stand still and say nothing
+    of its progress).  ``frames`` holds each new disc's fractional original disc,
+    ``linspace(0, N_c − 1, n)``; ``s`` the original's positions there.
+
+    Parameters
+    ----------
+    s : (N_c,) float
+        The original's normalised disc positions.
+    n : int
+        At least 2.
+    """
+    s = np.asarray(s, dtype=np.float64)
+    if int(n) < 2 or len(s) < 2:
+        raise ParameterError(f"time_discs needs two discs or more, got n={n} of {len(s)}")
+    frames = np.linspace(0.0, len(s) - 1.0, int(n))
+    if int(n) == len(s):
+        frames = np.arange(len(s), dtype=np.float64)
+    new = np.interp(frames, np.arange(len(s), dtype=np.float64), s)
+    return DiscResult(new, new.copy(), 0.0, 0, 0, (np.rint(frames).astype(np.int64),),
+                      True, frames)
+
+
+SMOOTH_FRAMES = 5
+"""Frames of the moving average that smooths a sliding contact's path (:func:`smooth_path`)."""
+
+
+def smooth_path(points: np.ndarray, frames: int = SMOOTH_FRAMES) -> np.ndarray:
+    """A path of points averaged over ``frames`` consecutive ones (fewer at the ends, where
+    the first and last points stay), ``(N, 3)``.
+
+    A sliding contact's point, put on the partner's captured surface frame by frame,
+    follows that surface's noise and the hand's per-frame fit (±1 cm on the CMU shoulder
+    rub); a hand rubbing a shoulder moves smoothly over it (§5.7).
+    """
+    P = np.asarray(points, dtype=np.float64)
+    h = max(int(frames), 1) // 2
+    if len(P) < 3 or h == 0:
+        return P.copy()
+    out = P.copy()
+    for j in range(1, len(P) - 1):
+        w = min(h, j, len(P) - 1 - j)
+        out[j] = P[j - w:j + w + 1].mean(axis=0)
+    return out
+
+
+def timed_targets(points: np.ndarray, frames: np.ndarray, start: np.ndarray,
+                  end: np.ndarray) -> np.ndarray:
+    """A contact curve replayed in its own time, ``(N, 3)``: the recorded contact points at the
+    fractional discs ``frames`` (:func:`time_discs`), bent so that its ends land on the edited
+    ``start`` and ``end`` as :func:`contact_targets` bends it.
+
+    Parameters
+    ----------
+    points : (N_c, 3) float
+        The recorded contact point of every original disc.
+    frames : (N,) float
+    start, end : (3,) float
+    """
+    P = np.asarray(points, dtype=np.float64)
+    frames = np.asarray(frames, dtype=np.float64)
+    idx = np.arange(len(P), dtype=np.float64)
+    c = np.stack([np.interp(frames, idx, P[:, a]) for a in range(3)], axis=1)
+    u = (frames / max(len(P) - 1.0, 1.0))[:, None]
+    return c + (1 - u) * (np.asarray(start) - P[0]) + u * (np.asarray(end) - P[-1])
 
 
 def _second_difference(n: int) -> np.ndarray:
@@ -349,7 +427,8 @@ def optimise_discs(n: int, originals: Sequence[np.ndarray], lam: float = 0.01,
 
 def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Sequence[np.ndarray],
                     ends: Sequence[np.ndarray], continuous: bool,
-                    shares: Sequence[float] | None = None) -> list[np.ndarray]:
+                    shares: Sequence[float] | None = None,
+                    slide: np.ndarray | None = None) -> list[np.ndarray]:
     """Contact point targets of every new disc, per performer, ``(N, 3)`` each.
 
     Each performer's recorded contact curve (:meth:`ContactTrack.curve`) is
@@ -371,6 +450,11 @@ def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Seque
     continuous : bool
     shares : (float, float), optional
         Default: half each (the mean).
+    slide : (3,) float, optional
+        A sliding continuous contact's normal (from the first end towards the second):
+        the two curves close their gap along it only
+        (:func:`~mhvlib.editing.track.meeting_points`, §5.7), so each keeps its own
+        motion along the other's surface.
     """
     s = np.asarray(s, dtype=np.float64)
     out = []
@@ -380,9 +464,9 @@ def contact_targets(tracks: Sequence[ContactTrack], s: np.ndarray, starts: Seque
         out.append(c + (1 - s)[:, None] * (np.asarray(p0) - c0) + s[:, None] * (np.asarray(p1)
                                                                                   - c1))
     if continuous:
-        w = [1.0 / len(out)] * len(out) if shares is None else [1.0 - x for x in shares]
-        mean = sum(wc * c for wc, c in zip(w, out)) / sum(w)
-        out = [mean.copy() for _ in out]
+        from mhvlib.editing.track import meeting_points
+
+        out = meeting_points(out, (0.5, 0.5) if shares is None else shares, slide)
     return out
 
 

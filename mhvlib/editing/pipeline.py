@@ -20,7 +20,6 @@ from mhvlib.editing.position import PositionResult
 from mhvlib.editing.result import EditParams, EditResult, EndEdit, SegmentEdit, output_segments
 from mhvlib.editing.scene import Contact, Performer, laterals, make_performer
 from mhvlib.editing.stages import (
-    End,
     Placement,
     PostureStage,
     Stage,
@@ -28,6 +27,7 @@ from mhvlib.editing.stages import (
     motion_stage,
     place,
     posture_stage,
+    resolve_ends,
     surface_stage,
 )
 from mhvlib.errors import ParameterError, VideoError
@@ -38,10 +38,6 @@ from mhvlib.video import Video3D
 __all__ = ["EditParams", "EditResult", "Editor", "SegmentEdit", "edit_pair", "output_segments"]
 
 STAGES = ("position", "posture", "motion", "surface")
-
-ROLE_PAIRS = (("edit", "edit"), ("edit", "kept"), ("timed", "kept"))
-"""The contact end roles an :class:`Editor` takes (:data:`~mhvlib.editing.stages.ROLES`)."""
-
 
 class Editor:
     """An edit problem whose stages are cached: re-running only what a change invalidates.
@@ -72,21 +68,14 @@ class Editor:
     progress : callable, optional
         Called with a short message at every stage.
     roles : (str, str), optional
-        Per contact end, what the edit may change (:data:`~mhvlib.editing.stages.ROLES`,
-        docs/method.md §5.7): ``("edit", "edit")``, the default, is the paper's edit;
-        ``("edit", "kept")`` fits the first end's performer to a partner kept as it is
-        (placed, posed and timed to it: each ``N_i`` is the kept end's own count);
-        ``("timed", "kept")`` edits only the first end's own chain, its performer already
-        placed and timed by an earlier contact (a second hand).
-        :func:`~mhvlib.editing.group.edit_group` chooses them.
+        Per contact end, what the edit may change: one of
+        :data:`~mhvlib.editing.stages.ROLE_PAIRS` (docs/method.md §5.7); the default is
+        the paper's edit.  :func:`~mhvlib.editing.group.edit_group` chooses them.
     position : PositionResult, optional
-        Position editing done already, applied instead of the first command's
-        (:func:`~mhvlib.editing.position.edit_position_contacts`: from every contact
-        between the two performers).
+        Position editing done already (from several contacts,
+        :func:`~mhvlib.editing.position.edit_position_contacts`), applied as it is.
     others : sequence of Video3D, optional
-        Third bodies on the kept end's timeline (a group's other performers, edited
-        already): clearance keeps the edited end out of them too (§5.5, §5.7).  Only with
-        a kept end.
+        Third bodies on a kept end's timeline, kept out of by clearance (§5.5, §5.7).
     """
 
     def __init__(self, performers: Sequence[Performer], contact: Contact | None = None,
@@ -94,44 +83,11 @@ class Editor:
                  roles: Sequence[str] = ("edit", "edit"),
                  position: PositionResult | None = None,
                  others: Sequence[Video3D] = ()) -> None:
-        self._given_position = position
-        self.others = tuple(others)
-        self.performers = tuple(performers)
-        self.contact = Contact() if contact is None else Contact(contact.ends)
-        self.roles = tuple(roles)
-        if self.roles not in ROLE_PAIRS:
-            raise ParameterError(f"contact end roles {self.roles} are not one of {ROLE_PAIRS}: "
-                                 "the end that is kept is the second, and only an end fitted "
-                                 "to a kept one may be timed already")
-        if self.others and self.roles[1] != "kept":
-            raise ParameterError("third bodies (others) are cleared against only when the "
-                                 "second end is kept: they must be on its timeline")
-        rates = {p.video.fps for p in self.performers}
-        if len(rates) > 1:
-            raise VideoError(f"the performers run at {sorted(rates)} fps; resample them to one "
-                             "rate first (mhvlib.resample.resample_video)")
-        ends = []
-        for e in self.contact.ends:
-            if not (0 <= e.performer < len(self.performers)
-                    and 0 <= e.part < len(self.performers[e.performer].parts)):
-                raise ParameterError(f"contact end {e} names no part of the "
-                                     f"{len(self.performers)} performers")
-            who = self.performers[e.performer]
-            ends.append(End(e.performer, who, who.parts[e.part]))
-        self._ends = tuple(ends)
-        if {e.performer for e in ends} != set(range(len(self.performers))):
-            raise ParameterError("every performer must be an end of the contact")
-        counts = [len(e.part.segments) for e in ends]
-        if len(set(counts)) > 1:
-            raise ParameterError(
-                f"A has {counts[0]} motion segments and B {counts[1]}; the method pairs "
-                "segments one to one (docs/method.md §5): give segment boundaries "
-                "(segments_a / segments_b) so that both have the same number")
-        if self.roles[0] == "timed" and ends[0].part.disc_counts != ends[1].part.disc_counts:
-            raise ParameterError(
-                f"a timed end has segments of {list(ends[0].part.disc_counts)} frames and the "
-                f"kept end {list(ends[1].part.disc_counts)}: both are on one timeline, so give "
-                "both the same segments (the earlier edit's output segments)")
+        self._given_position, self.others = position, tuple(others)
+        self.performers, self.roles = tuple(performers), tuple(roles)
+        self.contact = Contact(slides=False) if contact is None else Contact(
+            contact.ends, slides=contact.slides)
+        self._ends = resolve_ends(self.performers, self.contact, self.roles, self.others)
         self._say = progress or (lambda _msg: None)
         self.mhv_seconds = 0.0
         self._cache: dict = {}
@@ -216,7 +172,8 @@ class Editor:
         def make() -> PostureStage:
             prev = (self._posture(i - 1, cmds, p), self._boundary(i - 1, cmds, p)) if i else None
             return posture_stage(i, self._ends, self._position(cmds[0], p), cmds,
-                                 *(prev or (None, None)), p, self._say, self.roles)
+                                 *(prev or (None, None)), p, self._say, self.roles,
+                                 self.contact.slides)
 
         return self._cached(self._posture_key(i, cmds, p), f"posture {i + 1}", make)
 
@@ -331,7 +288,8 @@ class Editor:
             videos[end.performer] = end.who.video.with_frames(
                 [x.frame for x in fr], name=f"{end.who.name} (edited)")
         self._say(f"done: {len(videos[0])} frames in {rt['total']:.2f} s")
-        return EditResult(tuple(videos), Contact(self.contact.ends, cmds), ns, out_segs, contact,
+        return EditResult(tuple(videos), Contact(self.contact.ends, cmds, self.contact.slides),
+                          ns, out_segs, contact,
                           tuple(np.array([x.point for x in fr]) for fr in frames), pos.result,
                           tuple(edits), self.performers, pos.videos, rt, p)
 

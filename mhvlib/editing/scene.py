@@ -167,10 +167,16 @@ class Contact:
         The first end's performer is the one position editing moves (A).
     commands : tuple of Command
         Empty until the commands are chosen.
+    slides : bool, default: False
+        Continuous contact slides (docs/method.md §5.7): the ends close their gap along
+        the contact normal only, each keeping its own motion along the other's surface (a
+        hand rubbing a shoulder).  False: the paper's, one point of each end held on the
+        other's.
     """
 
     ends: tuple[ContactEnd, ContactEnd] = (ContactEnd(0), ContactEnd(1))
     commands: tuple[Command, ...] = ()
+    slides: bool = False
 
     def __post_init__(self) -> None:
         if len(self.ends) != 2:

@@ -31,7 +31,10 @@ from mhvlib.editing.motion import (
     disc_poses,
     disc_starts,
     optimise_discs,
+    smooth_path,
     solve_disc,
+    time_discs,
+    timed_targets,
     with_delta,
 )
 from mhvlib.editing.position import PositionResult, edit_position, unmoved
@@ -48,9 +51,11 @@ from mhvlib.editing.track import (
     contact_track,
     facing_directions,
     facing_mismatch,
+    meeting_points,
     pair_normal,
     reattach,
 )
+from mhvlib.errors import ParameterError, VideoError
 from mhvlib.meshing import closest_point, submesh
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
@@ -59,6 +64,7 @@ from mhvlib.video import Video3D
 
 __all__ = [
     "ROLES",
+    "ROLE_PAIRS",
     "End",
     "Placement",
     "PostureStage",
@@ -66,9 +72,9 @@ __all__ = [
     "boundary_stage",
     "kept_frame",
     "motion_stage",
-    "own_discs",
     "place",
     "posture_stage",
+    "resolve_ends",
     "surface_stage",
 ]
 
@@ -150,6 +156,9 @@ class PostureStage:
         half each, or all of it by the end that moves when the other's part stays.
     roles : tuple of str
         Per end, what the edit may change (:data:`ROLES`).
+    slides : bool
+        A continuous contact here slides: its ends close their gap along ``normal`` only
+        (:func:`~mhvlib.editing.track.meeting_points`).
     """
 
     tracks: tuple[ContactTrack, ...]
@@ -167,6 +176,7 @@ class PostureStage:
     mismatch: float | None = None
     shares: tuple[float, float] = (0.5, 0.5)
     roles: tuple[str, ...] = ("edit", "edit")
+    slides: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,6 +211,55 @@ ROLES = ("edit", "kept", "timed")
 paper's), ``"kept"`` nothing (the end's performer is given as the output: a partner edited
 before, or one the user keeps), ``"timed"`` only its own part's chain (its performer was
 placed and timed by an earlier contact: a second hand)."""
+
+
+ROLE_PAIRS = (("edit", "edit"), ("edit", "kept"), ("timed", "kept"))
+"""The end roles an :class:`~mhvlib.editing.pipeline.Editor` takes: ``("edit", "edit")``,
+the paper's edit; ``("edit", "kept")``, the first end's performer fitted to a partner kept as
+it is (placed, posed and timed to it: each ``N_i`` is the kept end's own count);
+``("timed", "kept")``, only the first end's own chain edited, its performer placed and timed
+by an earlier contact (a second hand)."""
+
+
+def resolve_ends(performers: Sequence[Performer], contact, roles: Sequence[str],
+                 others: Sequence[Video3D] = ()) -> tuple[End, ...]:
+    """A contact's ends as :class:`End` records, checked: they name parts of two performers at
+    one frame rate with as many segments, ``roles`` is one of :data:`ROLE_PAIRS`, third
+    bodies come only with a kept end, and a timed end shares the kept end's timeline."""
+    roles = tuple(roles)
+    if roles not in ROLE_PAIRS:
+        raise ParameterError(f"contact end roles {roles} are not one of {ROLE_PAIRS}: the end "
+                             "that is kept is the second, and only an end fitted to a kept "
+                             "one may be timed already")
+    if others and roles[1] != "kept":
+        raise ParameterError("third bodies (others) are cleared against only when the "
+                             "second end is kept: they must be on its timeline")
+    rates = {p.video.fps for p in performers}
+    if len(rates) > 1:
+        raise VideoError(f"the performers run at {sorted(rates)} fps; resample them to one "
+                         "rate first (mhvlib.resample.resample_video)")
+    ends = []
+    for e in contact.ends:
+        if not (0 <= e.performer < len(performers)
+                and 0 <= e.part < len(performers[e.performer].parts)):
+            raise ParameterError(f"contact end {e} names no part of the "
+                                 f"{len(performers)} performers")
+        who = performers[e.performer]
+        ends.append(End(e.performer, who, who.parts[e.part]))
+    if {e.performer for e in ends} != set(range(len(performers))):
+        raise ParameterError("every performer must be an end of the contact")
+    counts = [len(e.part.segments) for e in ends]
+    if len(set(counts)) > 1:
+        raise ParameterError(
+            f"A has {counts[0]} motion segments and B {counts[1]}; the method pairs "
+            "segments one to one (docs/method.md §5): give segment boundaries "
+            "(segments_a / segments_b) so that both have the same number")
+    if roles[0] == "timed" and ends[0].part.disc_counts != ends[1].part.disc_counts:
+        raise ParameterError(
+            f"a timed end has segments of {list(ends[0].part.disc_counts)} frames and the "
+            f"kept end {list(ends[1].part.disc_counts)}: both are on one timeline, so give "
+            "both the same segments (the earlier edit's output segments)")
+    return tuple(ends)
 
 
 def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p: EditParams,
@@ -238,14 +297,16 @@ def place(ends: Sequence[End], performers: Sequence[Performer], cmd: Command, p:
 
 def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Sequence[Command],
                   prev: PostureStage | None, last: Stage | None, p: EditParams,
-                  say: Say, roles: Sequence[str] = ("edit", "edit")) -> PostureStage:
+                  say: Say, roles: Sequence[str] = ("edit", "edit"),
+                  slides: bool = False) -> PostureStage:
     """Segment ``i``'s contact tracks, posture editing (§5.2) and edited contact points.
 
     ``prev`` and ``last`` are segment ``i − 1``'s posture stage and last disc
     (None for the first segment): a later segment starts where it ended.  ``roles``
     (:data:`ROLES`): a ``"kept"`` end is not varied and the other end does all the
     closing; a ``"timed"`` end varies its own chain's postures only, not ``l_sub`` (its
-    torso carries contacts edited before, §5.7).
+    torso carries contacts edited before, §5.7).  ``slides``: a continuous contact closes
+    along the pair normal only (:func:`~mhvlib.editing.track.meeting_points`).
     """
     t = time.perf_counter()
     cmd, faces = cmds[i], (cmds[i].a, cmds[i].b)
@@ -318,15 +379,31 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         deltas, starts = prev.deltas, [f[0].point for f in last.frames]
     stops = [attached_point(s.skeleton, pose, s.track.bones[-1], s.track.local[-1])
              for s, pose in zip(sides, post.ends)]
+    slide = n if (slides and cmd.is_continuous) else None  # close along the normal only
     if cmd.uses_end:  # the end frame touches: the points meet, half way or at the one staying
-        meet = shares[1] * stops[0] + shares[0] * stops[1]
-        stops = [meet, meet.copy()]
+        stops = _slid_onto_kept(ends, gens, roles, meeting_points(stops, shares, slide), slide,
+                                tracks[-1].n_discs - 1)
     if prev is None and cmd.uses_start:
-        meet = shares[1] * starts[0] + shares[0] * starts[1]
-        starts = [meet, meet.copy()]
+        starts = _slid_onto_kept(ends, gens, roles, meeting_points(starts, shares, slide),
+                                 slide, 0)
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
-                        tuple(sides), faced, mismatch, shares, tuple(roles))
+                        tuple(sides), faced, mismatch, shares, tuple(roles), slide is not None)
+
+
+def _slid_onto_kept(ends: Sequence[End], gens: Sequence[SurfaceSources], roles: Sequence[str],
+                    points: list[np.ndarray], slide: np.ndarray | None, disc: int
+                    ) -> list[np.ndarray]:
+    """A sliding contact with a kept second end: the first end's meeting point (slid along
+    the normal) put on the kept end's interest surface at that disc, which a plane along
+    the normal only approximates on a round shoulder (§5.7): the surface point nearest
+    it.  Otherwise as given.  **Decision**: the nearest point, not the one along the
+    normal (which keeps a rub's motion across the normal exactly): on the CMU shoulder
+    rub the line along the pair normal met the shoulder far from the hand or missed it,
+    and the hands ended up to 15 cm off the shoulders, against 1 mm with the nearest."""
+    if slide is None or roles[1] != "kept":
+        return points
+    return [_on_interest(ends[1], gens[1].sources[disc], points[0]), points[1]]
 
 
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
@@ -349,23 +426,19 @@ def kept_frame(st: PostureStage, k: int, disc: int) -> tuple[SurfaceFrame, float
                         None if vf is None else vf[disc], None if vf is None else ()), 0.0
 
 
-def own_discs(track: ContactTrack) -> DiscResult:
-    """A contact end's own disc positions as the new discs (its timing kept: a ``"kept"`` or
-    ``"timed"`` end, :data:`ROLES`), each new disc its own original's."""
-    s = np.array(track.s, dtype=np.float64)
-    return DiscResult(s, s.copy(), 0.0, 0, 0, (np.arange(len(s), dtype=np.int64),))
-
-
 def disc_mesh(end: End, k: int, st: PostureStage, dp: DiscPose, target: np.ndarray,
               p: EditParams, rounds: int = 3) -> tuple[SurfaceFrame, float]:
     """The mesh of one disc of end ``k``, and the IK residual of its contact point.
 
     If surface generation takes another source frame than the one IK aimed (distortion),
     that frame's contact point is aimed again, until the two agree (``rounds`` at most):
-    the contact point carried by the mesh is then the one IK placed on the target.
+    the contact point carried by the mesh is then the one IK placed on the target.  A
+    ``"timed"`` end keeps the frame IK aimed (:meth:`SurfaceSources.deform` ``only``).
     """
     gens = st.gens[k]
     aimed = dp.source
+    if st.roles[k] == "timed":  # its frames carry earlier contacts: each keeps its own mesh
+        return gens.deform(dp.pose, first=aimed, only=True), dp.residual
     sf = gens.deform(dp.pose, first=aimed)
     for _ in range(rounds):
         if sf.source == aimed:
@@ -462,23 +535,35 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
     say(f"segment {i + 1}: motion editing, N = {n} "
         f"(originals {', '.join(str(tr.n_discs) for tr in tracks)})")
     timed = [r != "edit" for r in st.roles]  # its timing is kept (ROLES)
-    if cmd.is_continuous:  # one set of discs for both: they move together
+    if cmd.is_continuous and not st.slides:  # one set of discs for both: they move together
         if any(timed):  # on the timeline of the end whose timing is kept
-            d = own_discs(tracks[timed.index(True)])
-            discs = tuple(own_discs(tr) if t else d for tr, t in zip(tracks, timed))
+            d = time_discs(tracks[timed.index(True)].s, n)
+            discs = tuple(time_discs(tr.s, n) if t else d for tr, t in zip(tracks, timed))
         else:
             d = optimise_discs(n, [tr.s for tr in tracks], p.motion_lambda, p.motion_weights)
             discs = (d,) * len(tracks)
         targets = contact_targets(tracks, d.s, st.starts, st.ends, True, st.shares)
-    else:  # each on its own: only N_i ties them (eq. 17-19)
-        discs = tuple(own_discs(tr) if t else optimise_discs(n, [tr.s], p.motion_lambda)
+    else:  # each on its own: only N_i ties them (eq. 17-19); a sliding end in its own time
+        discs = tuple(time_discs(tr.s, n) if t or st.slides
+                      else optimise_discs(n, [tr.s], p.motion_lambda)
                       for tr, t in zip(tracks, timed))
-        targets = [contact_targets([tr], d.s, [s0], [s1], False)[0]
+        targets = [contact_targets([tr], d.s, [s0], [s1], False)[0] if d.frames is None
+                   else timed_targets(tr.points, d.frames, s0, s1)
                    for tr, d, s0, s1 in zip(tracks, discs, st.starts, st.ends)]
+        if cmd.is_continuous:  # sliding: the gap closed along the normal only
+            targets = meeting_points(targets, st.shares, st.normal)
+            if st.roles[1] == "kept":  # and onto the kept surface, disc by disc, smoothly
+                def onto(path: np.ndarray) -> np.ndarray:
+                    return np.array([_slid_onto_kept(ends, st.gens, st.roles,
+                                                     [q, targets[1][j]], st.normal, j)[0]
+                                     for j, q in enumerate(path)])
+
+                targets[0] = onto(smooth_path(onto(targets[0])))
     starts = [disc_starts(end.who.video.skeleton, st.originals[k], tracks[k], end.part.main,
                           st.posture.starts[k], st.posture.ends[k], st.deltas[k],
                           discs[k].s[:-1], with_end=False,
-                          sources=range(n - 1) if timed[k] else None)
+                          sources=None if discs[k].frames is None
+                          else np.rint(discs[k].frames[:-1]).astype(int))
               for k, end in enumerate(ends)]
     align = [[None] * (n - 1) for _ in ends]
     for j in range(n - 1):  # where the pair touches, its normals turn to face (§5.6)

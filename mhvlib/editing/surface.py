@@ -227,12 +227,18 @@ class SurfaceSources:
         M = relative_transforms(self.skeleton, f.pose, pose)
         return skin(self.points[i][None], self._point_weights[i], M)[0]
 
-    def deform(self, pose: Pose, first: int | None = None) -> SurfaceFrame:
-        """The mesh for ``pose`` from the nearest acceptable source (``first`` tried first)."""
+    def deform(self, pose: Pose, first: int | None = None, only: bool = False) -> SurfaceFrame:
+        """The mesh for ``pose`` from the nearest acceptable source (``first`` tried first).
+
+        ``only``: from ``first`` alone, over the threshold or not (flagged): a performer
+        whose frames carry earlier contacts keeps each frame's own mesh, which another
+        source, skinned to the pose, would change everywhere (§5.7)."""
         order = [int(i) for i in self.order(pose)]
         if first is not None:
             order.remove(int(first))
             order.insert(0, int(first))
+            if only:
+                order = order[:1]
         tried: list[tuple[float, float, int, np.ndarray]] = []
         for i in order:
             f = self.sources[i]

@@ -25,7 +25,7 @@ from mhvlib.transforms import T_apply_inverse
 
 __all__ = ["FACING_ELIGIBLE_DEG", "FACING_TURN_DEG", "ContactTrack", "attached_normal",
            "attached_point", "closing_shares", "contact_track", "facing_directions",
-           "facing_mismatch", "pair_normal", "reattach"]
+           "facing_mismatch", "meeting_points", "pair_normal", "reattach"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -245,6 +245,35 @@ def closing_shares(mhvs: Sequence[MHV]) -> tuple[float, float]:
     if still[0] == still[1]:
         return 0.5, 0.5
     return (0.0, 1.0) if still[0] else (1.0, 0.0)
+
+
+def meeting_points(points: Sequence[np.ndarray], shares: Sequence[float] = (0.5, 0.5),
+                   normal: np.ndarray | None = None) -> list[np.ndarray]:
+    """Where the two ends' contact points go to touch, ``(3,)`` or ``(N, 3)`` each (§5.2, §5.7).
+
+    Without ``normal`` they meet at one point, ``q = share_1 p_0 + share_0 p_1`` (the
+    paper's half way; the one that stays when a share is 0).  A *sliding* contact
+    (``normal``, the pair's unit contact normal from end 0 towards end 1) closes the gap
+    along the normal only, each end by its share:
+    ``q_0 = p_0 + share_0 ((p_1 − p_0)·n) n``, ``q_1 = p_1 − share_1 ((p_1 − p_0)·n) n``,
+    so what one end does along the other's surface (a hand rubbing a back) is kept.
+
+    Parameters
+    ----------
+    points : ((3,) or (N, 3), same) float
+        Each end's contact point(s).
+    shares : (float, float), default: (0.5, 0.5)
+        :func:`closing_shares`.
+    normal : (3,) float, optional
+    """
+    p0, p1 = (np.asarray(x, dtype=np.float64) for x in points)
+    if normal is None:
+        q = shares[1] * p0 + shares[0] * p1
+        return [q, q.copy()]
+    n = np.asarray(normal, dtype=np.float64)
+    n = n / np.linalg.norm(n)
+    gn = np.multiply.outer((p1 - p0) @ n, n)
+    return [p0 + shares[0] * gn, p1 - shares[1] * gn]
 
 
 def contact_track(skeleton: Skeleton, poses: Sequence[Pose], mhv: MHV, face: Face | str,
