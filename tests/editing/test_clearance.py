@@ -210,3 +210,18 @@ def test_the_verdict_judges_cleared_hands_by_their_surfaces(handshake_low):
     assert "contact gap" not in names and "surface gap" in names  # the points moved apart...
     assert v.notes and "clearance moved hands" in v.notes[0]  # ... and it is said
     assert "note  the contact points end" in str(v) and v.as_dict()["notes"] == list(v.notes)
+
+
+def test_a_third_body_is_left_by_the_end_that_moves_alone():
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.2, 0, 0))  # apart from each other
+    c = _box_frame((0.0, 0.09, 0))  # a third body 1 cm into A along y
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)], shares=(1.0, 0.0),
+                  others=[c])
+    assert push.depth == pytest.approx(0.01, abs=1e-6)
+    np.testing.assert_allclose(push.vectors[0], [0, -0.0105, 0], atol=1e-6)  # out of C
+    np.testing.assert_allclose(push.vectors[1], 0.0, atol=1e-12)  # the kept end: nothing
+    # without a share an end does not move out of a third body either
+    push = pushes([a, b], [_all(a), _all(b)], [_all(a), _all(b)], shares=(0.0, 1.0),
+                  others=[c])
+    np.testing.assert_allclose(push.vectors[0], 0.0, atol=1e-12)
+    assert push.depth == 0.0

@@ -1,0 +1,214 @@
+"""Several contacts, hands and performers (mhvlib.editing.group, docs/method.md §5.7)."""
+
+import numpy as np
+import pytest
+
+from data_synth.groups import (
+    cmu_shoulder_rub,
+    hands_on_shoulders,
+    high_five_and_shoulder,
+    rub_report,
+    three_way_high_five,
+)
+from mhvlib.editing.group import edit_group, group_report
+from mhvlib.editing.motion import smooth_path, time_discs, timed_targets
+from mhvlib.editing.pipeline import Editor
+from mhvlib.editing.position import unmoved
+from mhvlib.editing.scene import Contact, ContactEnd
+from mhvlib.editing.track import meeting_points
+from mhvlib.errors import ParameterError
+from mhvlib.metrics import oscillation_period, surface_gap
+from mhvlib.verdict import verdict
+
+RES = 60.0
+
+
+# ------------------------------------------------------------------ the equations
+def test_meeting_points_half_way_at_the_one_that_stays_or_along_the_normal():
+    p0, p1 = np.zeros(3), np.array([1.0, 2.0, 3.0])
+    for q in meeting_points([p0, p1]):
+        np.testing.assert_allclose(q, [0.5, 1.0, 1.5])
+    for q in meeting_points([p0, p1], (1.0, 0.0)):
+        np.testing.assert_allclose(q, p1)
+    q0, q1 = meeting_points([p0, p1], (0.5, 0.5), np.array([0.0, 0.0, 2.0]))  # slides
+    np.testing.assert_allclose(q0, [0.0, 0.0, 1.5])
+    np.testing.assert_allclose(q1, [1.0, 2.0, 1.5])
+    q0, q1 = meeting_points([p0, p1], (1.0, 0.0), np.array([0.0, 0.0, 1.0]))
+    np.testing.assert_allclose(q0, [0.0, 0.0, 3.0])  # only along the normal
+    np.testing.assert_allclose(q1, p1)
+    P0, P1 = np.zeros((4, 3)), np.tile(p1, (4, 1))  # curves, row by row
+    Q0, _ = meeting_points([P0, P1], (1.0, 0.0), np.array([0.0, 0.0, 1.0]))
+    np.testing.assert_allclose(Q0, np.tile([0.0, 0.0, 3.0], (4, 1)))
+
+
+def test_time_discs_are_the_own_frames_or_uniform_in_time():
+    s = np.array([0.0, 0.5, 0.5, 0.5, 1.0])  # a part that stood still in the middle
+    d = time_discs(s, 5)
+    np.testing.assert_array_equal(d.frames, np.arange(5.0))
+    np.testing.assert_array_equal(d.s, s)
+    d = time_discs(s, 9)
+    np.testing.assert_allclose(d.frames, np.linspace(0, 4, 9))
+    np.testing.assert_allclose(d.s, np.interp(d.frames, np.arange(5.0), s))
+    with pytest.raises(ParameterError):
+        time_discs(s, 1)
+
+
+def test_timed_targets_replay_the_points_in_time_bent_to_the_ends():
+    P = np.c_[np.arange(5.0), np.zeros(5), np.zeros(5)]
+    T = timed_targets(P, np.array([0.0, 1.5, 4.0]), P[0], P[-1])
+    np.testing.assert_allclose(T, [[0, 0, 0], [1.5, 0, 0], [4, 0, 0]])
+    shift = np.array([0.0, 0.0, 0.1])  # both ends moved alike: the whole path moves
+    T = timed_targets(P, np.arange(5.0), P[0] + shift, P[-1] + shift)
+    np.testing.assert_allclose(T, P + shift)
+
+
+def test_a_smoothed_path_keeps_a_straight_line_and_its_ends():
+    P = np.c_[np.linspace(0, 1, 9), np.zeros(9), np.zeros(9)]
+    np.testing.assert_allclose(smooth_path(P), P, atol=1e-12)
+    rng = np.random.default_rng(3)
+    noisy = P + rng.normal(0, 0.01, P.shape)
+    S = smooth_path(noisy)
+    np.testing.assert_array_equal(S[[0, -1]], noisy[[0, -1]])
+    assert np.abs(S - P)[2:-2].mean() < 0.7 * np.abs(noisy - P)[2:-2].mean()
+
+
+def test_a_sine_gives_its_period():
+    t = np.arange(50) / 20.0
+    for period in (0.4, 0.58, 0.9):
+        x = 0.02 * np.sin(2 * np.pi * t / period + 0.3) + 0.05 * t  # a drift on top
+        assert oscillation_period(x, 20.0) == pytest.approx(period, abs=0.01)
+    with pytest.raises(ParameterError):
+        oscillation_period(np.zeros(3), 20.0)
+    with pytest.raises(ParameterError):
+        oscillation_period(t, 20.0, shortest=1.0, longest=0.5)
+
+
+# ------------------------------------------------------------------ scenes
+@pytest.fixture(scope="module")
+def shoulders():
+    sc = hands_on_shoulders(resolution=RES)
+    return sc, sc.edit()
+
+
+def test_both_hands_land_on_both_shoulders_together(shoulders):
+    _, r = shoulders
+    rep = group_report(r)
+    assert [c["roles"] for c in rep["contacts"]] == [["edit", "edit"], ["timed", "kept"]]
+    arrivals = []
+    for c, step in zip(rep["contacts"], r.steps):
+        assert c["max_surface_gap_mm"] <= 5.0
+        assert c["max_penetration_mm"] <= 5.0
+        assert c["frames"] == [r.n_output_frames - 1]  # C+,0: the end of the reach
+        (ia, ib), (va, vb) = step.interests, step.videos
+        gaps = np.array([surface_gap(fa, fb, ia.vertex_mask(fa, va.skeleton),
+                                     ib.vertex_mask(fb, vb.skeleton))
+                         for fa, fb in zip(va.frames, vb.frames)])
+        assert gaps[0] > 0.05  # apart at the start
+        arrivals.append(int(np.argmax(gaps <= 0.005)))
+    assert abs(arrivals[0] - arrivals[1]) <= 1  # the two hands arrive together
+    for step in r.steps:
+        assert verdict(step).passed
+    # A stands behind B and faces B's way (placed from both contacts)
+    from mhvlib.parts import body_forward
+
+    fa, fb = body_forward(r.videos[0]), body_forward(r.videos[1])
+    assert np.degrees(np.arccos(np.clip(fa @ fb, -1, 1))) < 25.0
+    ra, rb = (v.joint_positions()[-1, 0] for v in r.videos)
+    assert (ra - rb) @ fb < -0.2
+
+
+def test_a_second_hand_changes_its_own_arm_only(shoulders):
+    sc, r = shoulders
+    before = r.steps[1].performers[0].video  # A after the first contact
+    after = r.videos[0]
+    sk = after.skeleton
+    right = sc.parts[0][0]
+    for f in range(len(after)):
+        np.testing.assert_allclose(after.frames[f].pose.rotations[sk.index("r_elbow")],
+                                   before.frames[f].pose.rotations[sk.index("r_elbow")])
+        m = right.vertex_mask(before.frames[f], sk)
+        np.testing.assert_allclose(after.frames[f].vertices[m], before.frames[f].vertices[m],
+                                   atol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def three():
+    sc = high_five_and_shoulder(resolution=RES)
+    return sc, sc.edit()
+
+
+def test_three_performers_each_contact_made_and_none_passes_through(three):
+    _, r = three
+    rep = group_report(r)
+    assert len(r.videos) == 3 and len({len(v) for v in r.videos}) == 1
+    for c in rep["contacts"]:
+        assert c["max_surface_gap_mm"] <= 5.0
+        assert c["max_penetration_mm"] <= 5.0
+    assert max(rep["pairs_penetration_mm"].values()) <= 5.0
+    assert rep["contacts"][1]["roles"] == ["edit", "kept"]
+
+
+def test_a_kept_partner_is_given_back_unchanged(three):
+    _, r = three
+    kept_input = r.steps[1].performers[1].video  # B as the first contact made it
+    for fa, fb in zip(kept_input.frames, r.videos[1].frames):
+        np.testing.assert_array_equal(fa.vertices, fb.vertices)
+    # and the newcomer C is on B's timeline: N is B's own count
+    assert r.steps[1].disc_counts == tuple(s.n_frames for s in r.timeline)
+
+
+def test_a_three_way_high_five_keeps_the_third_hand_out_of_the_others():
+    r = three_way_high_five(resolution=RES).edit()
+    rep = group_report(r)
+    for c in rep["contacts"]:
+        assert c["max_surface_gap_mm"] <= 5.0
+    assert max(rep["pairs_penetration_mm"].values()) <= 5.0
+    # C came from B's side face, not from across B's reach where A stands
+    roots = [v.joint_positions()[-1, 0, :2] for v in r.videos]
+    assert np.linalg.norm(roots[2] - roots[0]) > 0.4
+
+
+def test_the_cmu_shoulder_rub_as_captured_lays_both_hands_and_keeps_the_rub():
+    r = cmu_shoulder_rub().edit()
+    rep = rub_report(r)
+    for hand in ("right", "left"):
+        h = rep["hands"][hand]
+        assert h["max_surface_gap_mm"] <= 10.0
+        assert h["max_penetration_mm"] <= 3.0
+        assert h["period_edited_s"] == pytest.approx(0.58, rel=0.1)
+    kept_in, kept_out = r.steps[0].performers[1].video, r.videos[1]  # B sits as captured
+    np.testing.assert_array_equal(kept_in.frames[5].vertices, kept_out.frames[5].vertices)
+
+
+# ------------------------------------------------------------------ bad input
+def test_bad_groups_are_refused_with_what_to_do(shoulders):
+    sc, _ = shoulders
+    perfs = sc.performers()
+    c01 = Contact((ContactEnd(0, 0), ContactEnd(1, 0)), ("C+,0",))
+    with pytest.raises(ParameterError, match="not an end of the first contact"):
+        edit_group(perfs, [c01], (8,), stays=5)
+    with pytest.raises(ParameterError, match="kept"):
+        edit_group(perfs, [c01], (8,), kept=(0, 1))
+    with pytest.raises(ParameterError, match="no commands"):
+        edit_group(perfs, [Contact((ContactEnd(0, 0), ContactEnd(1, 0)))], (8,))
+    with pytest.raises(ParameterError, match="names no part"):
+        edit_group(perfs, [Contact((ContactEnd(0, 3), ContactEnd(1, 0)), ("C+,0",))], (8,))
+    with pytest.raises(ParameterError, match="two performers or more"):
+        edit_group(perfs[:1], [c01], (8,))
+    both_used = [c01, Contact((ContactEnd(0, 0), ContactEnd(1, 0)), ("C+,0",))]
+    with pytest.raises(ParameterError, match="earlier contacts"):
+        edit_group(perfs, both_used, (8,))
+    with pytest.raises(ParameterError, match="roles"):
+        Editor(perfs, roles=("kept", "edit"))
+    with pytest.raises(ParameterError, match="third bodies"):
+        Editor(perfs, others=[perfs[0].video])
+
+
+def test_a_position_that_moves_nothing_reports_the_gap(shoulders):
+    sc, _ = shoulders
+    pa, pb = sc.performers()
+    m_a, m_b = pa.parts[0].mhvs[0], pb.parts[0].mhvs[0]
+    pos = unmoved(m_a, m_b, "+", "0", "palm", np.array([0.0, 0.0, 1.0]))
+    np.testing.assert_array_equal(pos.transform, np.eye(4))
+    assert pos.icp.iterations == 0
+    assert pos.gap_before == pos.gap_after > 0.1
