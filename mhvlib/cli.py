@@ -19,6 +19,8 @@ into ``DIR/<experiment>/``:
 ``mhv reproduce cmu-handshake|cmu-high-five --out DIR [--separately]`` does
 the same on real motion capture (data/cmu, dressed with a procedural body):
 as captured, or with B first moved, turned and time-warped (issue 6).
+``mhv reproduce hands-on-shoulders|high-five-and-shoulder|three-way-high-five|
+cmu-shoulder-rub`` edits a scene of more hands or people (:mod:`mhvlib.cli_groups`).
 
 ``mhv edit A B --commands "C0,0;C0,0" --disc-counts 13,11 --out DIR`` does
 the same for any two takes: saved video folders or BVH files (dressed with a
@@ -47,6 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mhvlib.cli_groups import GROUP_SCENES, reproduce_group
 from mhvlib.errors import MHVError, MHVWarning, ParameterError
 
 __all__ = ["main"]
@@ -198,6 +201,11 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
             raise MHVError(f"{folder} exists; pass --overwrite to replace it")
     good = True
     for key in keys:
+        if key in GROUP_SCENES:
+            report = reproduce_group(key, out, args.overwrite, args.resolution, args.seed,
+                                     not args.no_gif, args.separately)
+            good &= bool(report["passed"])
+            continue
         report = _reproduce_one(key, out, args.overwrite, args.resolution, args.seed,
                                 not args.no_gif, args.separately)
         good &= bool(report["verdict"]["passed"])
@@ -507,9 +515,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("reproduce", help="reproduce the paper's experiments (docs/method.md §6)")
-    r.add_argument("experiment", choices=[*EXPERIMENTS, "all", *REAL, *BEYOND],
-                   help="the paper's experiments (all = both), real motion capture, or a "
-                        "synthetic interaction beyond the paper (hand-on-shoulder)")
+    r.add_argument("experiment", choices=[*EXPERIMENTS, "all", *REAL, *BEYOND, *GROUP_SCENES],
+                   help="the paper's experiments (all = both), real motion capture, a "
+                        "synthetic interaction beyond the paper (hand-on-shoulder), or a "
+                        "scene of more hands or people (docs/method.md §5.7)")
     r.add_argument("--out", required=True, help="output folder")
     r.add_argument("--overwrite", action="store_true", help="replace existing results")
     r.add_argument("--resolution", type=float, default=None,

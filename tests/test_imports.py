@@ -29,7 +29,7 @@ LAYERS = {
     10: ("editing.pipeline", "editing"),
     11: ("metrics", "verdict", "plan", "baseline", "editing.group"),
     12: ("viz",),
-    13: ("cli",),
+    13: ("cli", "cli_groups"),
 }
 
 

@@ -39,7 +39,7 @@ from mhvlib.editing.position import PositionResult, edit_position_contacts
 from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
 from mhvlib.errors import ParameterError, VideoError
-from mhvlib.metrics import pair_metrics
+from mhvlib.metrics import pair_metrics, surface_gap
 from mhvlib.queries import QueryCache
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
@@ -342,7 +342,8 @@ def group_report(result: GroupResult) -> dict:
 
     Keys: ``contacts`` (per contact: its performers, commands, roles, and the
     :class:`~mhvlib.metrics.PairMetrics` of its two final videos on its contact frames:
-    ``max_contact_gap_mm``, ``max_surface_gap_mm``, ``max_penetration_mm`` ...),
+    ``max_contact_gap_mm``, ``max_surface_gap_mm``, ``max_penetration_mm`` ...; and
+    ``surface_gap_every_frame_mm``, the surface gap on every output frame: the approach),
     ``pairs_penetration_mm`` (per pair of performers, the deepest vertex of either inside
     the other over every output frame), ``total_frames`` and ``runtime_s``.
     """
@@ -352,9 +353,14 @@ def group_report(result: GroupResult) -> dict:
         ea, eb = res.videos
         m = pair_metrics(list(ea.frames), list(eb.frames), res.points[0], res.points[1],
                          res.contact_frames, *res.interests, ea, eb, cache)
+        ia, ib = res.interests
+        every = [surface_gap(fa, fb, ia.vertex_mask(fa, ea.skeleton),
+                             ib.vertex_mask(fb, eb.skeleton), cache)
+                 for fa, fb in zip(ea.frames, eb.frames)]
         entry = {"contact": c + 1, "performers": [e.performer for e in ends],
                  "commands": [str(x) for x in res.commands], "roles": list(role),
-                 "slides": res.contact.slides, **m.as_dict()}
+                 "slides": res.contact.slides, **m.as_dict(),
+                 "surface_gap_every_frame_mm": (np.array(every) * 1e3).round(3).tolist()}
         out.append(entry)
     from mhvlib.metrics import penetration_depth
 

@@ -17,6 +17,7 @@ from mhvlib.viz.edit_view import (
     save_mp4,
     surface_source_view,
 )
+from mhvlib.viz.group_view import group_masks, group_strip, plot_group_contacts
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, plot_mhv, render_mhv
 from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
 from mhvlib.viz.render import (
@@ -40,6 +41,8 @@ __all__ = [
     "comparison_strip",
     "contact_closeups",
     "frame_strip",
+    "group_masks",
+    "group_strip",
     "interest_masks",
     "plot_boundary_jerk",
     "plot_contact_gap",
@@ -47,6 +50,7 @@ __all__ = [
     "plot_disc_positions",
     "plot_disc_spacing",
     "plot_feet",
+    "plot_group_contacts",
     "plot_ik_disc",
     "plot_mhv",
     "plot_plan",
