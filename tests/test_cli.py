@@ -141,6 +141,32 @@ def test_reproduce_an_interaction_beyond_the_paper(tmp_path, capsys):
     assert "hand-on-shoulder" in capsys.readouterr().err
 
 
+def test_reproduce_a_scene_of_three_performers(tmp_path, capsys):
+    """mhv reproduce three-way-high-five: every performer's input and edit, a verdict per
+    contact, the strip and the contacts' plot; --separately is for real takes only."""
+    from mhvlib.io import load_video
+
+    args = ["reproduce", "three-way-high-five", "--out", str(tmp_path), "--resolution", "45",
+            "--no-gif"]
+    assert main(args) == 0
+    folder = tmp_path / "three-way-high-five"
+    report = json.loads((folder / "report.json").read_text())
+    assert len(report["verdicts"]) == 2 and len(report["inputs"]) == 3
+    assert [c["roles"] for c in report["group"]["contacts"]] == [["edit", "edit"],
+                                                                  ["edit", "kept"]]
+    for c in report["group"]["contacts"]:
+        assert c["max_surface_gap_mm"] <= 5
+    assert max(report["group"]["pairs_penetration_mm"].values()) <= 5
+    lengths = {len(load_video(folder / f"edited_{k}")) for k in "abc"}
+    assert lengths == {report["group"]["total_frames"]}
+    for name in ("comparison_strip.png", "contacts.png", "edited.glb"):
+        assert (folder / name).stat().st_size > 1000
+    assert "deepest penetration between every two performers" in capsys.readouterr().err
+    assert main(["reproduce", "three-way-high-five", "--out", str(tmp_path),
+                 "--separately"]) == 2
+    assert "real takes" in capsys.readouterr().err
+
+
 def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
     """A BVH take is dressed into a video folder, summarised, and edited directly."""
     from mhvlib.io import load_video, write_bvh
