@@ -44,7 +44,7 @@ from mhvlib.queries import QueryCache
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
-__all__ = ["GroupResult", "edit_group", "group_report"]
+__all__ = ["GroupResult", "contact_editor", "edit_group", "group_report"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,6 +85,24 @@ class GroupResult:
     @property
     def n_output_frames(self) -> int:
         return len(self.videos[0])
+
+
+def contact_editor(performers: Sequence[Performer], contact: Contact,
+                   progress: Callable[[str], None] | None = None) -> Editor:
+    """The :class:`~mhvlib.editing.pipeline.Editor` of one contact of a group on its own: its
+    two performers with the contact's parts (as captured), the paper's edit of them.  What
+    :func:`edit_group` runs for a first contact; an
+    :class:`~mhvlib.viz.widgets.EditorPanel` over it tries its ``N_i`` and faces."""
+    e0, e1 = contact.ends
+    for e in (e0, e1):
+        if not (0 <= e.performer < len(performers)
+                and 0 <= e.part < len(performers[e.performer].parts)):
+            raise ParameterError(f"contact end {e} names no part of the {len(performers)} "
+                                 "performers")
+    perfs = [Performer(performers[e.performer].video, (performers[e.performer].parts[e.part],))
+             for e in (e0, e1)]
+    return Editor(perfs, Contact((ContactEnd(0), ContactEnd(1)), slides=contact.slides),
+                  progress)
 
 
 def _swapped(commands: Sequence[Command]) -> tuple[Command, ...]:
@@ -293,8 +311,9 @@ def _position_from_contacts(perfs: Sequence[Performer], cons: Sequence[Contact],
             lat_p, mhv_p = pp.lateral, pp.mhvs[0]
         pairs.append((pm.mhvs[0], mhv_p, fm, fp, pm.lateral, lat_p))
         if (len(pairs) == 1 and partner in videos and fp is Face.ZERO
-                and not isinstance(lat_p, str)):
-            approach = np.asarray(lat_p, dtype=np.float64)
+                and not isinstance(lat_p, str)
+                and np.linalg.norm(np.asarray(lat_p, dtype=np.float64)[:2]) > 1e-6):
+            approach = np.asarray(lat_p, dtype=np.float64)  # a side face: come from that side
     if len(pairs) < 2 and approach is None:
         return None
     return edit_position_contacts(pairs, p.envelope_spacing, p.rotate, approach=approach)
