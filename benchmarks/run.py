@@ -322,6 +322,34 @@ def bench_edit(quick: bool, repeat: int) -> float:
     return per_frame
 
 
+def bench_group(quick: bool, repeat: int) -> None:
+    """A three-performer edit (``data_synth.groups.high_five_and_shoulder``: A and B high-five,
+    C lays a hand on B's shoulder) against the sum of its two pairwise edits: the same two
+    contacts edited each on its own, as captured (issue 15: ``<= 1.5x``)."""
+    from data_synth.groups import high_five_and_shoulder
+    from mhvlib.editing.group import contact_editor, edit_group
+    from mhvlib.editing.result import physical_params
+
+    sc = high_five_and_shoulder(resolution=45.0 if quick else 150.0)
+    perfs, p = sc.performers(), physical_params()
+    first, second = sc.contacts
+
+    def group():
+        return edit_group(perfs, sc.contacts, sc.disc_counts, p, stays=sc.stays)
+
+    def pairwise():
+        contact_editor(perfs, first).edit(first.commands, sc.disc_counts, p)
+        ed = contact_editor(perfs, second)
+        ed.edit(second.commands, [lo for lo, _ in ed.disc_ranges()], p)
+
+    reps = max(repeat // 2, 2)
+    t_group, t_pairs = median_time(group, reps), median_time(pairwise, reps)
+    ratio = t_group / t_pairs
+    row("group edit, three performers (two contacts)", t_group, ratio,
+        "<= 1.5x the pairwise sum", ratio <= 1.5,
+        f"pairwise edits {t_pairs:.2f} s; high five + hand on shoulder")
+
+
 def bench_reproduce() -> None:
     """``mhv reproduce all`` from the command line, as a user runs it (figures, report)."""
     import os
@@ -438,6 +466,7 @@ def main(argv: list[str] | None = None) -> int:
     bench_icp(2_000 if args.quick else 10_000, repeat)
     bench_ik(repeat, 5 if args.quick else 20)
     bench_edit(args.quick, repeat)
+    bench_group(args.quick, repeat)
     bench_frames(args.quick)
     if not args.quick:
         bench_browser()
