@@ -37,7 +37,7 @@ def _progress(msg: str) -> None:
 def reproduce_group(key: str, out: Path, overwrite: bool, resolution: float | None, seed: int,
                     gif: bool, separately: bool = False) -> dict:
     """Edit the group scene ``key`` and write its folder; returns its report."""
-    from data_synth import groups
+    from data_synth import groups  # the command line (cli, cli_groups) alone reaches data_synth
     from data_synth.scenarios import Separately
     from mhvlib.editing.group import group_report
     from mhvlib.io import atomic_folder

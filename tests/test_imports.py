@@ -115,7 +115,7 @@ def test_there_is_no_import_cycle():
 
 def test_the_core_imports_neither_data_synth_nor_the_views():
     for module, path in _modules().items():
-        if module in ("mhvlib.cli",) or module.startswith("mhvlib.viz"):
+        if module in ("mhvlib.cli", "mhvlib.cli_groups") or module.startswith("mhvlib.viz"):
             continue
         text = path.read_text()
         for lib in ("data_synth", "pyvista", "matplotlib", "ipywidgets"):
