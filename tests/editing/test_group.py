@@ -10,10 +10,11 @@ from data_synth.groups import (
     rub_report,
     three_way_high_five,
 )
-from mhvlib.editing.group import edit_group, group_report
+from mhvlib.editing.group import contact_editor, edit_group, group_report
 from mhvlib.editing.motion import smooth_path, time_discs, timed_targets
 from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.position import unmoved
+from mhvlib.editing.result import physical_params
 from mhvlib.editing.scene import Contact, ContactEnd
 from mhvlib.editing.track import meeting_points
 from mhvlib.errors import ParameterError
@@ -212,3 +213,28 @@ def test_a_position_that_moves_nothing_reports_the_gap(shoulders):
     np.testing.assert_array_equal(pos.transform, np.eye(4))
     assert pos.icp.iterations == 0
     assert pos.gap_before == pos.gap_after > 0.1
+
+
+def test_body_forward_is_the_way_a_performer_faces():
+    from data_synth.capture import placement, record
+    from data_synth.motions import arm, keyframe_motion
+    from data_synth.performer import make_performer as synth
+    from mhvlib.parts import body_forward
+
+    pa = synth(1.7)
+    still = keyframe_motion(pa.skeleton, [arm("r", 8, 12), arm("r", 8, 12)], (3,))
+    for yaw in (0.0, 30.0, 200.0):
+        v = record(pa, still, 10.0, "template", placement(0.4, -0.2, yaw), 0, 40.0)
+        expected = np.array([np.cos(np.radians(yaw)), np.sin(np.radians(yaw)), 0.0])
+        assert body_forward(v) @ expected > np.cos(np.radians(2.0))
+
+
+def test_the_editor_of_one_contact_is_the_groups_first_edit(three):
+    sc, r = three
+    first = sc.contacts[0]
+    ed = contact_editor(sc.performers(), first)
+    alone = ed.edit(first.commands, sc.disc_counts, physical_params())
+    assert alone.n_output_frames == r.n_output_frames
+    assert ed.disc_ranges() == [(8, 13)]
+    with pytest.raises(ParameterError, match="names no part"):
+        contact_editor(sc.performers(), Contact((ContactEnd(0, 2), ContactEnd(1, 0))))
