@@ -150,8 +150,9 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
         Performers brought in later are placed to the ones already edited.
     kept : sequence of int, optional
         Performers kept exactly as captured, in place, pose and time (a seated person
-        being touched): the first contact then fits its other end to one of them (role
-        ``"kept"``, its segments the timeline); at most one may be in the first contact.
+        being touched): the first contact then fits its other end to it (role ``"kept"``,
+        its segments the timeline).  A kept performer must be an end of the first contact,
+        and only one of its two ends.
     progress : callable, optional
         Called with a short message at every step and stage.
 
@@ -163,7 +164,8 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
     ------
     ParameterError
         A contact names an unknown performer or part, joins two performers of which
-        none was edited before, or a later contact's commands and segments disagree.
+        none was edited before, or a later contact's commands and segments disagree; a
+        performer is in no contact; a kept performer is not in the first contact.
     """
     perfs, cons = tuple(performers), tuple(contacts)
     p = EditParams() if params is None else params
@@ -184,6 +186,14 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
     given = [None] * len(cons) if segments is None else list(segments)
     if len(given) != len(cons):
         raise ParameterError(f"{len(cons)} contacts but {len(given)} segment lists")
+    missing = sorted(set(range(len(perfs))) - {e.performer for con in cons for e in con.ends})
+    if missing:
+        raise ParameterError(f"performers {missing} are in no contact; leave them out")
+    first = {e.performer for e in cons[0].ends}
+    if set(kept) - first:
+        raise ParameterError(f"kept performers {sorted(set(kept) - first)} are not in the first "
+                             "contact; a kept performer's timeline is the group's, so put a "
+                             "contact of it first")
     t_all = time.perf_counter()
     videos: dict[int, Video3D] = {}
     transforms = [np.eye(4) for _ in perfs]
@@ -269,9 +279,6 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
         step_ends.append(ends)
         roles.append(role)
         rt[f"contact {c + 1}"] = time.perf_counter() - t
-    missing = [k for k in range(len(perfs)) if k not in videos]
-    if missing:
-        raise ParameterError(f"performers {missing} are in no contact; leave them out")
     final = tuple(videos[k] for k in range(len(perfs)))
     steps = [replace(s, videos=tuple(final[e.performer] for e in ends))
              for s, ends in zip(steps, step_ends)]

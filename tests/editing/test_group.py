@@ -199,6 +199,11 @@ def test_bad_groups_are_refused_with_what_to_do(shoulders):
     both_used = [c01, Contact((ContactEnd(0, 0), ContactEnd(1, 0)), ("C+,0",))]
     with pytest.raises(ParameterError, match="earlier contacts"):
         edit_group(perfs, both_used, (8,))
+    with pytest.raises(ParameterError, match="in no contact"):
+        edit_group([*perfs, perfs[0]], [c01], (8,))
+    c12 = Contact((ContactEnd(2, 0), ContactEnd(1, 0)), ("C+,0",))
+    with pytest.raises(ParameterError, match="not in the first contact"):
+        edit_group([*perfs, perfs[0]], [c01, c12], (8,), kept=(2,))
     with pytest.raises(ParameterError, match="roles"):
         Editor(perfs, roles=("kept", "edit"))
     with pytest.raises(ParameterError, match="third bodies"):
