@@ -8,6 +8,8 @@ per segment, and ``N_i`` of the first contact.
 
 * :func:`hands_on_shoulders`: both of A's hands on standing B's shoulders, from
   behind (two MHVs of one performer against two of another);
+* :func:`two_handed_handshake`: A shakes B's right hand and covers it with the left
+  (two of A's hands on one of B's);
 * :func:`high_five_and_shoulder`: A and B high-five while C lays a hand on B's
   left shoulder (three performers);
 * :func:`three_way_high_five`: A and B slap, and C slaps the side of B's hand
@@ -33,7 +35,8 @@ from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
 __all__ = ["GROUPS", "RUB_END_S", "RUB_START_S", "GroupScenario", "cmu_shoulder_rub",
-           "hands_on_shoulders", "high_five_and_shoulder", "rub_report", "three_way_high_five"]
+           "hands_on_shoulders", "high_five_and_shoulder", "rub_report", "three_way_high_five",
+           "two_handed_handshake"]
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -129,6 +132,54 @@ def hands_on_shoulders(seed: int = 0, mode: str = "captured-like", resolution: f
         (("palm", "palm"), (UP, UP)), ((reach, reach), (stand, stand)),
         (_contact((0, 0), (1, 0), ["C+,0"]), _contact((0, 1), (1, 1), ["C+,0"])), (8,), 1,
         "Both of A's hands on B's shoulders from behind: two contacts of one performer.")
+
+
+def two_handed_handshake(seed: int = 0, mode: str = "captured-like",
+                         resolution: float = 150.0, fps: float = 10.0) -> GroupScenario:
+    """A shakes B's right hand (``C0,0`` twice) and covers it with the left hand.
+
+    Two adults (180 and 172 cm) shake close, the elbows bent (70°), as a two-handed
+    handshake is done; A's left arm reaches forward and across during the first
+    segment and stays there.  The second contact is A's left hand on top of B's right
+    hand: B's hand a second time as a part, its lateral up (its top; its palm is held by
+    A's right): ``C+,0`` (it arrives at the end of the first segment) then ``C0,0`` (it
+    rides along through the second).  B was edited by the first contact, so it is kept,
+    and only A's left arm is fitted to it (role ``"timed"``, docs/method.md §5.7).
+
+    **Fragile**: the second hand's IK starts from the captured left arm, and of eight
+    captured arm poses around this one (±5° of flexion, elbow, adduction, twist) three
+    passed every check; the others turned the arm 40-104° away from its capture.  The
+    paper's handshake (an extended arm, a 110 cm partner) puts B's hand 0.85-0.97 m from
+    A's left shoulder, beyond the straight arm: the torso would have to turn, which a
+    second contact does not do.
+    """
+    pa = synth_performer(1.80, name="A (180 cm)")
+    pb = synth_performer(1.72, name="B (172 cm)")
+    shake = motions.handshake(pa.skeleton, (12, 11), start=(30, 70), rise=0.12, fall=0.14,
+                              biases=(1.0, 0.8))
+    over = motions.arm("l", 50, 40, adduction=65, twist=90)  # forward, across, palm down
+    ma = _with_left_arm(pa.skeleton, shake, [motions.arm("l", 8, 12), over, over])
+    mb = motions.handshake(pb.skeleton, (16, 12), start=(30, 70), rise=0.13, fall=0.13,
+                           biases=(1.35, 1.0))
+    a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
+    b = record(pb, mb, fps, mode, placement(1.05, -0.25, 195.0), seed + 1, resolution, name="B")
+    return GroupScenario(
+        "two_handed_handshake", (a, b),
+        ((pa.hand("r"), pa.hand("l")), (pb.hand("r"), pb.hand("r"))),
+        (("palm", "palm"), ("palm", UP)), ((None, None), (None, None)),
+        (_contact((0, 0), (1, 0), ["C0,0", "C0,0"]),
+         _contact((0, 1), (1, 1), ["C+,0", "C0,0"])), (13, 11), 0,
+        "Two-handed handshake: A's right hand shakes B's, A's left covers it.")
+
+
+def _with_left_arm(skeleton, motion: motions.Motion, keys: Sequence[dict]) -> motions.Motion:
+    """``motion`` with the left arm's rotations replaced by ``keys`` interpolated over its
+    segments (one key per segment boundary)."""
+    left = motions.keyframe_motion(skeleton, list(keys), motion.segment_frames, name=motion.name)
+    idx = [skeleton.index(n) for n in ("l_shoulder", "l_elbow", "l_wrist")]
+    rot = np.array(motion.rotations)
+    rot[:, idx] = left.rotations[:, idx]
+    return motions.Motion(rot, motion.root_translations, motion.segment_frames, motion.name)
 
 
 def high_five_and_shoulder(seed: int = 0, mode: str = "captured-like",
@@ -264,7 +315,7 @@ def rub_report(result, start_s: float = RUB_START_S, stop_s: float = RUB_END_S) 
     return {"rubbing_s": [start_s, stop_s], "hands": out, "group": rep}
 
 
-GROUPS = {"hands_on_shoulders": hands_on_shoulders,
+GROUPS = {"hands_on_shoulders": hands_on_shoulders, "two_handed_handshake": two_handed_handshake,
           "high_five_and_shoulder": high_five_and_shoulder,
           "three_way_high_five": three_way_high_five, "cmu_shoulder_rub": cmu_shoulder_rub}
 """Every group scenario by name."""

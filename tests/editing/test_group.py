@@ -9,6 +9,7 @@ from data_synth.groups import (
     high_five_and_shoulder,
     rub_report,
     three_way_high_five,
+    two_handed_handshake,
 )
 from mhvlib.editing.group import contact_editor, edit_group, group_report
 from mhvlib.editing.motion import smooth_path, time_discs, timed_targets
@@ -130,6 +131,24 @@ def test_a_second_hand_changes_its_own_arm_only(shoulders):
         m = right.vertex_mask(before.frames[f], sk)
         np.testing.assert_allclose(after.frames[f].vertices[m], before.frames[f].vertices[m],
                                    atol=1e-9)
+
+
+def test_a_two_handed_handshake_covers_the_shake_without_undoing_it():
+    sc = two_handed_handshake(resolution=RES)
+    r = sc.edit()
+    rep = group_report(r)
+    assert [c["roles"] for c in rep["contacts"]] == [["edit", "edit"], ["timed", "kept"]]
+    for c in rep["contacts"]:
+        assert c["max_surface_gap_mm"] <= 5.0 and c["max_penetration_mm"] <= 3.0
+    # the left hand lands at the end of the first segment and rides through the second
+    left = np.array(rep["contacts"][1]["surface_gap_every_frame_mm"])
+    assert left[0] > 100 and rep["contacts"][1]["frames"][0] == r.timeline[0].stop
+    before, after = r.steps[1].performers[0].video, r.videos[0]
+    j = after.skeleton.index("r_elbow")
+    np.testing.assert_allclose(after.rotations[:, j], before.rotations[:, j])
+    assert all(verdict(s, {"after": {k: c[k] for k in ("max_surface_gap_mm",
+                                                          "max_penetration_mm")}}).passed
+               for s, c in zip(r.steps, rep["contacts"]))
 
 
 @pytest.fixture(scope="module")
