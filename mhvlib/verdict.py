@@ -186,7 +186,11 @@ def verdict(result: EditResult, report: dict | None = None,
     t = Thresholds() if thresholds is None else thresholds
     checks, notes = [], []
     gap = float(result.contact_gap.max()) * 1e3
-    if result.params.clearance_iter > 0 and gap > t.contact_gap_mm:
+    if result.contact.slides:  # the points slide along each other: the surfaces say contact
+        notes.append(f"a sliding contact (docs/method.md §5.7): its contact points move along "
+                     f"each other by design ({gap:.3g} mm apart at most); the surface gap says "
+                     "whether the two touch")
+    elif result.params.clearance_iter > 0 and gap > t.contact_gap_mm:
         # clearance moved overlapping hands apart: the surfaces, not the points, say contact
         notes.append(f"the contact points end {gap:.3g} mm apart: clearance moved hands that "
                      "overlapped apart until their surfaces touch (the surface gap says how "

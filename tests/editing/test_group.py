@@ -262,3 +262,15 @@ def test_the_editor_of_one_contact_is_the_groups_first_edit(three):
     assert ed.disc_ranges() == [(8, 13)]
     with pytest.raises(ParameterError, match="names no part"):
         contact_editor(sc.performers(), Contact((ContactEnd(0, 2), ContactEnd(1, 0))))
+
+
+def test_the_verdict_of_a_sliding_contact_reads_its_surfaces(shoulders):
+    from dataclasses import replace
+
+    _, res = shoulders
+    step = res.steps[0]
+    slid = replace(step, contact=replace(step.contact, slides=True))
+    names = [c.name for c in verdict(slid).checks]
+    assert "contact gap" not in names and "surface gap" in names
+    assert any("sliding contact" in n for n in verdict(slid).notes)
+    assert "contact gap" in [c.name for c in verdict(step).checks]
