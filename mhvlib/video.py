@@ -112,6 +112,24 @@ class Frame:
         object.__setattr__(self, "faces", frozen(F))
         object.__setattr__(self, "weights", W)
 
+    def moved(self, vertices: np.ndarray, pose: Pose) -> Frame:
+        """This frame's mesh with new ``vertices (n, 3)`` and ``pose``: its faces and weights
+        shared, not copied and checked again (a rigid motion of the frame, or the frame
+        skinned to another pose, keeps its topology).  The vertices are checked finite."""
+        V = float_array(vertices, (self.n_vertices, 3), "vertices", GeometryError, finite=False,
+                        copy=True)
+        if not np.isfinite(V).all():
+            raise GeometryError("moved vertices must be finite; the transform or the skinning "
+                                "gave NaN or infinity")
+        if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
+            raise VideoError("a moved frame needs a Pose of the same skeleton")
+        out = object.__new__(Frame)
+        object.__setattr__(out, "vertices", frozen(V))
+        object.__setattr__(out, "faces", self.faces)
+        object.__setattr__(out, "weights", self.weights)
+        object.__setattr__(out, "pose", pose)
+        return out
+
     @property
     def n_vertices(self) -> int:
         return self.vertices.shape[0]
@@ -253,11 +271,8 @@ class Video3D:
         R, t = T[:3, :3], T[:3, 3]
         if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
             raise VideoError("T must be a rigid transform (orthonormal rotation, det +1)")
-        frames = [
-            Frame(f.vertices @ R.T + t, f.faces, f.weights,
-                  transform_pose(self.skeleton, f.pose, T))
-            for f in self.frames
-        ]
+        frames = [f.moved(f.vertices @ R.T + t, transform_pose(self.skeleton, f.pose, T))
+                  for f in self.frames]
         return self.with_frames(frames)
 
 

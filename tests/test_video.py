@@ -26,6 +26,27 @@ def test_frame_rejects_non_finite_vertices(chain):
         _frame(chain, vertices=bad)
 
 
+def test_a_moved_frame_shares_its_topology_and_checks_its_vertices(chain):
+    f = _frame(chain)
+    pose = Pose(np.array([0.5, 0, 0]), np.zeros((4, 3)))
+    g = f.moved(V + 0.5, pose)
+    assert g.faces is f.faces and g.weights is f.weights and g.pose is pose
+    np.testing.assert_array_equal(g.vertices, V + 0.5)
+    assert not g.vertices.flags.writeable
+    bad = V.copy()
+    bad[1, 0] = np.inf
+    with pytest.raises(GeometryError, match="finite"):
+        f.moved(bad, pose)
+    with pytest.raises(GeometryError):
+        f.moved(V[:3], pose)
+    with pytest.raises(VideoError, match="same skeleton"):
+        f.moved(V, Pose(np.zeros(3), np.zeros((5, 3))))
+    T = Rt_to_T(rotation_z(0.3), np.array([0.2, 0.0, 0.0]))  # a rigid motion moves the frames
+    video = Video3D((f, _frame(chain, 0.1)), chain, 10.0)
+    moved = video.transformed(T)
+    assert all(a.faces is b.faces for a, b in zip(video.frames, moved.frames))
+
+
 def test_frame_rejects_faces_out_of_range_and_degenerate(chain):
     with pytest.raises(GeometryError, match="outside"):
         _frame(chain, faces=np.array([[0, 1, 7]]))

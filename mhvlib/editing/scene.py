@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -117,6 +117,10 @@ class Part:
         Which side of a ``0`` face touches (:func:`mhvlib.mhv.contact_points`).
     main : (k,) int64
         ``l_main``: the joints that drive it.
+    surface_cache : dict
+        Surface generation's region edges of its frames, kept across edits
+        (:class:`~mhvlib.editing.surface.SurfaceSources` ``shared``): what a face change
+        or another ``N_i`` would measure again on the same meshes.
     """
 
     interest: Interest
@@ -124,6 +128,7 @@ class Part:
     mhvs: tuple[MHV, ...]
     lateral: object
     main: np.ndarray
+    surface_cache: dict = field(default_factory=dict, repr=False)
 
     @property
     def disc_counts(self) -> tuple[int, ...]:

@@ -346,7 +346,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         gens.append(SurfaceSources(
             sk, frames, end.part.interest.point_index(sk), end.part.main,
             p.distortion_threshold, tr.points, extra, np.array(on).reshape(-1, 3), discs,
-            [*seg.frames, *before, *after], attach))
+            [*seg.frames, *before, *after], attach, end.part.surface_cache))
         tracks.append(tr)
         originals.append(poses)
     mismatch = facing_mismatch([e.who.video.skeleton for e in ends], originals, tracks, cmd)

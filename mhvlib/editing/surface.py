@@ -134,6 +134,9 @@ class SurfaceSources:
         IK aimed from it).
     video_frames : sequence of int, optional
         The video frame of every source, own then extra.
+    shared : dict, optional
+        A cache of region edges kept across source sets (a part's, over edits), keyed by
+        the sources' topology.
     """
 
     def __init__(self, skeleton: Skeleton, sources: Sequence[Frame], point: int,
@@ -142,7 +145,8 @@ class SurfaceSources:
                  extra_points: np.ndarray | None = None,
                  extra_discs: Sequence[int] = (),
                  video_frames: Sequence[int] | None = None,
-                 extra_attachments: Sequence[tuple[int, np.ndarray]] = ()) -> None:
+                 extra_attachments: Sequence[tuple[int, np.ndarray]] = (),
+                 shared: dict | None = None) -> None:
         if not np.isfinite(threshold) or threshold <= 0:
             raise ParameterError(f"the distortion threshold must be positive, got {threshold!r}")
         if not sources:
@@ -171,6 +175,8 @@ class SurfaceSources:
             more = np.zeros((0, 3)) if not len(extra) else np.asarray(extra_points, float)
             self.points = np.concatenate([np.asarray(points, dtype=np.float64), more])
         self._edges: dict[int, _SourceEdges] = {}
+        self._shared = shared
+        self._region_key = tuple(int(j) for j in self.region)
         self._hops: np.ndarray | None = None
         self._point_weights: dict[int, np.ndarray] = {}
 
@@ -196,7 +202,15 @@ class SurfaceSources:
         return np.concatenate([own, more]).astype(np.int64)
 
     def _region_edges(self, i: int) -> _SourceEdges:
-        """Source ``i``'s skin edges in the region, its bridges, and their lengths (cached)."""
+        """Source ``i``'s skin edges in the region, its bridges, and their lengths (cached;
+        across sources of one topology too, through ``shared``: a source moved rigidly by
+        another position edit shares its frame's faces and weights, :meth:`Frame.moved`,
+        and has the same edges and lengths)."""
+        if i not in self._edges and self._shared is not None:
+            f = self.sources[i]
+            hit = self._shared.get((id(f.faces), id(f.weights), self._region_key))
+            if hit is not None and hit[0] is f.faces and hit[1] is f.weights:
+                self._edges[i] = hit[2]
         if i not in self._edges:
             f = self.sources[i]
             moving = f.weight_on(self.region) > 1e-9
@@ -214,6 +228,9 @@ class SurfaceSources:
                 eb = eb[~np.isin(eb[:, 0] * n + eb[:, 1], e[:, 0] * n + e[:, 1])]
             self._edges[i] = _SourceEdges(e, edge_lengths(f.vertices, e), bridge, eb,
                                           edge_lengths(f.vertices, eb))
+            if self._shared is not None:  # kept with its arrays, so their ids stay theirs
+                self._shared[(id(f.faces), id(f.weights), self._region_key)] = (
+                    f.faces, f.weights, self._edges[i])
         return self._edges[i]
 
     def carried_point(self, i: int, pose: Pose) -> np.ndarray | None:
@@ -262,7 +279,8 @@ class SurfaceSources:
             cut = len(src.bridge_faces)
         rejected = tuple(t[2] for t in tried if t[2] != i)
         vf = self.video_frames
-        return SurfaceFrame(Frame(V, F, W, pose), i, rel, total, rejected, not ok,
+        made = f.moved(V, pose) if F is f.faces else Frame(V, F, W, pose)
+        return SurfaceFrame(made, i, rel, total, rejected, not ok,
                             self.carried_point(i, pose), None if vf is None else vf[i],
                             None if vf is None else tuple(vf[r] for r in rejected),
                             stretch, cut)
