@@ -129,7 +129,7 @@ def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
     """
     mask = np.asarray(mask, dtype=bool)
     faces = np.asarray(faces, dtype=np.int64)
-    keep = mask[faces].all(axis=1)
+    keep = mask[faces[:, 0]] & mask[faces[:, 1]] & mask[faces[:, 2]]  # no (m, 3) temporary
     remap = -np.ones(len(mask), dtype=np.int64)
     remap[mask] = np.arange(int(mask.sum()))
     return np.asarray(vertices)[mask], remap[faces[keep]]
