@@ -20,7 +20,7 @@ per segment, and ``N_i`` of the first contact.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,9 +28,13 @@ import numpy as np
 from data_synth import motions
 from data_synth.capture import placement, record
 from data_synth.performer import make_performer as synth_performer
+from data_synth.scenarios import Separately, _cmu_pair
+from mhvlib.editing.group import GroupResult, edit_group, group_report
+from mhvlib.editing.result import EditParams, physical_params
 from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
-from mhvlib.interest import Interest
-from mhvlib.parts import find_part
+from mhvlib.interest import Interest, find_hand
+from mhvlib.metrics import oscillation_period
+from mhvlib.parts import body_forward, find_part
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
@@ -85,12 +89,10 @@ class GroupScenario:
         return [make_performer(v, list(p), tuple(lat), list(s))
                 for v, p, lat, s in zip(self.videos, self.parts, self.laterals, self.segments)]
 
-    def edit(self, params=None, progress=None):
+    def edit(self, params: EditParams | None = None,
+             progress: Callable[[str], None] | None = None) -> GroupResult:
         """:func:`~mhvlib.editing.group.edit_group` of this scene (default: the physical
         parameters, :func:`~mhvlib.editing.result.physical_params`)."""
-        from mhvlib.editing.group import edit_group
-        from mhvlib.editing.result import physical_params
-
         return edit_group(self.performers(), self.contacts, self.disc_counts,
                           physical_params() if params is None else params,
                           stays=self.stays, kept=self.kept, progress=progress)
@@ -247,7 +249,7 @@ edited."""
 
 
 def cmu_shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: float = 60.0,
-                     step: int = 6, separately=None) -> GroupScenario:
+                     step: int = 6, separately: Separately | None = None) -> GroupScenario:
     """CMU subjects 22 and 23, take 09: A rubs seated B's shoulders with both hands.
 
     Captured together (data/cmu/README.md): the skeletons' hands stay 16-17 cm from B's
@@ -263,10 +265,6 @@ def cmu_shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: flo
     (:func:`mhvlib.parts.body_forward`): B's shoulders are rubbed from behind, wherever
     the partner stood in its own take.
     """
-    from data_synth.scenarios import _cmu_pair
-    from mhvlib.interest import find_hand
-    from mhvlib.parts import body_forward
-
     a, b = _cmu_pair(("22_09", "23_09"), step, resolution, seed, mode, separately)
     end_a = end_b = round(RUB_END_S * a.fps)
     if separately is not None:  # B's frame at 2.2 s of its own (warped) take
@@ -287,15 +285,13 @@ def cmu_shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: flo
         (1,))
 
 
-def rub_report(result, start_s: float = RUB_START_S, stop_s: float = RUB_END_S) -> dict:
+def rub_report(result: GroupResult, start_s: float = RUB_START_S,
+               stop_s: float = RUB_END_S) -> dict:
     """The shoulder rub against its facts (data/cmu/README.md), from a group edit of
     :func:`cmu_shoulder_rub`: per hand, the largest surface gap and penetration over the
     rubbing phase (``start_s`` to ``stop_s`` of the output), and the up-and-down period of
     the hand joint's height there, captured and edited
     (:func:`mhvlib.metrics.oscillation_period`)."""
-    from mhvlib.editing.group import group_report
-    from mhvlib.metrics import oscillation_period
-
     rep = group_report(result)
     a, step = result.videos[0], result.steps[0]
     captured = step.performers[0].video

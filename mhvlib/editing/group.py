@@ -39,9 +39,10 @@ from mhvlib.editing.position import PositionResult, edit_position_contacts
 from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
 from mhvlib.errors import ParameterError, VideoError
-from mhvlib.metrics import pair_metrics, surface_gap
+from mhvlib.metrics import pair_metrics, penetration_depth, surface_gap
+from mhvlib.mhv import MHV
 from mhvlib.queries import QueryCache
-from mhvlib.segmentation import Segment
+from mhvlib.segmentation import Segment, segments_from_boundaries
 from mhvlib.video import Video3D
 
 __all__ = ["GroupResult", "contact_editor", "edit_group", "group_report"]
@@ -261,7 +262,7 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
         given_pos = None
         if role[0] == "edit":
             given_pos = _position_from_contacts(perfs, cons, ends, videos, transforms, timeline,
-                                                given, p)
+                                                given, p, (c, step_perfs[1].parts[0].mhvs[0]))
         others = [v for k, v in videos.items() if k not in (ends[0].performer, ends[1].performer)]
         ed = Editor(step_perfs, Contact((ContactEnd(0), ContactEnd(1)), slides=con.slides), say,
                     role, given_pos,
@@ -292,13 +293,14 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
 
 def _position_from_contacts(perfs: Sequence[Performer], cons: Sequence[Contact],
                             ends: Sequence[ContactEnd], videos: dict, transforms: Sequence,
-                            timeline: Sequence[Segment], given: Sequence, p: EditParams
-                            ) -> PositionResult | None:
+                            timeline: Sequence[Segment], given: Sequence, p: EditParams,
+                            current: tuple[int, MHV]) -> PositionResult | None:
     """Position editing of ``ends[0]``'s performer from every contact it has with
     ``ends[1]``'s (:func:`~mhvlib.editing.position.edit_position_contacts`).  A newcomer
     to a partner edited already, touching a side face whose lateral is a direction,
     comes from that side (``approach``).  None when there is only this one contact and
-    no such side (the Editor's own position editing, the paper's)."""
+    no such side (the Editor's own position editing, the paper's).  ``current``: this
+    contact's index and the partner's first MHV the step built already."""
     mover, partner = ends[0].performer, ends[1].performer
     pairs, approach = [], None
     for c, con in enumerate(cons):
@@ -311,9 +313,13 @@ def _position_from_contacts(perfs: Sequence[Performer], cons: Sequence[Contact],
         pm = perfs[mover].parts[e_m.part]
         pp = perfs[partner].parts[e_p.part]
         if partner in videos:  # edited already: its part's first MHV on the timeline
-            segs = _timeline_segments(given[c], timeline, videos[partner], c)
             lat_p = _turned(pp.lateral, transforms[partner])
-            mhv_p = make_performer(videos[partner], pp.interest, lat_p, [segs[0]]).parts[0].mhvs[0]
+            if c == current[0]:  # this contact's: the step has it
+                mhv_p = current[1]
+            else:
+                segs = _timeline_segments(given[c], timeline, videos[partner], c)
+                mhv_p = make_performer(videos[partner], pp.interest, lat_p,
+                                       [segs[0]]).parts[0].mhvs[0]
         else:
             lat_p, mhv_p = pp.lateral, pp.mhvs[0]
         pairs.append((pm.mhvs[0], mhv_p, fm, fp, pm.lateral, lat_p))
@@ -354,8 +360,6 @@ def _timeline_segments(given: Sequence[int] | None, timeline: Sequence[Segment],
     """A later contact's segments on the timeline: the boundaries given, or the first's."""
     if given is None:
         return tuple(timeline)
-    from mhvlib.segmentation import segments_from_boundaries
-
     try:
         return segments_from_boundaries([int(x) for x in given], len(video))
     except (TypeError, ValueError) as err:
@@ -388,8 +392,6 @@ def group_report(result: GroupResult) -> dict:
                  "slides": res.contact.slides, **m.as_dict(),
                  "surface_gap_every_frame_mm": (np.array(every) * 1e3).round(3).tolist()}
         out.append(entry)
-    from mhvlib.metrics import penetration_depth
-
     pairs = {}
     n = len(result.videos)
     for i in range(n):

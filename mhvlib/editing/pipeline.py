@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -38,6 +39,7 @@ from mhvlib.video import Video3D
 __all__ = ["EditParams", "EditResult", "Editor", "SegmentEdit", "edit_pair", "output_segments"]
 
 STAGES = ("position", "posture", "motion", "surface")
+
 
 class Editor:
     """An edit problem whose stages are cached: re-running only what a change invalidates.
@@ -85,13 +87,11 @@ class Editor:
                  others: Sequence[Video3D] = ()) -> None:
         self._given_position, self.others = position, tuple(others)
         self.performers, self.roles = tuple(performers), tuple(roles)
-        self.contact = Contact(slides=False) if contact is None else Contact(
-            contact.ends, slides=contact.slides)
+        self.contact = Contact() if contact is None else replace(contact, commands=())
         self._ends = resolve_ends(self.performers, self.contact, self.roles, self.others)
         self._say = progress or (lambda _msg: None)
-        self.mhv_seconds = 0.0
+        self.mhv_seconds, self._mhv_reported = 0.0, False
         self._cache: dict = {}
-        self._mhv_reported = False
         self.ran: list[str] = []
 
     @classmethod

@@ -380,30 +380,29 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
     stops = [attached_point(s.skeleton, pose, s.track.bones[-1], s.track.local[-1])
              for s, pose in zip(sides, post.ends)]
     slide = n if (slides and cmd.is_continuous) else None  # close along the normal only
+    onto = slide is not None and roles[1] == "kept"  # and onto the kept surface
     if cmd.uses_end:  # the end frame touches: the points meet, half way or at the one staying
-        stops = _slid_onto_kept(ends, gens, roles, meeting_points(stops, shares, slide), slide,
-                                tracks[-1].n_discs - 1)
+        stops = meeting_points(stops, shares, slide)
+        if onto:
+            stops[0] = _onto_kept(ends[1], gens[1], stops[0], tracks[1].n_discs - 1)
     if prev is None and cmd.uses_start:
-        starts = _slid_onto_kept(ends, gens, roles, meeting_points(starts, shares, slide),
-                                 slide, 0)
+        starts = meeting_points(starts, shares, slide)
+        if onto:
+            starts[0] = _onto_kept(ends[1], gens[1], starts[0], 0)
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
                         tuple(sides), faced, mismatch, shares, tuple(roles), slide is not None)
 
 
-def _slid_onto_kept(ends: Sequence[End], gens: Sequence[SurfaceSources], roles: Sequence[str],
-                    points: list[np.ndarray], slide: np.ndarray | None, disc: int
-                    ) -> list[np.ndarray]:
-    """A sliding contact with a kept second end: the first end's meeting point (slid along
-    the normal) put on the kept end's interest surface at that disc, which a plane along
-    the normal only approximates on a round shoulder (§5.7): the surface point nearest
-    it.  Otherwise as given.  **Decision**: the nearest point, not the one along the
-    normal (which keeps a rub's motion across the normal exactly): on the CMU shoulder
-    rub the line along the pair normal met the shoulder far from the hand or missed it,
-    and the hands ended up to 15 cm off the shoulders, against 1 mm with the nearest."""
-    if slide is None or roles[1] != "kept":
-        return points
-    return [_on_interest(ends[1], gens[1].sources[disc], points[0]), points[1]]
+def _onto_kept(kept: End, gens: SurfaceSources, point: np.ndarray, disc: int) -> np.ndarray:
+    """A sliding end's meeting point (slid along the normal) put on the kept end's interest
+    surface at ``disc``, which a plane along the normal only approximates on a round
+    shoulder (§5.7): the surface point nearest it.  **Decision**: the nearest point, not the
+    one along the normal (which keeps a rub's motion across the normal exactly): on the CMU
+    shoulder rub the line along the pair normal met the shoulder far from the hand or
+    missed it, and the hands ended up to 15 cm off the shoulders, against 1 mm with the
+    nearest point."""
+    return _on_interest(kept, gens.sources[disc], point)
 
 
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
@@ -554,8 +553,7 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
             targets = meeting_points(targets, st.shares, st.normal)
             if st.roles[1] == "kept":  # and onto the kept surface, disc by disc, smoothly
                 def onto(path: np.ndarray) -> np.ndarray:
-                    return np.array([_slid_onto_kept(ends, st.gens, st.roles,
-                                                     [q, targets[1][j]], st.normal, j)[0]
+                    return np.array([_onto_kept(ends[1], st.gens[1], q, j)
                                      for j, q in enumerate(path)])
 
                 targets[0] = onto(smooth_path(onto(targets[0])))

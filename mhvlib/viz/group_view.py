@@ -49,7 +49,7 @@ def group_strip(result: GroupResult, n: int = 5, frames=None, **kwargs) -> np.nd
                 if not c.is_continuous:
                     picks.add(int(s.start + c.touching_disc(s.n_frames)))
         frames = sorted(picks)
-    inputs = [step_input for step_input in _inputs(result)]
+    inputs = _inputs(result)
     k = len(result.videos)
     top = frame_strip(inputs, [[f] * k for f in frames], highlight=group_masks(result, inputs),
                       labels=[f"as captured, frame {f}" for f in frames], **kwargs)
