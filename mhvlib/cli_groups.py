@@ -40,9 +40,8 @@ def reproduce_group(key: str, out: Path, overwrite: bool, resolution: float | No
     """Edit the group scene ``key`` and write its folder; returns its report."""
     from data_synth import groups  # the command line (cli, cli_groups) alone reaches data_synth
     from data_synth.scenarios import Separately
-    from mhvlib.editing.group import group_report
+    from mhvlib.editing.group import group_report, group_verdicts
     from mhvlib.io import atomic_folder
-    from mhvlib.verdict import verdict
 
     t0 = time.perf_counter()
     name = GROUP_SCENES[key]
@@ -60,10 +59,7 @@ def reproduce_group(key: str, out: Path, overwrite: bool, resolution: float | No
     t = time.perf_counter()
     rep = groups.rub_report(result) if name == "cmu_shoulder_rub" else {
         "group": group_report(result)}
-    verdicts = []
-    for step, c in zip(result.steps, rep["group"]["contacts"]):
-        after = {k: c[k] for k in ("max_surface_gap_mm", "max_penetration_mm")}
-        verdicts.append(verdict(step, {"after": after}).as_dict())
+    verdicts = [v.as_dict() for v in group_verdicts(result, rep["group"])]
     report = {"experiment": sc.name, "description": sc.description, **rep,
               "verdicts": verdicts, "passed": all(v["passed"] for v in verdicts),
               "inputs": [{"name": v.name, "frames": len(v), "fps": v.fps,

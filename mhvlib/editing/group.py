@@ -43,9 +43,10 @@ from mhvlib.metrics import pair_metrics, penetration_depth, surface_gap
 from mhvlib.mhv import MHV
 from mhvlib.queries import QueryCache
 from mhvlib.segmentation import Segment, segments_from_boundaries
+from mhvlib.verdict import Verdict, verdict
 from mhvlib.video import Video3D
 
-__all__ = ["GroupResult", "contact_editor", "edit_group", "group_report"]
+__all__ = ["GroupResult", "contact_editor", "edit_group", "group_report", "group_verdicts"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -402,3 +403,14 @@ def group_report(result: GroupResult) -> dict:
     return {"contacts": out, "pairs_penetration_mm": pairs,
             "total_frames": result.n_output_frames,
             "runtime_s": {k: round(v, 3) for k, v in result.runtime_s.items()}}
+
+
+def group_verdicts(result: GroupResult, report: dict | None = None) -> list[Verdict]:
+    """Whether each contact of a group edit is good (:func:`mhvlib.verdict.verdict` per step),
+    its surfaces judged on the final videos (``report``: :func:`group_report`'s, made when
+    not given), the rest (joint change, distortion, timing, feet, jerk) on the step's own
+    edit."""
+    report = group_report(result) if report is None else report
+    return [verdict(step, {"after": {k: c[k] for k in ("max_surface_gap_mm",
+                                                          "max_penetration_mm")}})
+            for step, c in zip(result.steps, report["contacts"])]

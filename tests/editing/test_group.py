@@ -11,7 +11,7 @@ from data_synth.groups import (
     three_way_high_five,
     two_handed_handshake,
 )
-from mhvlib.editing.group import contact_editor, edit_group, group_report
+from mhvlib.editing.group import contact_editor, edit_group, group_report, group_verdicts
 from mhvlib.editing.motion import smooth_path, time_discs, timed_targets
 from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.position import unmoved
@@ -146,9 +146,7 @@ def test_a_two_handed_handshake_covers_the_shake_without_undoing_it():
     before, after = r.steps[1].performers[0].video, r.videos[0]
     j = after.skeleton.index("r_elbow")
     np.testing.assert_allclose(after.rotations[:, j], before.rotations[:, j])
-    assert all(verdict(s, {"after": {k: c[k] for k in ("max_surface_gap_mm",
-                                                          "max_penetration_mm")}}).passed
-               for s, c in zip(r.steps, rep["contacts"]))
+    assert all(v.passed for v in group_verdicts(r, rep))
 
 
 @pytest.fixture(scope="module")
