@@ -25,7 +25,7 @@ test: lint
 
 bench: $(BIN)/.installed
 	$(BIN)/python -m pip install --quiet -e ".[bench]"
-	$(BIN)/python -m benchmarks --json benchmarks/last.json
+	$(BIN)/python -m benchmarks --film --json benchmarks/last.json
 
 clean:
 	rm -rf $(VENV) $(OUT)

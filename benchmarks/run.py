@@ -444,6 +444,38 @@ def bench_long(frames: int = 1000) -> None:
         f"{r.contact_gap.max() * 1000:.2f} mm")
 
 
+def _film(resolution: float, scale: int) -> dict:
+    """One run of :mod:`benchmarks.film` in a process of its own (its peak memory alone)."""
+    import subprocess
+
+    out = subprocess.run([sys.executable, "-m", "benchmarks.film", str(resolution), str(scale)],
+                         check=True, capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def bench_film() -> None:
+    """A take at film resolution (about 100k vertices, 300 frames a performer), edited whole,
+    against a quarter of its frames and a quarter of its vertices: time and peak memory."""
+    full = _film(345.0, 13)
+    frames = _film(345.0, 3)
+    vertices = _film(172.0, 13)
+    size = full["frames_out"] * full["vertices"]
+    stages = ", ".join(f"{k} {v:.1f}" for k, v in full["stages_s"].items())
+    row(f"film take: {full['vertices'] // 1000}k vertices, {'+'.join(map(str, full['frames_in']))}"
+        f" frames -> {full['frames_out']}", full["edit_s"], None, "<= 2 GB peak",
+        full["peak_mb"] <= 2048,
+        f"peak {full['peak_mb']} MB (the two inputs' positions {full['input_positions_mb']:.0f}"
+        f" MB, {full['peak_after_capture_mb']} MB after capture); stages (s): {stages}; "
+        f"max gap {full['max_gap_mm']:.2f} mm; capture {full['capture_s']:.0f} s")
+    for small, what in ((frames, "frames"), (vertices, "vertices")):
+        ratio = size / (small["frames_out"] * small["vertices"])
+        growth = (full["edit_s"] / small["edit_s"]) / ratio
+        row(f"  scaling in {what}: {small['frames_out']} x {small['vertices'] // 1000}k -> "
+            f"{full['frames_out']} x {full['vertices'] // 1000}k", full["edit_s"], growth,
+            "time ratio / size ratio <= 1.1", growth <= 1.1,
+            f"{small['edit_s']:.1f} s, peak {small['peak_mb']} MB")
+
+
 def peak_memory_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
@@ -455,6 +487,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--compare", help="a JSON of an earlier run: print time ratios to it")
     p.add_argument("--long", action="store_true",
                    help="also edit a 1000-frame take and report peak memory (~2 minutes)")
+    p.add_argument("--film", action="store_true",
+                   help="also edit a take of 100k vertices x 300 frames, in processes of their "
+                        "own, with its scaling and peak memory (~2 minutes)")
     args = p.parse_args(argv)
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     repeat = 3 if args.quick else 7
@@ -473,6 +508,8 @@ def main(argv: list[str] | None = None) -> int:
         bench_reproduce()
     if args.long:
         bench_long()
+    if args.film:
+        bench_film()
     print(f"peak memory {peak_memory_mb():.0f} MB; whole run {time.perf_counter() - t0:.0f} s")
     if args.json:
         Path(args.json).write_text(json.dumps({"rows": ROWS, "peak_memory_mb": peak_memory_mb()},

@@ -112,8 +112,9 @@ def record(
         rest = transform_pose(sk, sk.rest_pose(), T)
         V0, F0 = mesh_body(performer.body, sk, rest, spacing)
         W0 = skin_weights(performer.body, sk, rest, V0)
+        template = Frame(V0, F0, W0, rest)  # every frame shares its faces and weights
         for p in poses:
-            frames.append(Frame(skin_between(sk, V0, W0, rest, p), F0, W0, p))
+            frames.append(template.moved(skin_between(sk, V0, W0, rest, p), p))
     else:
         for p in poses:
             V, F = mesh_body(performer.body, sk, p, spacing, offset=rng.random(3))

@@ -18,7 +18,7 @@ from mhvlib._checks import float_array
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose
 from mhvlib.skinning import skin_between
-from mhvlib.video import Frame, Video3D
+from mhvlib.video import Video3D
 
 __all__ = ["resample_poses", "resample_times", "resample_video"]
 
@@ -114,5 +114,5 @@ def resample_video(video: Video3D, fps: float) -> Video3D:
         src = video.frames[min(round(t * video.fps), len(video) - 1)]
         pose = Pose(r, q)
         V = skin_between(video.skeleton, src.vertices, src.weights, src.pose, pose)
-        frames.append(Frame(V, src.faces, src.weights, pose))
+        frames.append(src.moved(V, pose))  # the source frame's faces and weights, shared
     return Video3D(tuple(frames), video.skeleton, float(fps), f"{video.name} @ {fps:g} fps")

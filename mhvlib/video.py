@@ -130,6 +130,17 @@ class Frame:
         object.__setattr__(out, "pose", pose)
         return out
 
+    def like(self, vertices: np.ndarray, faces: np.ndarray, weights: object, pose: Pose
+             ) -> Frame:
+        """A frame of ``(vertices, faces, weights, pose)`` that shares this frame's faces and
+        weights when they are equal to them (a rigged mesh's take read frame by frame: one
+        copy of its topology, not one per frame), else a new :class:`Frame`, checked."""
+        F = np.asarray(faces)
+        if (len(vertices) == self.n_vertices and F.shape == self.faces.shape
+                and np.array_equal(F, self.faces) and _same_weights(weights, self.weights)):
+            return self.moved(vertices, pose)
+        return Frame(vertices, faces, weights, pose)
+
     @property
     def n_vertices(self) -> int:
         return self.vertices.shape[0]
@@ -150,6 +161,18 @@ class Frame:
         sel = np.zeros(self.weights.shape[1])
         sel[np.asarray(joints, dtype=np.int64)] = 1.0
         return self.weights @ sel
+
+
+def _same_weights(weights: object, W: sp.csr_array) -> bool:
+    """Whether ``weights`` (dense or sparse) hold exactly the stored weights ``W``."""
+    if sp.issparse(weights):
+        other = sp.csr_array(weights)
+        other.sum_duplicates()
+        return (other.shape == W.shape and np.array_equal(other.indptr, W.indptr)
+                and np.array_equal(other.indices, W.indices)
+                and np.array_equal(other.data, W.data))
+    dense = np.asarray(weights)
+    return dense.shape == W.shape and np.array_equal(dense, W.toarray())
 
 
 def transform_pose(skeleton: Skeleton, pose: Pose, T: np.ndarray) -> Pose:

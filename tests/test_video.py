@@ -47,6 +47,23 @@ def test_a_moved_frame_shares_its_topology_and_checks_its_vertices(chain):
     assert all(a.faces is b.faces for a, b in zip(video.frames, moved.frames))
 
 
+def test_a_frame_like_another_shares_equal_faces_and_weights_only(chain):
+    f = _frame(chain)
+    pose = Pose(np.array([0.5, 0, 0]), np.zeros((4, 3)))
+    same = f.like(V + 0.5, F.copy(), f.weights.toarray(), pose)  # equal, not the same arrays
+    assert same.faces is f.faces and same.weights is f.weights
+    np.testing.assert_array_equal(same.vertices, V + 0.5)
+    assert f.like(V, F.copy(), f.weights.copy(), pose).weights is f.weights  # sparse too
+    other = f.like(V, F[:, [0, 2, 1]], f.weights, pose)  # the faces turned: its own, checked
+    assert other.faces is not f.faces
+    np.testing.assert_array_equal(other.faces, F[:, [0, 2, 1]])
+    W = np.zeros((4, 4))
+    W[:, 2] = 1.0
+    assert f.like(V, F, W, pose).weights is not f.weights
+    with pytest.raises(GeometryError, match="sum to"):
+        f.like(V, F, W * 0.5, pose)  # not equal: checked as a new frame
+
+
 def test_frame_rejects_faces_out_of_range_and_degenerate(chain):
     with pytest.raises(GeometryError, match="outside"):
         _frame(chain, faces=np.array([[0, 1, 7]]))

@@ -172,7 +172,8 @@ def load_video(folder: str | os.PathLike) -> Video3D:
             try:
                 W = weights[key] if version == 1 else _csr(weights, key, len(V),
                                                                len(skeleton.names))
-                frames.append(Frame(V, F, W, Pose(t[i], r[i])))
+                pose = Pose(t[i], r[i])  # a take of one topology keeps one copy of it
+                frames.append(frames[-1].like(V, F, W, pose) if frames else Frame(V, F, W, pose))
             except MHVError as exc:
                 raise FormatError(f"frame {i} ({folder / rel}): {exc}") from None
         return Video3D(tuple(frames), skeleton, fps, name)

@@ -150,7 +150,7 @@ def read_mesh_sequence(folder: str | os.PathLike, poses: BVHMotion | str | os.Pa
             wpath = path.with_suffix(".weights.npy")
             W = np.load(wpath, allow_pickle=False) if wpath.is_file() else bone_weights(
                 sk, pose, V)
-            frames.append(Frame(V, F, W, pose))
+            frames.append(frames[-1].like(V, F, W, pose) if frames else Frame(V, F, W, pose))
         except (OSError, ValueError) as exc:
             raise FormatError(f"{path}: its weights cannot be read ({exc})") from None
         except MHVError as exc:

@@ -28,6 +28,20 @@ def test_round_trip_is_exact(high_five_low, tmp_path):
     _assert_same_video(v, load_video(tmp_path / "v"))
 
 
+def test_a_take_of_one_topology_is_read_back_with_one_copy_of_it(tmp_path):
+    from data_synth import motions
+    from data_synth.capture import record
+    from data_synth.performer import make_performer
+
+    p = make_performer(1.7)
+    v = record(p, motions.punch(p.skeleton), mode="template", resolution=30.0)
+    save_video(v, tmp_path / "t")
+    back = load_video(tmp_path / "t")
+    _assert_same_video(v, back)
+    first = back.frames[0]
+    assert all(f.faces is first.faces and f.weights is first.weights for f in back.frames)
+
+
 def test_weights_are_stored_sparse_and_version_1_folders_still_read(high_five_low, tmp_path):
     """Version 2 stores each frame's CSR arrays; version 1's dense arrays are still read."""
     v = high_five_low.a

@@ -54,6 +54,8 @@ def test_template_mode_has_one_topology():
     v = record(p, motions.punch(p.skeleton), mode="template", resolution=LOW_RES)
     assert len(np.unique(v.vertex_counts())) == 1
     assert all(np.array_equal(f.faces, v.frames[0].faces) for f in v)
+    # one copy of the faces and weights for the whole take, not one per frame
+    assert all(f.faces is v.frames[0].faces and f.weights is v.frames[0].weights for f in v)
 
 
 def test_same_seed_same_data_other_seed_other_data():
