@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from data_synth.anthropometry import ARM_ABDUCTION, WINTER, rest_joint_positions
+from mhvlib._arrays import row_norms
 from mhvlib.meshing import Grid, contour
 from mhvlib.skeleton import Pose, Skeleton
 
@@ -132,17 +133,17 @@ def _sdf_local(prim: Primitive, q: np.ndarray) -> np.ndarray:
         ba = b - a
         qa = q - a
         h = np.clip(qa @ ba / max(ba @ ba, 1e-18), 0.0, 1.0)
-        return np.linalg.norm(qa - h[:, None] * ba, axis=1) - prim.radius
+        return row_norms(qa - h[:, None] * ba) - prim.radius
     if prim.kind == ELLIPSOID:
         r = np.asarray(prim.b)
         p = q - a
-        k0 = np.linalg.norm(p / r, axis=1)
-        k1 = np.maximum(np.linalg.norm(p / (r * r), axis=1), 1e-12)
+        k0 = row_norms(p / r)
+        k1 = np.maximum(row_norms(p / (r * r)), 1e-12)
         return k0 * (k0 - 1.0) / k1
     R = np.asarray(prim.rotation)
     p = np.abs((q - a) @ R) - np.asarray(prim.b)
-    outside = np.linalg.norm(np.maximum(p, 0.0), axis=1)
-    inside = np.minimum(p.max(axis=1), 0.0)
+    outside = row_norms(np.maximum(p, 0.0))
+    inside = np.minimum(np.maximum(np.maximum(p[:, 0], p[:, 1]), p[:, 2]), 0.0)
     return outside + inside - prim.radius
 
 

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib._arrays import row_norms
 from mhvlib.editing.result import EditResult
 from mhvlib.editing.scene import laterals
 from mhvlib.editing.track import contact_track
@@ -142,7 +143,7 @@ def surface_gap(a: Frame, b: Frame, mask_a: np.ndarray, mask_b: np.ndarray,
 
 
 def _longest(V: np.ndarray, e: np.ndarray) -> float:
-    return float(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1).max())
+    return float(row_norms(V[e[:, 0]] - V[e[:, 1]]).max())
 
 
 def segment_distances(p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray

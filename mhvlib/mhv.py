@@ -28,7 +28,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.spatial import cKDTree
 
+from mhvlib._arrays import bounds
 from mhvlib._checks import float_array, frozen
+from mhvlib._kernels import in_box
 from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.interest import Interest
 from mhvlib.meshing import Grid, contour, submesh
@@ -602,7 +604,8 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
     allV = np.concatenate(mhv.volumes)
     margin = delta + 3 * spacing
     far = 4 * margin
-    lo, hi = allV.min(0) - margin, allV.max(0) + margin
+    lo, hi = bounds(allV)
+    lo, hi = lo - margin, hi + margin
     if near is not None:
         P, pad = near
         lo, hi = np.maximum(lo, P.min(axis=0) - pad), np.minimum(hi, P.max(axis=0) + pad)
@@ -610,9 +613,12 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
     grid = Grid(lo, hi, spacing, far)
     reach = _band_reach(spacing, dilation)
     for V, F in zip(mhv.volumes, mhv.volume_faces):
-        if len(F) == 0 or np.any(V.min(0) - margin > hi) or np.any(V.max(0) + margin < lo):
+        if len(F) == 0:
             continue
-        sl, Q = grid.block(V.min(0) - margin, V.max(0) + margin)
+        vlo, vhi = bounds(V)
+        if np.any(vlo - margin > hi) or np.any(vhi + margin < lo):
+            continue
+        sl, Q = grid.block(vlo - margin, vhi + margin)
         only = None if near is None else np.isfinite(
             tree.query(Q, distance_upper_bound=pad)[0])
         if not len(Q) or (only is not None and not only.any()):
@@ -660,7 +666,7 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     band[tuple(cells.T)] = True
     band = binary_dilation(band, iterations=reach)
     band = band[reach:-reach, reach:-reach, reach:-reach].ravel()
-    box = np.all((Q >= V.min(axis=0)) & (Q <= V.max(axis=0)), axis=1)
+    box = in_box(Q, *bounds(V))
     if only is not None:
         box &= only
         band &= only

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib._arrays import row_sums
 from mhvlib._checks import float_array
 from mhvlib._kernels import faces_touching
 from mhvlib.errors import ParameterError
@@ -241,7 +242,7 @@ def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: floa
     import igl
 
     point = np.asarray(point, dtype=np.float64)
-    close = np.sum((V - point) ** 2, axis=1) <= (radius + reach) ** 2
+    close = row_sums((V - point) ** 2) <= (radius + reach) ** 2
     sel = F[faces_touching(F, close)] if close.any() else F
     _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
     T = V[sel]

@@ -21,6 +21,7 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial import cKDTree
 
+from mhvlib._arrays import bounds
 from mhvlib._checks import float_array, int_array
 from mhvlib._kernels import faces_touching, in_box, signed_volume
 from mhvlib.errors import GeometryError
@@ -75,7 +76,7 @@ class MeshQuery:
     @cached_property
     def box(self) -> tuple[np.ndarray, np.ndarray]:
         """The mesh's bounding box corners ``(3,), (3,)``."""
-        return self.vertices.min(0), self.vertices.max(0)
+        return bounds(self.vertices)
 
     def near_box(self, points: np.ndarray, margin: float) -> np.ndarray:
         """``(k,) bool``: points within ``margin`` of the bounding box (the rest cannot touch)."""
@@ -111,7 +112,8 @@ class MeshQuery:
         if "tree" in self.__dict__ or 10 * len(P) > len(self.vertices):
             return self.tree.squared_distance(self.vertices, self.faces, P)
         r = float(self.vertex_tree.query(P)[0].max()) + self.longest_edge
-        close = in_box(self.vertices, P.min(axis=0) - r, P.max(axis=0) + r)
+        lo, hi = bounds(P)
+        close = in_box(self.vertices, lo - r, hi + r)
         sel = np.flatnonzero(faces_touching(self.faces, close))
         d2, i, c = igl.point_mesh_squared_distance(P, self.vertices, self.faces[sel])
         return d2, sel[i], c

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from mhvlib._arrays import row_norms
 from mhvlib._checks import float_array, int_array
 from mhvlib._kernels import skin_csr, skin_dense
 from mhvlib.errors import GeometryError
@@ -118,7 +119,7 @@ def edge_lengths(vertices: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """Length of every edge, ``(E,) float64``, for ``vertices (n, 3)`` and ``edges (E, 2)``."""
     V = np.asarray(vertices, dtype=np.float64)
     e = np.asarray(edges, dtype=np.int64)
-    return np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1)
+    return row_norms(V[e[:, 0]] - V[e[:, 1]])
 
 
 def length_distortion(before: np.ndarray, after: np.ndarray) -> tuple[float, float]:

@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "mhvlib"
 
 LAYERS = {
-    0: ("errors", "_checks", "transforms", "meshing", "naming", "_kernels"),
+    0: ("errors", "_checks", "transforms", "meshing", "naming", "_kernels", "_arrays"),
     1: ("skeleton",),
     2: ("skinning", "video", "ik", "interest", "resample", "queries", "bridges"),
     3: ("segmentation", "io", "physical", "parts"),

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib._arrays import bounds
 from mhvlib.errors import ParameterError
 from mhvlib.queries import orientation
 from mhvlib.skeleton import Skeleton
@@ -79,14 +80,16 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     inside = np.zeros(len(points), dtype=bool)
     if not len(points):
         return inside, frame.faces[:0]
-    box = in_box(frame.vertices, points.min(0) - reach, points.max(0) + reach)
+    lo, hi = bounds(points)
+    box = in_box(frame.vertices, lo - reach, hi + reach)
     if not box.any():
         return inside, frame.faces[:0]
     d, _ = cKDTree(frame.vertices[box]).query(points, distance_upper_bound=reach)
     near = np.flatnonzero(np.isfinite(d))
     if not len(near):
         return inside, frame.faces[:0]
-    lo, hi = points[near].min(0) - reach, points[near].max(0) + reach
+    lo, hi = bounds(points[near])
+    lo, hi = lo - reach, hi + reach
     patch = frame.faces[faces_touching(frame.faces, in_box(frame.vertices, lo, hi))]
     w = (igl.fast_winding_number(frame.vertices, patch, points[near])
          * orientation(frame.vertices, frame.faces))
@@ -178,7 +181,8 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
 
     def deepest_inside(k: int, q: Frame):  # end k's deepest movable vertex inside q
         p = frames[k]
-        lo, hi = q.vertices.min(0) - tolerance, q.vertices.max(0) + tolerance
+        lo, hi = bounds(q.vertices)
+        lo, hi = lo - tolerance, hi + tolerance
         cand = np.flatnonzero(np.asarray(movable[k]) & in_box(p.vertices, lo, hi))
         if not len(cand):
             return None

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mhvlib._arrays import bounds
 from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
@@ -98,9 +99,8 @@ def _bounds(videos: Sequence[Video3D], indices: Sequence[Sequence[int]]) -> np.n
     hi = np.full(3, -np.inf)
     for v, idx in zip(videos, indices):
         for i in idx:
-            V = v.frames[i].vertices
-            lo = np.minimum(lo, V.min(0))
-            hi = np.maximum(hi, V.max(0))
+            vlo, vhi = bounds(v.frames[i].vertices)
+            lo, hi = np.minimum(lo, vlo), np.maximum(hi, vhi)
     return np.stack([lo, hi])
 
 
