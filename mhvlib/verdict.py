@@ -50,7 +50,9 @@ class Thresholds:
         How far a foot of the edit may go under the input's floor (its lowest foot).
     boundary_jerk_ratio : float, default: 1
         The interest point's largest acceleration change at a segment boundary
-        over the largest inside the segments.
+        over the largest inside the segments; or the input's own ratio at its segment
+        boundaries where that is larger (a capture that stops hard where a hand lands:
+        the edit keeps what the performer did, it does not add it).
     """
 
     contact_gap_mm: float = 5.0
@@ -242,9 +244,18 @@ def verdict(result: EditResult, report: dict | None = None,
     checks.append(Check("feet above floor", depth, t.below_floor_mm, "mm",
                         depth <= t.below_floor_mm,
                         f"{low['performer']}: the lowest foot against the input's floor"))
-    ratios = [j["interest"]["at_boundaries_mm"] / max(j["interest"]["inside_mm"], 1e-9)
-              for j in jerk]
-    checks.append(Check("boundary jerk", max(ratios, default=0.0), t.boundary_jerk_ratio,
-                        "x inside", max(ratios, default=0.0) <= t.boundary_jerk_ratio,
-                        "acceleration change where segments meet, against inside them"))
+    def ratio(j: dict, prefix: str = "") -> float:
+        return j["interest"][f"{prefix}at_boundaries_mm"] / max(
+            j["interest"][f"{prefix}inside_mm"], 1e-9)
+
+    # per performer, its limit: the threshold, or what its own capture does at its boundaries
+    limits = [max(t.boundary_jerk_ratio, ratio(j, "input_")) if "input_inside_mm" in
+              j["interest"] else t.boundary_jerk_ratio for j in jerk]
+    worst = max(range(len(jerk)), key=lambda k: ratio(jerk[k]) - limits[k], default=None)
+    value = 0.0 if worst is None else ratio(jerk[worst])
+    limit = t.boundary_jerk_ratio if worst is None else limits[worst]
+    own = "" if worst is None or limit <= t.boundary_jerk_ratio else (
+        f"; {jerk[worst]['performer']}'s input itself does {limit:.3g}x at its boundaries")
+    checks.append(Check("boundary jerk", value, limit, "x inside", value <= limit + 1e-12,
+                        "acceleration change where segments meet, against inside them" + own))
     return Verdict(tuple(checks), boundary_warnings(result.commands), tuple(notes))

@@ -93,3 +93,29 @@ def test_one_lateral_vector_for_both_hands_is_refused_or_still_meets_on_the_hand
     for k, video in enumerate(r.videos):
         wrist = video.skeleton.index(r.interests[k].palm_bone)
         assert all(set(e.ends[k].track.bones.tolist()) == {wrist} for e in r.segment_edits)
+
+
+def _with_jerk(report: dict, at: float, inside: float, input_at: float, input_inside: float):
+    phys = {k: list(v) for k, v in report["physical"].items()}
+    phys["boundary_jerk_mm_per_frame2"] = [
+        {**j, "interest": {"at_boundaries_mm": at, "inside_mm": inside,
+                           "input_at_boundaries_mm": input_at, "input_inside_mm": input_inside}}
+        for j in phys["boundary_jerk_mm_per_frame2"]]
+    return {**report, "physical": phys}
+
+
+def test_a_jerk_where_segments_meet_fails_unless_the_capture_itself_does_it(handshake_edit):
+    """A hand stopping hard where it lands is the performer's, not the edit's: the limit is
+    the input's own ratio at its segment boundaries where that is above the threshold."""
+    report = edit_report(handshake_edit)
+
+    def jerk(rep):
+        return next(c for c in verdict(handshake_edit, rep).checks if c.name == "boundary jerk")
+
+    added = jerk(_with_jerk(report, 12.0, 10.0, 5.0, 10.0))  # the edit jerks, the input not
+    assert not added.passed and added.value == pytest.approx(1.2) and added.threshold == 1.0
+    kept = jerk(_with_jerk(report, 10.6, 10.0, 10.8, 10.0))  # the capture's own hard stop
+    assert kept.passed and kept.threshold == pytest.approx(1.08)
+    assert "input itself does 1.08x" in kept.detail
+    more = jerk(_with_jerk(report, 13.0, 10.0, 10.8, 10.0))  # more than the capture did
+    assert not more.passed and more.threshold == pytest.approx(1.08)

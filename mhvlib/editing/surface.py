@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib._arrays import row_sums
 from mhvlib._kernels import faces_touching
 from mhvlib.bridges import bridge_faces, cut_bridges, tree_hops
 from mhvlib.errors import ParameterError
@@ -239,7 +240,7 @@ class SurfaceSources:
             return None
         f = self.sources[i]
         if i not in self._point_weights:
-            nearest = int(np.argmin(np.sum((f.vertices - self.points[i]) ** 2, axis=1)))
+            nearest = int(np.argmin(row_sums((f.vertices - self.points[i]) ** 2)))
             self._point_weights[i] = f.weights[nearest:nearest + 1]
         M = relative_transforms(self.skeleton, f.pose, pose)
         return skin(self.points[i][None], self._point_weights[i], M)[0]
