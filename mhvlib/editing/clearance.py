@@ -27,9 +27,12 @@ IK runs again on the moved targets and the frame is re-meshed, up to
 ``EditParams.clearance_iter`` times, until no movable vertex is deeper than
 ``EditParams.clearance`` inside the other; then the last move is bisected back
 towards where the two still passed through, keeping the closest targets that
-clear (:func:`clear_frames`), so the surfaces end touching rather than apart.
-Parts IK cannot move (a torso in a torso) are left, and the verdict reports
-them.
+clear (:func:`clear_frames`), so the surfaces end touching rather than apart.  Where
+the ends must touch at every disc and the rounds walked them sideways apart (a hand laid
+at its captured angle on a rounded shoulder, whose way out turns from round to round),
+:func:`settle` brings the two interest surfaces back together along their closest
+approach, as far as they stay clear.  Parts IK cannot move (a torso in a torso) are left,
+and the verdict reports them.
 """
 
 from __future__ import annotations
@@ -45,8 +48,8 @@ from mhvlib.queries import orientation
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame
 
-__all__ = ["NORMAL_ANGLE_DEG", "Push", "clear_frames", "movable_vertices", "points_inside",
-           "pushes"]
+__all__ = ["NORMAL_ANGLE_DEG", "Push", "clear_frames", "closest_approach", "movable_vertices",
+           "points_inside", "pushes", "settle"]
 
 
 def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
@@ -242,7 +245,8 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                  redo: Callable[[int, np.ndarray], tuple], tolerance: float = 1e-3,
                  iterations: int = 3, refine: int = 5, normal: np.ndarray | None = None,
                  normal_angle: float = NORMAL_ANGLE_DEG, shares: Sequence[float] = (0.5, 0.5),
-                 others: Sequence[Frame] = ()) -> tuple[list[tuple], list[np.ndarray], float]:
+                 others: Sequence[Frame] = (), touch: bool = False
+                 ) -> tuple[list[tuple], list[np.ndarray], float]:
     """Move the contact targets and redo the frames until the two clear (module doc).
 
     Parameters
@@ -275,6 +279,10 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
         See :func:`pushes`.
     others : sequence of Frame, optional
         Third bodies at this instant, see :func:`pushes`.
+    touch : bool, default: False
+        The two must touch here (every disc of a sliding contact): interest surfaces left
+        apart by the rounds are brought back together as far as they stay clear
+        (:func:`settle`).
 
     Returns
     -------
@@ -319,7 +327,7 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
             # stuck: parts caught on both sides of the other (fingers round a hand) only
             # swap sides along each way out; apart along the normal frees both
             again = clear_frames(*given, masks, redo, tolerance, iterations, refine, normal,
-                                 180.0, shares, others)
+                                 180.0, shares, others, touch)
             if again[2] < push.depth:
                 return again
     if last is not None and push.depth <= tolerance:
@@ -337,4 +345,103 @@ def clear_frames(made: Sequence[tuple], targets: Sequence[np.ndarray],
                 hi, made, targets, push = mid, trial, mid, p
             else:
                 lo = mid
+    if touch:
+        made, targets, settled = settle(made, targets, masks, redo, test, shares, tolerance)
+        push = push if settled is None else settled
     return made, targets, float(push.depth)
+
+
+def closest_approach(frames: Sequence[Frame], interest: Sequence[np.ndarray]
+                     ) -> tuple[float, np.ndarray]:
+    """How far apart two interest volumes' surfaces are, and which way they would meet.
+
+    The closest distance from either's interest vertices to the other's interest faces
+    (the faces with every corner in it), and the unit direction from end 0's closest
+    point towards end 1's.
+
+    Parameters
+    ----------
+    frames : (Frame, Frame)
+    interest : ((n_0,) bool, (n_1,) bool)
+
+    Returns
+    -------
+    gap : float
+        Metres; ``inf`` when a volume has no vertex or no face.
+    direction : (3,) float64
+        Zero when the two touch at a point (gap 0) or are out of reach.
+    """
+    import igl
+
+    best, u = np.inf, np.zeros(3)
+    for k in (0, 1):
+        p, q = frames[k], frames[1 - k]
+        P = p.vertices[np.asarray(interest[k], bool)]
+        mask = np.asarray(interest[1 - k], bool)
+        F = q.faces[mask[q.faces].all(axis=1)]
+        if not len(P) or not len(F):
+            return np.inf, np.zeros(3)
+        d2, _, C = igl.point_mesh_squared_distance(P, q.vertices, F)
+        i = int(np.argmin(d2))
+        d = float(np.sqrt(d2[i]))
+        if d < best:
+            best = d
+            way = C[i] - P[i]  # from end k's point to the other's
+            u = (way / d if d > 0 else np.zeros(3)) * (1.0 if k == 0 else -1.0)
+    return best, u
+
+
+def settle(made: Sequence[tuple], targets: Sequence[np.ndarray],
+           masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
+           redo: Callable[[int, np.ndarray], tuple], test: Callable[[list[tuple]], Push],
+           shares: Sequence[float] = (0.5, 0.5), tolerance: float = 1e-3, steps: int = 5
+           ) -> tuple[list[tuple], list[np.ndarray], float]:
+    """Bring two cleared frames' interest surfaces together where they stand apart.
+
+    Each end with a share moves its contact target by its share of the closest approach
+    (:func:`closest_approach`): the whole gap first, then bisected back over ``steps``
+    as long as the two pass into each other deeper than ``tolerance``; the closest
+    targets that stay clear are kept, and nothing changes when none does or the surfaces
+    already touch.
+
+    Parameters
+    ----------
+    made, targets, masks, redo
+        As :func:`clear_frames`.
+    test : callable
+        ``test(made)`` gives the :class:`Push` of a pair of frames (:func:`pushes`).
+    shares : (float, float), default: (0.5, 0.5)
+    tolerance : float, default: 1e-3
+    steps : int, default: 5
+
+    Returns
+    -------
+    made : list of (SurfaceFrame, residual)
+    targets : list of (3,) float64
+    push : Push or None
+        The kept frames' test, None when nothing changed.
+    """
+    made, targets = list(made), [np.asarray(t, dtype=np.float64) for t in targets]
+    frames = [m[0].frame for m in made]
+    gap, u = closest_approach(frames, [masks(k, f)[1] for k, f in enumerate(frames)])
+    kept = None
+    if not np.isfinite(gap) or gap <= tolerance or not np.any(u):
+        return made, targets, kept
+    sign = (1.0, -1.0)  # end 0 moves along u, end 1 against it
+    lo, hi, s = 0.0, gap, gap
+    for _ in range(max(1, int(steps))):
+        trial_t = [t + sign[k] * shares[k] * s * u for k, t in enumerate(targets)]
+        trial = [redo(k, trial_t[k]) if shares[k] > 0 else made[k] for k in (0, 1)]
+        push = test(trial)
+        if push.depth <= tolerance:
+            fr = [m[0].frame for m in trial]
+            g, _ = closest_approach(fr, [masks(k, f)[1] for k, f in enumerate(fr)])
+            if g < gap:
+                made, targets, gap, kept = trial, trial_t, g, push
+            lo = s
+            if s == hi:  # the whole gap closed, clear: done
+                break
+        else:
+            hi = s
+        s = 0.5 * (lo + hi)
+    return made, targets, kept

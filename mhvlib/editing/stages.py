@@ -522,7 +522,7 @@ def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFr
         return disc_mesh(end, k, st, dp, target, p)
 
     out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter,
-                             normal=st.normal, shares=st.shares, others=others)
+                             normal=st.normal, shares=st.shares, others=others, touch=st.slides)
     return out
 
 

@@ -225,3 +225,82 @@ def test_a_third_body_is_left_by_the_end_that_moves_alone():
                   others=[c])
     np.testing.assert_allclose(push.vectors[0], 0.0, atol=1e-12)
     assert push.depth == 0.0
+
+
+def _two_boxes(offset, finger: bool):
+    """A 10 cm cube at ``offset`` and, with ``finger``, a 2 cm cube sticking 1.5 cm out of its
+    +x face (not in the interest volume)."""
+    parts = [box(np.array([0.0, 0, 0]) + offset, (0.1, 0.1, 0.1), subdivisions=3)]
+    if finger:
+        parts.append(box(np.array([0.055, 0.0, 0.0]) + offset, (0.02, 0.02, 0.02),
+                         subdivisions=2))
+    V = np.concatenate([p[0] for p in parts])
+    F = np.concatenate([parts[0][1]] + [p[1] + len(parts[0][0]) for p in parts[1:]])
+    W = np.zeros((len(V), 2))
+    W[:, 1] = 1.0
+    interest = np.zeros(len(V), dtype=bool)
+    interest[:len(parts[0][0])] = True
+    return Frame(V, F, W, Pose(np.zeros(3), np.zeros((2, 3)))), interest
+
+
+def test_the_closest_approach_of_two_interest_volumes():
+    from mhvlib.editing.clearance import closest_approach
+
+    a, b = _box_frame((0.0, 0, 0)), _box_frame((0.13, 0.0, 0))  # faces 3 cm apart along x
+    gap, u = closest_approach([a, b], [_all(a), _all(b)])
+    assert gap == pytest.approx(0.03, abs=1e-9)
+    np.testing.assert_allclose(u, [1.0, 0, 0], atol=1e-9)
+    gap, u = closest_approach([b, a], [_all(b), _all(a)])  # from end 0 towards end 1
+    np.testing.assert_allclose(u, [-1.0, 0, 0], atol=1e-9)
+    far = b.vertices[:, 0] > 0.17  # only B's far face (x = 0.18): 13 cm from A's near one
+    assert closest_approach([a, b], [_all(a), far])[0] == pytest.approx(0.13, abs=1e-9)
+    assert closest_approach([a, b], [_all(a), _none(b)])[0] == np.inf
+
+
+def _settle(a_offset, finger, shares=(1.0, 0.0)):
+    from mhvlib.editing.clearance import pushes, settle
+
+    fa, ia = _two_boxes(np.array(a_offset, float), finger)
+    fb = _box_frame((0.15, 0.0, 0.0))  # its -x face at x = 0.10
+    ib = _all(fb)
+
+    def wrap(f):
+        return (type("S", (), {"frame": f})(), 0.0)
+
+    def masks(k, f):
+        return (_all(f), ia if k == 0 else ib)
+
+    def redo(k, target):
+        assert k == 0  # the partner has no share: never moved
+        return wrap(_two_boxes(target, finger)[0])
+
+    def test(m):
+        fr = [x[0].frame for x in m]
+        return pushes(fr, [_all(fr[0]), _all(fr[1])], [ia, ib], shares=shares)
+
+    made, targets, push = settle([wrap(fa), wrap(fb)], [np.array(a_offset, float),
+                                                        np.array([0.15, 0, 0])],
+                                 masks, redo, test, shares)
+    return made, targets, push, ia, ib
+
+
+def test_settling_brings_apart_surfaces_together_as_far_as_they_stay_clear():
+    """A hand walked sideways off a shoulder: it comes back along the closest approach; with
+    a finger that would pass into the partner first, it stops where the finger touches."""
+    from mhvlib.editing.clearance import closest_approach
+
+    made, targets, push, ia, ib = _settle((0.02, 0.0, 0.0), finger=False)  # 3 cm apart
+    fr = [m[0].frame for m in made]
+    assert closest_approach(fr, [ia, ib])[0] <= 1e-9  # 3 cm closed, touching
+    assert push is not None and push.depth <= 1e-3
+    np.testing.assert_allclose(targets[0], [0.05, 0, 0], atol=1e-9)
+    np.testing.assert_array_equal(targets[1], [0.15, 0, 0])  # the kept partner stays
+    # with a finger 1.5 cm ahead: 3 cm apart, but only about 1.5 cm can close
+    made, targets, push, ia, ib = _settle((0.02, 0.0, 0.0), finger=True)
+    fr = [m[0].frame for m in made]
+    gap = closest_approach(fr, [ia, ib])[0]
+    assert 0.013 <= gap <= 0.017 and push.depth <= 1e-3
+    assert penetration(fr[0], fr[1])[0] <= 1e-3
+    # touching already: nothing to do
+    made, targets, push, _, _ = _settle((0.05, 0.0, 0.0), finger=False)
+    assert push is None and np.allclose(targets[0], [0.05, 0, 0])
