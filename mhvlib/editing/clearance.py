@@ -31,8 +31,10 @@ clear (:func:`clear_frames`), so the surfaces end touching rather than apart.  W
 the ends must touch at every disc and the rounds walked them sideways apart (a hand laid
 at its captured angle on a rounded shoulder, whose way out turns from round to round),
 :func:`settle` brings the two interest surfaces back together along their closest
-approach, as far as they stay clear.  Parts IK cannot move (a torso in a torso) are left,
-and the verdict reports them.
+approach, as far as they stay clear; and a disc whose move stands out from its segment's
+(:func:`walked`: walked down the partner's arm) is cleared again from the segment's median
+move, kept when it ends closer.  Parts IK cannot move (a torso in a torso) are left, and the
+verdict reports them.
 """
 
 from __future__ import annotations
@@ -48,8 +50,8 @@ from mhvlib.queries import orientation
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame
 
-__all__ = ["NORMAL_ANGLE_DEG", "Push", "clear_frames", "closest_approach", "movable_vertices",
-           "points_inside", "pushes", "settle"]
+__all__ = ["NORMAL_ANGLE_DEG", "WALK_M", "Push", "clear_frames", "closest_approach",
+           "movable_vertices", "points_inside", "pushes", "settle", "walked"]
 
 
 def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
@@ -445,3 +447,44 @@ def settle(made: Sequence[tuple], targets: Sequence[np.ndarray],
             hi = s
         s = 0.5 * (lo + hi)
     return made, targets, kept
+
+
+WALK_M = 0.02
+"""Metres by which a disc's clearance move must stand out from the segment's before
+:func:`walked` calls it walked off."""
+
+
+def walked(moves: np.ndarray, least: float = WALK_M) -> tuple[np.ndarray, np.ndarray]:
+    """The discs whose clearance move stands out from the segment's: walked off, not pushed.
+
+    The moves of a segment's discs follow the overlap of its ends, which changes little
+    from disc to disc; a disc whose rounds followed a way out that turned from round to
+    round can end far from the others (a hand laid at its captured angle on a rounded
+    shoulder, walked down the partner's arm).  A move farther from the segment's median
+    move than ``least`` and three median deviations is walked; clearing that disc again
+    from the median move is worth a try (:func:`mhvlib.editing.stages.surface_stage`).
+
+    Parameters
+    ----------
+    moves : (n, 3) float
+        Per disc, its cleared contact target less the one it was given.
+    least : float, default: :data:`WALK_M`
+
+    Returns
+    -------
+    walked : (n,) bool
+    median : (3,) float64
+        The segment's median move, each coordinate's.
+
+    Examples
+    --------
+    >>> m = np.tile([0.01, 0.0, 0.0], (6, 1)); m[3] = [0.15, 0.05, 0.0]
+    >>> np.flatnonzero(walked(m)[0]).tolist()
+    [3]
+    """
+    M = np.asarray(moves, dtype=np.float64).reshape(-1, 3)
+    if not len(M):
+        return np.zeros(0, dtype=bool), np.zeros(3)
+    mid = np.median(M, axis=0)
+    off = np.linalg.norm(M - mid, axis=1)
+    return off > max(float(least), 3.0 * float(np.median(off))), mid

@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mhvlib.contact import Command
-from mhvlib.editing.clearance import clear_frames, movable_vertices
+from mhvlib.editing.clearance import clear_frames, closest_approach, movable_vertices, walked
 from mhvlib.editing.motion import (
     DiscPose,
     DiscResult,
@@ -497,32 +497,74 @@ def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditP
         dp = solve_disc(end.who.video.skeleton, st.posture.ends[k], tr, tr.n_discs - 1,
                         st.ends[k], end.part.main, p.ik_tol, p.ik_iter, align=align[k])
         made.append(disc_mesh(end, k, st, dp, st.ends[k], p))
-    made = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p,
-                      _others_at(st, others, st.tracks[-1].n_discs - 1))
+    made, _, _ = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p,
+                            _others_at(st, others, st.tracks[-1].n_discs - 1))
     return Stage(frames=tuple(made), seconds=time.perf_counter() - t)
 
 
+def _masks(ends: Sequence[End], k: int, frame) -> tuple[np.ndarray, np.ndarray]:
+    """End ``k``'s movable and interest vertices on ``frame``."""
+    sk = ends[k].who.video.skeleton
+    return (movable_vertices(frame, sk, ends[k].part.main),
+            ends[k].part.interest.vertex_mask(frame, sk))
+
+
 def clear_disc(ends: Sequence[End], st: PostureStage, made: list[tuple[SurfaceFrame, float]],
-               targets: Sequence[np.ndarray], p: EditParams, others: Sequence = ()
-               ) -> list[tuple[SurfaceFrame, float]]:
+               targets: Sequence[np.ndarray], p: EditParams, others: Sequence = (),
+               start: Sequence[np.ndarray] | None = None
+               ) -> tuple[list[tuple[SurfaceFrame, float]], list[np.ndarray], float]:
     """One disc's frames of both ends, their contact targets moved until neither passes into
     the other nor into ``others`` (third bodies' frames at this instant,
-    :func:`mhvlib.editing.clearance.clear_frames`)."""
-    def masks(k: int, frame) -> tuple[np.ndarray, np.ndarray]:
-        sk = ends[k].who.video.skeleton
-        return (movable_vertices(frame, sk, ends[k].part.main),
-                ends[k].part.interest.vertex_mask(frame, sk))
+    :func:`mhvlib.editing.clearance.clear_frames`): the frames, their targets, the depth
+    left.  With ``start``, the frames are made for those targets first and cleared from
+    there (a disc walked off, :func:`retry_walked`)."""
+    base = list(made)
 
     def redo(k: int, target: np.ndarray) -> tuple[SurfaceFrame, float]:
-        end, sf = ends[k], made[k][0]
+        end, sf = ends[k], base[k][0]
         sk, disc = end.who.video.skeleton, st.gens[k].disc_of(sf.source)
         dp = solve_disc(sk, sf.frame.pose, st.tracks[k], disc, target, end.part.main, p.ik_tol,
                         p.ik_iter, st.gens[k].attachment(sf.source),
                         _held(st, sk, sf.frame.pose, st.tracks[k], disc))
         return disc_mesh(end, k, st, dp, target, p)
 
-    out, _, _ = clear_frames(made, targets, masks, redo, p.clearance, p.clearance_iter,
-                             normal=st.normal, shares=st.shares, others=others, touch=st.slides)
+    if start is not None:
+        made = [redo(k, start[k]) if not np.allclose(start[k], targets[k]) else made[k]
+                for k in range(len(made))]
+        targets = start
+    return clear_frames(made, targets, lambda k, f: _masks(ends, k, f), redo, p.clearance,
+                        p.clearance_iter, normal=st.normal, shares=st.shares, others=others,
+                        touch=st.slides)
+
+
+def retry_walked(ends: Sequence[End], st: PostureStage, given: Sequence[Sequence[np.ndarray]],
+                 cleared: list[tuple], p: EditParams, others: Callable[[int], Sequence]
+                 ) -> list[tuple]:
+    """A sliding contact's discs whose clearance walked the ends off each other, cleared again
+    from the segment's median move (:func:`mhvlib.editing.clearance.walked`, §5.5).
+
+    ``given[j]`` are disc ``j``'s targets before clearance, ``cleared[j]`` what
+    :func:`clear_disc` made of them; ``others(j)``, the third bodies at disc ``j``.  A retry
+    is kept when it clears as deep as the first or less and leaves the interest surfaces
+    closer (:func:`mhvlib.editing.clearance.closest_approach`).
+    """
+    moving = [k for k in range(len(ends)) if st.shares[k] > 0 and st.roles[k] != "kept"]
+    if not st.slides or len(cleared) < 3 or not moving or p.clearance_iter <= 0:
+        return cleared
+    found = {k: walked([c[1][k] - g[k] for c, g in zip(cleared, given)]) for k in moving}
+
+    def apart(c: tuple) -> float:
+        frames = [m[0].frame for m in c[0]]
+        return closest_approach(frames, [_masks(ends, k, f)[1] for k, f in enumerate(frames)])[0]
+
+    out = list(cleared)
+    for j in np.flatnonzero(np.any([found[k][0] for k in moving], axis=0)):
+        start = [given[j][k] + found[k][1] if k in moving else cleared[j][1][k]
+                 for k in range(len(ends))]
+        again = clear_disc(ends, st, list(cleared[j][0]), list(given[j]), p, others(int(j)),
+                           start=start)
+        if again[2] <= max(p.clearance, cleared[j][2]) and apart(again) < apart(cleared[j]):
+            out[j] = again
     return out
 
 
@@ -596,10 +638,14 @@ def surface_stage(i: int, ends: Sequence[End], st: PostureStage, mo: Stage,
              else disc_mesh(end, k, st, dp, tg, p)
              for j, (dp, tg) in enumerate(zip(mo.poses[k], mo.targets[k][:-1]))]
             for k, end in enumerate(ends)]
-    for j in range(1 if before is not None else 0, len(made[0])):  # clear (§5.5)
-        pair = clear_disc(ends, st, [made[0][j], made[1][j]],
-                          [mo.targets[0][j], mo.targets[1][j]], p, _others_at(st, others, j))
-        made[0][j], made[1][j] = pair
+    first = 1 if before is not None else 0
+    given = [[mo.targets[0][j], mo.targets[1][j]] for j in range(first, len(made[0]))]
+    cleared = [clear_disc(ends, st, [made[0][j], made[1][j]], g, p, _others_at(st, others, j))
+               for j, g in enumerate(given, start=first)]  # clear (§5.5)
+    cleared = retry_walked(ends, st, given, cleared, p,
+                           lambda j: _others_at(st, others, j + first))
+    for j, c in enumerate(cleared, start=first):
+        made[0][j], made[1][j] = c[0]
     frames, residuals = [], []
     for k in range(len(ends)):
         out = [*made[k], last.frames[k]]

@@ -304,3 +304,20 @@ def test_settling_brings_apart_surfaces_together_as_far_as_they_stay_clear():
     # touching already: nothing to do
     made, targets, push, _, _ = _settle((0.05, 0.0, 0.0), finger=False)
     assert push is None and np.allclose(targets[0], [0.05, 0, 0])
+
+
+def test_a_move_that_stands_out_from_its_segments_is_walked():
+    from mhvlib.editing.clearance import WALK_M, walked
+
+    rng = np.random.default_rng(0)
+    moves = np.array([0.015, 0.005, -0.002]) + rng.normal(0, 0.003, (20, 3))  # pushes of ~1.5 cm
+    moves[[6, 7]] = [[-0.02, 0.11, -0.04], [0.07, -0.02, -0.18]]  # two discs walked 12-19 cm
+    out, median = walked(moves)
+    assert np.flatnonzero(out).tolist() == [6, 7]
+    np.testing.assert_allclose(median, [0.015, 0.005, -0.002], atol=0.003)
+    # steady moves, however large, are not walked; nor is a change below the least
+    assert not walked(np.tile([0.05, 0.0, 0.0], (8, 1)))[0].any()
+    small = np.zeros((8, 3))
+    small[3, 0] = 0.9 * WALK_M
+    assert not walked(small)[0].any()
+    assert walked(np.zeros((0, 3)))[0].shape == (0,)

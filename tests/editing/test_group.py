@@ -198,6 +198,20 @@ def test_the_cmu_shoulder_rub_as_captured_lays_both_hands_and_keeps_the_rub():
     np.testing.assert_array_equal(kept_in.frames[5].vertices, kept_out.frames[5].vertices)
 
 
+def test_the_cmu_shoulder_rub_with_b_moved_turned_and_time_warped_still_lays_both_hands():
+    """The issue's perturbed take: clearance walked the right hand off the shoulder in a few
+    frames (20 mm over the rubbing) until sliding contacts settled and walked discs were
+    cleared again (clearance.settle, walked)."""
+    from data_synth.scenarios import Separately
+
+    rep = rub_report(cmu_shoulder_rub(separately=Separately(seed=0)).edit())
+    for hand in ("right", "left"):
+        h = rep["hands"][hand]
+        assert h["max_surface_gap_mm"] <= 10.0
+        assert h["max_penetration_mm"] <= 3.0
+        assert h["period_edited_s"] == pytest.approx(0.58, rel=0.1)
+
+
 # ------------------------------------------------------------------ bad input
 def test_bad_groups_are_refused_with_what_to_do(shoulders):
     sc, _ = shoulders
