@@ -33,7 +33,7 @@ from mhvlib.editing.group import GroupResult, edit_group, group_report
 from mhvlib.editing.result import EditParams, physical_params
 from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
 from mhvlib.interest import Interest, find_hand
-from mhvlib.metrics import oscillation_period
+from mhvlib.metrics import oscillation_period, touched_bones
 from mhvlib.parts import body_forward, find_part
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
@@ -291,15 +291,17 @@ def rub_report(result: GroupResult, start_s: float = RUB_START_S,
     :func:`cmu_shoulder_rub`: per hand, the largest surface gap and penetration over the
     rubbing phase (``start_s`` to ``stop_s`` of the output), and the up-and-down period of
     the hand joint's height there, captured and edited
-    (:func:`mhvlib.metrics.oscillation_period`)."""
+    (:func:`mhvlib.metrics.oscillation_period`), and which of B's bones it touches
+    (:func:`mhvlib.metrics.touched_bones`: the surface gap reads touching B anywhere as on)."""
     rep = group_report(result)
     a, step = result.videos[0], result.steps[0]
     captured = step.performers[0].video
     fps = a.fps
     lo, hi = round(start_s * fps), min(round(stop_s * fps), len(a) - 1)
     out = {}
-    for c, name, side in zip(rep["contacts"], ("right", "left"), ("RightHand", "LeftHand")):
-        j = a.skeleton.index(side)
+    for c, name, side, st in zip(rep["contacts"], ("right", "left"), ("RightHand", "LeftHand"),
+                                 result.steps):
+        j, it = a.skeleton.index(side), st.interests[0]
         gap = np.array(c["surface_gap_mm"], dtype=float)[lo:hi + 1]
         out[name] = {
             "max_surface_gap_mm": round(float(np.nanmax(gap)), 3),
@@ -307,7 +309,11 @@ def rub_report(result: GroupResult, start_s: float = RUB_START_S,
             "period_captured_s": round(oscillation_period(
                 captured.joint_positions()[lo:hi + 1, j, 2], fps), 3),
             "period_edited_s": round(oscillation_period(a.joint_positions()[lo:hi + 1, j, 2],
-                                                        fps), 3)}
+                                                        fps), 3),
+            "touching": touched_bones(
+                a.frames[lo:hi + 1],
+                [it.vertex_mask(f, a.skeleton) for f in a.frames[lo:hi + 1]],
+                result.videos[1].frames[lo:hi + 1], result.videos[1].skeleton.names)}
     return {"rubbing_s": [start_s, stop_s], "hands": out, "group": rep}
 
 

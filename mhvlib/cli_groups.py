@@ -127,6 +127,7 @@ def _summary(key: str, report: dict) -> None:
                       for k, x in report["group"]["pairs_penetration_mm"].items())
     _progress(f"[{key}] deepest penetration between every two performers: {pairs}")
     for hand, h in report.get("hands", {}).items():
+        on = ", ".join(f"{bone} {share:.0%}" for bone, share in h.get("touching", {}).items())
         _progress(f"[{key}] {hand} hand over the rubbing: surface gap "
                   f"{h['max_surface_gap_mm']:.2f} mm, period {h['period_edited_s']:.3f} s "
-                  f"(captured {h['period_captured_s']:.3f} s)")
+                  f"(captured {h['period_captured_s']:.3f} s); on B's {on or 'nothing'}")

@@ -21,6 +21,7 @@ uniformly to the output's length).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +56,7 @@ __all__ = [
     "played_frames",
     "rotation_angles_deg",
     "surface_gap",
+    "touched_bones",
 ]
 
 PLAYBACK = ("simultaneous", "duration_matched")
@@ -325,6 +327,47 @@ def oscillation_period(signal: np.ndarray, fps: float, shortest: float = 0.3,
     periods = np.linspace(shortest, longest, int(steps))
     power = lombscargle(t, x - x.mean(), 2 * np.pi / periods)
     return float(periods[int(np.argmax(power))])
+
+
+def touched_bones(frames_a: Sequence[Frame], masks_a: Sequence[np.ndarray],
+                  frames_b: Sequence[Frame], names: Sequence[str], radius: float = 0.01
+                  ) -> dict[str, float]:
+    """Where a part of A touches B: the share of B's vertices within ``radius`` of the
+    part's, by B's dominant bone, over the frames given (largest first).
+
+    The surface gap reads a part touching the partner anywhere as on (a vertex inside the
+    body is 0); this says where: on the shoulder rub, a hand on B's ``RightShoulder`` and
+    ``RightArm`` (the top of the shoulder) or on ``Spine`` (the upper back beside it).
+
+    Parameters
+    ----------
+    frames_a, frames_b : sequence of Frame
+        A's and B's frames at the same instants.
+    masks_a : sequence of (n_i,) bool
+        Per frame of A, the part's vertices.
+    names : sequence of str
+        B's joint names.
+    radius : float, default: 0.01
+        Metres.
+
+    Returns
+    -------
+    dict
+        Bone name to share (summing to 1); empty when nothing is within ``radius``.
+    """
+    from scipy.spatial import cKDTree
+
+    counts = np.zeros(len(names))
+    for fa, mask, fb in zip(frames_a, masks_a, frames_b):
+        P = fa.vertices[np.asarray(mask, bool)]
+        if not len(P):
+            continue
+        near = cKDTree(P).query(fb.vertices, distance_upper_bound=radius)[0] <= radius
+        counts += np.bincount(fb.bone_labels()[near], minlength=len(names))
+    total = counts.sum()
+    order = np.argsort(-counts, kind="stable")
+    return {} if total == 0 else {str(names[j]): round(float(counts[j] / total), 4)
+                                  for j in order if counts[j] > 0}
 
 
 def rotation_angles_deg(reference: np.ndarray, rotations: np.ndarray) -> np.ndarray:

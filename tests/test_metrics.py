@@ -127,3 +127,27 @@ def test_the_retimed_input_is_the_captured_frames_in_output_order(handshake_edit
         assert v.frames[-1].pose == r.originals[perf].frames[last].pose
     rows = motion_report(r)["foot_skate"]
     assert all(0.0 <= row["retimed_input_ratio"] <= 1.0 for row in rows)
+
+
+def test_touched_bones_says_which_of_the_partners_bones_a_part_lies_on():
+    from mhvlib.metrics import touched_bones
+
+    mesh = trimesh.creation.box(bounds=[[0.0, 0, 0], [0.2, 0.1, 0.1]]).subdivide().subdivide()
+    V = np.asarray(mesh.vertices, float)
+    W = np.zeros((len(V), 2))
+    W[V[:, 0] < 0.1, 0] = 1.0  # B's left half on bone "a", its right half on "b"
+    W[V[:, 0] >= 0.1, 1] = 1.0
+    b = Frame(V, np.asarray(mesh.faces, np.int64), W, Pose(np.zeros(3), np.zeros((2, 3))))
+    def part(lo, hi):  # a box with vertices all over its faces
+        m = trimesh.creation.box(bounds=np.array([lo, hi], float))
+        return _frame(m.subdivide().subdivide().subdivide())
+
+    hand = part([0.12, 0.0, 0.1], [0.2, 0.1, 0.15])  # resting on B's right half's top
+    near = touched_bones([hand], [np.ones(hand.n_vertices, bool)], [b], ("a", "b"))
+    assert list(near) == ["b"] and near["b"] == 1.0
+    wide = part([0.05, 0.0, 0.1], [0.2, 0.1, 0.15])  # across both halves, more on b
+    shares = touched_bones([wide], [np.ones(wide.n_vertices, bool)], [b], ("a", "b"))
+    assert list(shares) == ["b", "a"] and sum(shares.values()) == pytest.approx(1.0)
+    assert shares["b"] > shares["a"] > 0
+    far = part([0.0, 0.0, 0.3], [0.1, 0.1, 0.4])
+    assert touched_bones([far], [np.ones(far.n_vertices, bool)], [b], ("a", "b")) == {}
