@@ -14,6 +14,8 @@ per segment, and ``N_i`` of the first contact.
   left shoulder (three performers);
 * :func:`three_way_high_five`: A and B slap, and C slaps the side of B's hand
   at the same instant (three raised hands);
+* :func:`shoulder_rub`: both of A's hands rubbing standing B's shoulders, to and fro
+  (two sliding contacts, synthetic);
 * :func:`cmu_shoulder_rub`: real capture (CMU 22/23), both of A's hands rubbing
   seated B's shoulders (two sliding contacts).
 """
@@ -32,15 +34,16 @@ from data_synth.scenarios import Separately, _cmu_pair
 from mhvlib.editing.group import GroupResult, edit_group, group_report
 from mhvlib.editing.result import EditParams, physical_params
 from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
+from mhvlib.errors import ParameterError
 from mhvlib.interest import Interest, find_hand
 from mhvlib.metrics import oscillation_period, touched_bones
 from mhvlib.parts import body_forward, find_part
 from mhvlib.segmentation import Segment
 from mhvlib.video import Video3D
 
-__all__ = ["GROUPS", "RUB_END_S", "RUB_START_S", "GroupScenario", "cmu_shoulder_rub",
-           "hands_on_shoulders", "high_five_and_shoulder", "rub_report", "three_way_high_five",
-           "two_handed_handshake"]
+__all__ = ["GROUPS", "RUBS", "RUB_END_S", "RUB_START_S", "GroupScenario", "cmu_shoulder_rub",
+           "hands_on_shoulders", "high_five_and_shoulder", "rub_report", "shoulder_rub",
+           "three_way_high_five", "two_handed_handshake"]
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -242,6 +245,52 @@ def three_way_high_five(seed: int = 0, mode: str = "captured-like", resolution: 
         "Three-way high five: A and B slap, C slaps the side of B's hand at the same time.")
 
 
+def shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
+                 fps: float = 20.0, period_s: float = 0.6) -> GroupScenario:
+    """A synthetic shoulder rub: A's hands laid on standing B's shoulders from behind, then
+    rubbing them up and down together (two sliding ``C0,0`` contacts, B kept).
+
+    A (178 cm) holds both arms forward, hands on, for the first 0.5 s (placed from the
+    first frame, as the CMU take is) and then rubs: the upper arms swing in and out by ±6°
+    with ``period_s``, three cycles, so the hands slide to and fro along the shoulders'
+    tops.  B (165 cm) stands
+    still, captured elsewhere and turned.  The skeletons' rest hands are a few centimetres
+    from B's shoulders: the edit puts them on and keeps the rub, as for the CMU take
+    (:func:`cmu_shoulder_rub`), whose facts :func:`rub_report` also measures here.
+    """
+    pa = synth_performer(1.78, name="A (178 cm)")
+    pb = synth_performer(1.65, name="B (165 cm)")
+
+    def hands(f: float, e: float, a: float = 8.0) -> dict:
+        return {**motions.arm("l", f, e, adduction=a, twist=90),
+                **motions.arm("r", f, e, adduction=a, twist=90)}
+
+    quarter = max(2, round(period_s * fps / 4))  # frames of a quarter cycle
+    reach = max(2, round(RUB_START_S * fps))
+    keys = [hands(62, 45), hands(62, 45)]
+    for _ in range(3):  # up, back, down, back
+        keys += [hands(62, 45, 14), hands(62, 45), hands(62, 45, 2), hands(62, 45)]
+    ma = motions.keyframe_motion(pa.skeleton, keys, (reach + 1,) + (quarter + 1,) * 12,
+                                 name="shoulder rub")
+    mb = motions.keyframe_motion(pb.skeleton, [_relaxed(), _relaxed()], (len(ma.rotations),),
+                                 name="stand")
+    a = record(pa, ma, fps, mode, placement(0.0, 0.0, 0.0), seed, resolution, name="A")
+    b = record(pb, mb, fps, mode, placement(1.2, 0.4, 25.0), seed + 1, resolution, name="B")
+    seg_a, seg_b = (Segment(0, len(a) - 1),), (Segment(0, len(b) - 1),)
+    back = -body_forward(b)
+    front = body_forward(a)
+    return GroupScenario(
+        "shoulder_rub", (a, b),
+        ((pa.hand("r"), pa.hand("l")),
+         (find_part(pb.skeleton, "right shoulder"), find_part(pb.skeleton, "left shoulder"))),
+        ((front, front), (back, back)), ((seg_a, seg_a), (seg_b, seg_b)),
+        (Contact((ContactEnd(0, 0), ContactEnd(1, 0)), ("C0,0",), True),
+         Contact((ContactEnd(0, 1), ContactEnd(1, 1)), ("C0,0",), True)),
+        (seg_b[0].n_frames,), None,
+        "A synthetic shoulder rub: both of A's hands on standing B's shoulders, rubbing.",
+        (1,))
+
+
 RUB_START_S, RUB_END_S = 0.5, 2.2
 """The shoulder rub's phases, seconds (data/cmu/README.md): the hands placed (to 0.5 s),
 then rubbing (to 2.2 s); the edit is one segment to 2.2 s, the rest of the take is not
@@ -285,39 +334,60 @@ def cmu_shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: flo
         (1,))
 
 
+def _along(path: np.ndarray, axis: str) -> np.ndarray:
+    """A hand's path ``(F, 3)`` as one number per frame: its height, or its position along
+    its own principal direction (a to-and-fro rub in any direction)."""
+    if axis == "vertical":
+        return path[:, 2]
+    centred = path - path.mean(axis=0)
+    return centred @ np.linalg.svd(centred, full_matrices=False)[2][0]
+
+
 def rub_report(result: GroupResult, start_s: float = RUB_START_S,
-               stop_s: float = RUB_END_S) -> dict:
+               stop_s: float | None = RUB_END_S, axis: str = "vertical") -> dict:
     """The shoulder rub against its facts (data/cmu/README.md), from a group edit of
-    :func:`cmu_shoulder_rub`: per hand, the largest surface gap and penetration over the
-    rubbing phase (``start_s`` to ``stop_s`` of the output), and the up-and-down period of
-    the hand joint's height there, captured and edited
-    (:func:`mhvlib.metrics.oscillation_period`), and which of B's bones it touches
-    (:func:`mhvlib.metrics.touched_bones`: the surface gap reads touching B anywhere as on)."""
+    :func:`cmu_shoulder_rub` or :func:`shoulder_rub`: per hand, the largest surface gap and
+    penetration over the rubbing phase (``start_s`` to ``stop_s`` of the output; None: to
+    its end), the
+    period of the hand joint's motion there, captured and edited
+    (:func:`mhvlib.metrics.oscillation_period`; ``axis``: ``"vertical"``, its height, as
+    the CMU rub goes up and down, or ``"principal"``, along each path's own principal
+    direction), and which of B's bones it touches (:func:`mhvlib.metrics.touched_bones`:
+    the surface gap reads touching B anywhere as on)."""
+    if axis not in ("vertical", "principal"):
+        raise ParameterError(f"axis must be 'vertical' or 'principal', got {axis!r}")
     rep = group_report(result)
     a, step = result.videos[0], result.steps[0]
     captured = step.performers[0].video
     fps = a.fps
-    lo, hi = round(start_s * fps), min(round(stop_s * fps), len(a) - 1)
+    lo = round(start_s * fps)
+    hi = len(a) - 1 if stop_s is None else min(round(stop_s * fps), len(a) - 1)
     out = {}
-    for c, name, side, st in zip(rep["contacts"], ("right", "left"), ("RightHand", "LeftHand"),
-                                 result.steps):
-        j, it = a.skeleton.index(side), st.interests[0]
+    for c, name, st in zip(rep["contacts"], ("right", "left"), result.steps):
+        it = st.interests[0]  # A's hand: its palm bone is the hand joint, whose path rubs
+        j = a.skeleton.index(it.palm_bone or it.bones[0])
         gap = np.array(c["surface_gap_mm"], dtype=float)[lo:hi + 1]
         out[name] = {
             "max_surface_gap_mm": round(float(np.nanmax(gap)), 3),
             "max_penetration_mm": round(float(np.max(c["penetration_mm"][lo:hi + 1])), 3),
             "period_captured_s": round(oscillation_period(
-                captured.joint_positions()[lo:hi + 1, j, 2], fps), 3),
-            "period_edited_s": round(oscillation_period(a.joint_positions()[lo:hi + 1, j, 2],
-                                                        fps), 3),
+                _along(captured.joint_positions()[lo:hi + 1, j], axis), fps), 3),
+            "period_edited_s": round(oscillation_period(
+                _along(a.joint_positions()[lo:hi + 1, j], axis), fps), 3),
             "touching": touched_bones(
                 a.frames[lo:hi + 1],
                 [it.vertex_mask(f, a.skeleton) for f in a.frames[lo:hi + 1]],
                 result.videos[1].frames[lo:hi + 1], result.videos[1].skeleton.names)}
-    return {"rubbing_s": [start_s, stop_s], "hands": out, "group": rep}
+    return {"rubbing_s": [start_s, hi / fps], "hands": out, "group": rep}
+
+
+RUBS = {"cmu_shoulder_rub": {}, "shoulder_rub": {"stop_s": None, "axis": "principal"}}
+"""The rubbing scenes and how :func:`rub_report` measures each: the CMU rub up and down
+over 0.5-2.2 s, the synthetic one to and fro from 0.5 s to its end."""
 
 
 GROUPS = {"hands_on_shoulders": hands_on_shoulders, "two_handed_handshake": two_handed_handshake,
           "high_five_and_shoulder": high_five_and_shoulder,
-          "three_way_high_five": three_way_high_five, "cmu_shoulder_rub": cmu_shoulder_rub}
+          "three_way_high_five": three_way_high_five, "shoulder_rub": shoulder_rub,
+          "cmu_shoulder_rub": cmu_shoulder_rub}
 """Every group scenario by name."""

@@ -19,8 +19,9 @@ into ``DIR/<experiment>/``:
 ``mhv reproduce cmu-handshake|cmu-high-five --out DIR [--separately]`` does
 the same on real motion capture (data/cmu, dressed with a procedural body):
 as captured, or with B first moved, turned and time-warped (issue 6).
-``mhv reproduce hands-on-shoulders|high-five-and-shoulder|three-way-high-five|
-cmu-shoulder-rub`` edits a scene of more hands or people (:mod:`mhvlib.cli_groups`).
+``mhv reproduce hands-on-shoulders|two-handed-handshake|high-five-and-shoulder|
+three-way-high-five|shoulder-rub|cmu-shoulder-rub`` edits a scene of more hands or people
+(:mod:`mhvlib.cli_groups`).
 
 ``mhv edit A B --commands "C0,0;C0,0" --disc-counts 13,11 --out DIR`` does
 the same for any two takes: saved video folders or BVH files (dressed with a

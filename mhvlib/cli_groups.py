@@ -1,13 +1,14 @@
 """``mhv reproduce`` of the group scenes (docs/method.md §5.7): more hands, more people.
 
 ``mhv reproduce hands-on-shoulders|two-handed-handshake|high-five-and-shoulder|
-three-way-high-five|cmu-shoulder-rub --out DIR`` edits one scene of :mod:`data_synth.groups` with
-:func:`mhvlib.editing.group.edit_group` and writes into ``DIR/<scene>/``:
-``input_a/``, ``input_b/`` ... and ``edited_a/`` ... (docs/format.md), ``report.json``
-(:func:`~mhvlib.editing.group.group_report`, a verdict per contact, and for the shoulder
-rub its facts: :func:`data_synth.groups.rub_report`), ``comparison_strip.png`` (as
-captured above the edit), ``contacts.png`` (every contact's surface gap and penetration),
-``edited.glb`` and, unless ``--no-gif``, ``edited.gif`` / ``edited.mp4``.
+three-way-high-five|shoulder-rub|cmu-shoulder-rub --out DIR`` edits one scene of
+:mod:`data_synth.groups` with :func:`mhvlib.editing.group.edit_group` and writes into
+``DIR/<scene>/``: ``input_a/``, ``input_b/`` ... and ``edited_a/`` ... (docs/format.md),
+``report.json`` (:func:`~mhvlib.editing.group.group_report`, a verdict per contact, and
+for the shoulder rubs their facts: :func:`data_synth.groups.rub_report`),
+``comparison_strip.png`` (as captured above the edit), ``contacts.png`` (every contact's
+surface gap and penetration), ``edited.glb`` and, unless ``--no-gif``, ``edited.gif`` /
+``edited.mp4``.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ GROUP_SCENES = {"hands-on-shoulders": "hands_on_shoulders",
                 "two-handed-handshake": "two_handed_handshake",
                 "high-five-and-shoulder": "high_five_and_shoulder",
                 "three-way-high-five": "three_way_high_five",
+                "shoulder-rub": "shoulder_rub",
                 "cmu-shoulder-rub": "cmu_shoulder_rub"}
 """The group scenes by command-line name (not part of ``all``, the paper's two)."""
 
@@ -57,7 +59,7 @@ def reproduce_group(key: str, out: Path, overwrite: bool, resolution: float | No
     result = sc.edit(progress=lambda m: _progress(f"[{key}] {m}"))
     _progress(f"[{key}] measuring every contact on the final videos")
     t = time.perf_counter()
-    rep = groups.rub_report(result) if name == "cmu_shoulder_rub" else {
+    rep = groups.rub_report(result, **groups.RUBS[name]) if name in groups.RUBS else {
         "group": group_report(result)}
     verdicts = [v.as_dict() for v in group_verdicts(result, rep["group"])]
     report = {"experiment": sc.name, "description": sc.description, **rep,

@@ -198,6 +198,23 @@ def test_the_cmu_shoulder_rub_as_captured_lays_both_hands_and_keeps_the_rub():
     np.testing.assert_array_equal(kept_in.frames[5].vertices, kept_out.frames[5].vertices)
 
 
+def test_a_synthetic_shoulder_rub_keeps_both_hands_on_and_rubbing():
+    """Two sliding contacts on a to-and-fro rub of A's hands along B's shoulders (period
+    0.6 s): on the shoulders (mostly their own bones) and at their captured tempo."""
+    from data_synth.groups import RUBS, shoulder_rub
+
+    rep = rub_report(shoulder_rub(resolution=60.0).edit(), **RUBS["shoulder_rub"])
+    assert rep["rubbing_s"] == pytest.approx([0.5, 2.3])
+    for hand, side in (("right", "r"), ("left", "l")):
+        h = rep["hands"][hand]
+        assert h["max_surface_gap_mm"] <= 1.0 and h["max_penetration_mm"] <= 3.0
+        assert h["period_captured_s"] == pytest.approx(0.6, rel=0.05)
+        assert h["period_edited_s"] == pytest.approx(h["period_captured_s"], rel=0.05)
+        assert next(iter(h["touching"])) == f"{side}_shoulder"  # its most touched bone
+    with pytest.raises(ParameterError, match="axis"):
+        rub_report(shoulder_rub(resolution=30.0).edit(), axis="sideways")
+
+
 def test_the_cmu_shoulder_rub_with_b_moved_turned_and_time_warped_still_lays_both_hands():
     """The issue's perturbed take: clearance walked the right hand off the shoulder in a few
     frames (20 mm over the rubbing) until sliding contacts settled and walked discs were
