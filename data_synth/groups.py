@@ -247,16 +247,18 @@ def three_way_high_five(seed: int = 0, mode: str = "captured-like", resolution: 
 
 def shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
                  fps: float = 20.0, period_s: float = 0.6) -> GroupScenario:
-    """A synthetic shoulder rub: A's hands laid on standing B's shoulders from behind, then
-    rubbing them up and down together (two sliding ``C0,0`` contacts, B kept).
+    """A synthetic shoulder rub: A's hands on standing B's shoulders from behind, sliding to
+    and fro along them together (two sliding ``C0,0`` contacts, B kept).
 
     A (178 cm) holds both arms forward, hands on, for the first 0.5 s (placed from the
     first frame, as the CMU take is) and then rubs: the upper arms swing in and out by ±6°
-    with ``period_s``, three cycles, so the hands slide to and fro along the shoulders'
-    tops.  B (165 cm) stands
-    still, captured elsewhere and turned.  The skeletons' rest hands are a few centimetres
-    from B's shoulders: the edit puts them on and keeps the rub, as for the CMU take
-    (:func:`cmu_shoulder_rub`), whose facts :func:`rub_report` also measures here.
+    with ``period_s``, three cycles, so the hands slide along the tops of the shoulders.
+    B (165 cm) stands still, captured elsewhere and turned.  A's capture does not know
+    where B stood: position editing places A from both contacts, and the edit lays the
+    hands on and keeps the rub, as for the CMU take (:func:`cmu_shoulder_rub`);
+    :func:`rub_report` measures both (``RUBS["shoulder_rub"]``: along each hand's own
+    principal direction, to the end of the take).  The rub goes along the surface: a
+    sliding contact closes what a hand does along the normal (docs/method.md §5.7).
     """
     pa = synth_performer(1.78, name="A (178 cm)")
     pb = synth_performer(1.65, name="B (165 cm)")
@@ -266,11 +268,11 @@ def shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: float =
                 **motions.arm("r", f, e, adduction=a, twist=90)}
 
     quarter = max(2, round(period_s * fps / 4))  # frames of a quarter cycle
-    reach = max(2, round(RUB_START_S * fps))
+    hold = max(2, round(RUB_START_S * fps))  # the hands placed, still
     keys = [hands(62, 45), hands(62, 45)]
-    for _ in range(3):  # up, back, down, back
+    for _ in range(3):  # in, back, out, back
         keys += [hands(62, 45, 14), hands(62, 45), hands(62, 45, 2), hands(62, 45)]
-    ma = motions.keyframe_motion(pa.skeleton, keys, (reach + 1,) + (quarter + 1,) * 12,
+    ma = motions.keyframe_motion(pa.skeleton, keys, (hold + 1,) + (quarter + 1,) * 12,
                                  name="shoulder rub")
     mb = motions.keyframe_motion(pb.skeleton, [_relaxed(), _relaxed()], (len(ma.rotations),),
                                  name="stand")
@@ -348,8 +350,7 @@ def rub_report(result: GroupResult, start_s: float = RUB_START_S,
     """The shoulder rub against its facts (data/cmu/README.md), from a group edit of
     :func:`cmu_shoulder_rub` or :func:`shoulder_rub`: per hand, the largest surface gap and
     penetration over the rubbing phase (``start_s`` to ``stop_s`` of the output; None: to
-    its end), the
-    period of the hand joint's motion there, captured and edited
+    its end), the period of the hand joint's motion there, captured and edited
     (:func:`mhvlib.metrics.oscillation_period`; ``axis``: ``"vertical"``, its height, as
     the CMU rub goes up and down, or ``"principal"``, along each path's own principal
     direction), and which of B's bones it touches (:func:`mhvlib.metrics.touched_bones`:

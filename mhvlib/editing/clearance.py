@@ -397,7 +397,7 @@ def settle(made: Sequence[tuple], targets: Sequence[np.ndarray],
            masks: Callable[[int, Frame], tuple[np.ndarray, np.ndarray]],
            redo: Callable[[int, np.ndarray], tuple], test: Callable[[list[tuple]], Push],
            shares: Sequence[float] = (0.5, 0.5), tolerance: float = 1e-3, steps: int = 5
-           ) -> tuple[list[tuple], list[np.ndarray], float]:
+           ) -> tuple[list[tuple], list[np.ndarray], Push | None]:
     """Bring two cleared frames' interest surfaces together where they stand apart.
 
     Each end with a share moves its contact target by its share of the closest approach
@@ -462,7 +462,7 @@ def walked(moves: np.ndarray, least: float = WALK_M) -> tuple[np.ndarray, np.nda
     round can end far from the others (a hand laid at its captured angle on a rounded
     shoulder, walked down the partner's arm).  A move farther from the segment's median
     move than ``least`` and three median deviations is walked; clearing that disc again
-    from the median move is worth a try (:func:`mhvlib.editing.stages.surface_stage`).
+    from the median move is worth a try (:func:`mhvlib.editing.stages.retry_walked`).
 
     Parameters
     ----------
