@@ -21,7 +21,7 @@ import numpy as np
 
 from mhvlib._arrays import row_sums
 from mhvlib._checks import float_array
-from mhvlib._kernels import faces_touching
+from mhvlib._kernels import faces_touching, in_box
 from mhvlib.errors import ParameterError
 from mhvlib.naming import find_joint
 from mhvlib.queries import QueryCache
@@ -242,7 +242,11 @@ def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: floa
     import igl
 
     point = np.asarray(point, dtype=np.float64)
-    close = row_sums((V - point) ** 2) <= (radius + reach) ** 2
+    r = radius + reach
+    # the ball of radius r, tested only on the vertices in its box (a compiled pass)
+    idx = np.flatnonzero(in_box(np.ascontiguousarray(V, dtype=np.float64), point - r, point + r))
+    close = np.zeros(len(V), dtype=bool)
+    close[idx[row_sums((V[idx] - point) ** 2) <= r ** 2]] = True
     sel = F[faces_touching(F, close)] if close.any() else F
     _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
     T = V[sel]
