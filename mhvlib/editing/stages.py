@@ -545,8 +545,9 @@ def retry_walked(ends: Sequence[End], st: PostureStage, given: Sequence[Sequence
 
     ``given[j]`` are disc ``j``'s targets before clearance, ``cleared[j]`` what
     :func:`clear_disc` made of them; ``others(j)``, the third bodies at disc ``j``.  A retry
-    is kept when it clears as deep as the first or less and leaves the interest surfaces
-    closer (:func:`mhvlib.editing.clearance.closest_approach`).
+    is kept when it clears as deep as the first or less, leaves the interest surfaces
+    closer (:func:`mhvlib.editing.clearance.closest_approach`) and puts no frame over the
+    distortion threshold that the first did not.
     """
     moving = [k for k in range(len(ends)) if st.shares[k] > 0 and st.roles[k] != "kept"]
     if not st.slides or len(cleared) < 3 or not moving or p.clearance_iter <= 0:
@@ -563,7 +564,10 @@ def retry_walked(ends: Sequence[End], st: PostureStage, given: Sequence[Sequence
                  for k in range(len(ends))]
         again = clear_disc(ends, st, list(cleared[j][0]), list(given[j]), p, others(int(j)),
                            start=start)
-        if again[2] <= max(p.clearance, cleared[j][2]) and apart(again) < apart(cleared[j]):
+        distorts = any(m[0].over_threshold and not c[0].over_threshold
+                       for m, c in zip(again[0], cleared[j][0]))
+        if (again[2] <= max(p.clearance, cleared[j][2]) and not distorts
+                and apart(again) < apart(cleared[j])):
             out[j] = again
     return out
 
