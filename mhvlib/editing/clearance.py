@@ -402,8 +402,9 @@ def settle(made: Sequence[tuple], targets: Sequence[np.ndarray],
 
     Each end with a share moves its contact target by its share of the closest approach
     (:func:`closest_approach`): the whole gap first, then bisected back over ``steps``
-    as long as the two pass into each other deeper than ``tolerance``; the closest
-    targets that stay clear are kept, and nothing changes when none does or the surfaces
+    as long as the two pass into each other deeper than ``tolerance``, every step from
+    the targets given.  The closest targets that stay clear are kept; nothing changes when
+    none does (a forearm resting on the partner's arm blocks the hand) or the surfaces
     already touch.
 
     Parameters
@@ -424,29 +425,39 @@ def settle(made: Sequence[tuple], targets: Sequence[np.ndarray],
         The kept frames' test, None when nothing changed.
     """
     made, targets = list(made), [np.asarray(t, dtype=np.float64) for t in targets]
-    frames = [m[0].frame for m in made]
-    gap, u = closest_approach(frames, [masks(k, f)[1] for k, f in enumerate(frames)])
-    kept = None
+
+    def apart(m: list[tuple]) -> tuple[float, np.ndarray]:
+        fr = [x[0].frame for x in m]
+        return closest_approach(fr, [masks(k, f)[1] for k, f in enumerate(fr)])
+
+    def along(u: np.ndarray, gap: float) -> tuple | None:
+        """The closest clear state moving the targets along ``u`` by at most ``gap``,
+        ``(made, targets, gap, push)``, or None."""
+        lo, hi, s, best = 0.0, gap, gap, None
+        for _ in range(max(1, int(steps))):
+            trial_t = [t + sign[k] * shares[k] * s * u for k, t in enumerate(targets)]
+            trial = [redo(k, trial_t[k]) if shares[k] > 0 else made[k] for k in (0, 1)]
+            push = test(trial)
+            if push.depth <= tolerance:
+                g = apart(trial)[0]
+                if best is None or g < best[2]:
+                    best = (trial, trial_t, g, push)
+                lo = s
+                if s == hi:  # the whole way, clear: done
+                    break
+            else:
+                hi = s
+            s = 0.5 * (lo + hi)
+        return best
+
+    gap, u = apart(made)
     if not np.isfinite(gap) or gap <= tolerance or not np.any(u):
-        return made, targets, kept
+        return made, targets, None
     sign = (1.0, -1.0)  # end 0 moves along u, end 1 against it
-    lo, hi, s = 0.0, gap, gap
-    for _ in range(max(1, int(steps))):
-        trial_t = [t + sign[k] * shares[k] * s * u for k, t in enumerate(targets)]
-        trial = [redo(k, trial_t[k]) if shares[k] > 0 else made[k] for k in (0, 1)]
-        push = test(trial)
-        if push.depth <= tolerance:
-            fr = [m[0].frame for m in trial]
-            g, _ = closest_approach(fr, [masks(k, f)[1] for k, f in enumerate(fr)])
-            if g < gap:
-                made, targets, gap, kept = trial, trial_t, g, push
-            lo = s
-            if s == hi:  # the whole gap closed, clear: done
-                break
-        else:
-            hi = s
-        s = 0.5 * (lo + hi)
-    return made, targets, kept
+    best = along(u, gap)
+    if best is None or best[2] >= gap:
+        return made, targets, None
+    return best[0], best[1], best[3]
 
 
 WALK_M = 0.02

@@ -301,6 +301,8 @@ def test_settling_brings_apart_surfaces_together_as_far_as_they_stay_clear():
     gap = closest_approach(fr, [ia, ib])[0]
     assert 0.013 <= gap <= 0.017 and push.depth <= 1e-3
     assert penetration(fr[0], fr[1])[0] <= 1e-3
+    # every bisection step from the targets given: moved by the gap closed, not more
+    assert np.linalg.norm(targets[0] - [0.02, 0, 0]) == pytest.approx(0.03 - gap, abs=1e-6)
     # touching already: nothing to do
     made, targets, push, _, _ = _settle((0.05, 0.0, 0.0), finger=False)
     assert push is None and np.allclose(targets[0], [0.05, 0, 0])
