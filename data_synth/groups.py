@@ -109,6 +109,12 @@ def _relaxed() -> dict:
     return {**motions.arm("l", 8, 12), **motions.arm("r", 8, 12)}
 
 
+def _both_arms(flexion: float, elbow: float, adduction: float = 8.0) -> dict:
+    """Both arms forward alike, palms down (the hands-on-shoulders key poses)."""
+    return {**motions.arm("l", flexion, elbow, adduction=adduction, twist=90),
+            **motions.arm("r", flexion, elbow, adduction=adduction, twist=90)}
+
+
 def hands_on_shoulders(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
                        fps: float = 10.0) -> GroupScenario:
     """Both of A's hands laid on standing B's shoulders from behind (``C+,0`` twice).
@@ -122,8 +128,7 @@ def hands_on_shoulders(seed: int = 0, mode: str = "captured-like", resolution: f
     """
     pa = synth_performer(1.78, name="A (178 cm)")
     pb = synth_performer(1.65, name="B (165 cm)")
-    both = [{**motions.arm("l", f, e, adduction=8, twist=90),
-             **motions.arm("r", f, e, adduction=8, twist=90)} for f, e in ((62, 45), (45, 40))]
+    both = [_both_arms(f, e) for f, e in ((62, 45), (45, 40))]
     ma = motions.keyframe_motion(pa.skeleton, [_relaxed(), *both], (8, 7),
                                  name="hands on shoulders")
     mb = motions.keyframe_motion(pb.skeleton, [_relaxed(), _relaxed()], (15,), name="stand")
@@ -263,15 +268,12 @@ def shoulder_rub(seed: int = 0, mode: str = "captured-like", resolution: float =
     pa = synth_performer(1.78, name="A (178 cm)")
     pb = synth_performer(1.65, name="B (165 cm)")
 
-    def hands(f: float, e: float, a: float = 8.0) -> dict:
-        return {**motions.arm("l", f, e, adduction=a, twist=90),
-                **motions.arm("r", f, e, adduction=a, twist=90)}
-
     quarter = max(2, round(period_s * fps / 4))  # frames of a quarter cycle
     hold = max(2, round(RUB_START_S * fps))  # the hands placed, still
-    keys = [hands(62, 45), hands(62, 45)]
+    keys = [_both_arms(62, 45), _both_arms(62, 45)]
     for _ in range(3):  # in, back, out, back
-        keys += [hands(62, 45, 14), hands(62, 45), hands(62, 45, 2), hands(62, 45)]
+        keys += [_both_arms(62, 45, 14), _both_arms(62, 45), _both_arms(62, 45, 2),
+                 _both_arms(62, 45)]
     ma = motions.keyframe_motion(pa.skeleton, keys, (hold + 1,) + (quarter + 1,) * 12,
                                  name="shoulder rub")
     mb = motions.keyframe_motion(pb.skeleton, [_relaxed(), _relaxed()], (len(ma.rotations),),

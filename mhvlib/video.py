@@ -167,7 +167,9 @@ def _same_weights(weights: object, W: sp.csr_array) -> bool:
     """Whether ``weights`` (dense or sparse) hold exactly the stored weights ``W``."""
     if sp.issparse(weights):
         other = sp.csr_array(weights)
-        other.sum_duplicates()
+        if not other.has_canonical_format:  # summed on a copy: the input is not touched
+            other = other.copy()
+            other.sum_duplicates()
         return (other.shape == W.shape and np.array_equal(other.indptr, W.indptr)
                 and np.array_equal(other.indices, W.indices)
                 and np.array_equal(other.data, W.data))
