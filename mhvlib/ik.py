@@ -25,11 +25,27 @@ from mhvlib._kernels import ik_dls
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 
-__all__ = ["ALIGN_LEVER", "IKResult", "solve_ik"]
+__all__ = ["ALIGN_LEVER", "FRAME_LEVER", "IKResult", "frame_points", "solve_ik", "solve_ik_frame"]
 
 ALIGN_LEVER = 0.1
 """Metres: how far along an aligned direction its second point lies (``solve_ik(align=)``);
 with weight 1, a 10° misalignment costs what 17 mm of position error costs."""
+
+
+FRAME_LEVER = 0.1
+"""Metres: how far from a held bone's origin the two other points lie that fix its frame
+(:func:`solve_ik_frame`); a 1° turn of the bone then moves them 1.7 mm."""
+
+FRAME_LOCAL = np.array([[0.0, 0.0, 0.0], [FRAME_LEVER, 0.0, 0.0], [0.0, FRAME_LEVER, 0.0]])
+"""``(3, 3)``: the three points, in a bone's frame, that fix where the bone is and how it is
+turned (its origin and :data:`FRAME_LEVER` along its x and y axes)."""
+
+
+def frame_points(transform: np.ndarray) -> np.ndarray:
+    """Where a bone at world ``transform (4, 4)`` puts its :data:`FRAME_LOCAL` points,
+    ``(3, 3)``."""
+    T = np.asarray(transform, dtype=np.float64)
+    return FRAME_LOCAL @ T[:3, :3].T + T[:3, 3]
 
 
 @dataclass(frozen=True)
@@ -129,6 +145,64 @@ def solve_ik(
                            np.array([[*target, 1.0]]), float(tol), int(max_iter),
                            float(damping), float(step))
     it += it1
+    rot[chain] = rots
+    return IKResult(start.replace(rotations=rot), float(residual), int(it),
+                    bool(residual <= tol))
+
+
+def solve_ik_frame(skeleton: Skeleton, start: Pose, joint: str | int, target: np.ndarray,
+                   joints: Sequence[str | int], tol: float = 1e-7, max_iter: int = 200,
+                   damping: float = 1e-2, step: float = 1.0) -> IKResult:
+    """Put ``joint``'s whole frame (position and orientation) at ``target`` by turning
+    ``joints``, within the joint limits: a hand held where it was while the torso that
+    carries it leans (docs/method.md §5.7).
+
+    Three points fixed to the joint, its origin and :data:`FRAME_LEVER` along its x and y
+    axes, are driven onto where ``target`` puts them (damped least squares,
+    :func:`mhvlib._kernels.ik_dls`); the joints below ``joint`` keep their rotations, so
+    what it carries (the fingers) moves with it unchanged.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    start : Pose
+    joint : str or int
+    target : (4, 4) float
+        The joint's world transform to reach.
+    joints : sequence of str or int
+        The joints IK may turn (``joint`` itself and its ancestors; others cannot move it).
+    tol, max_iter, damping, step
+        As :func:`solve_ik`.
+
+    Returns
+    -------
+    IKResult
+        ``residual``: the root-mean-square distance of the three points from their
+        targets, metres.
+    """
+    target = float_array(target, (4, 4), "target")
+    idx = skeleton.indices(joints)
+    if len(idx) == 0:
+        raise ParameterError("IK needs at least one joint to turn")
+    j = skeleton.index(joint)
+    rot = skeleton.clip(np.array(start.rotations))
+    cols = skeleton.chain_columns(j, idx)
+    on = cols >= 0
+    if not on.any():
+        raise ParameterError(f"none of the joints {[skeleton.names[i] for i in idx]} moves "
+                             f"joint {skeleton.names[j]!r}; give it or its ancestors")
+    local = FRAME_LOCAL
+    goals = np.ones((3, 4))
+    goals[:, :3] = frame_points(target)
+    goals[:, 3] = 1.0 / np.sqrt(3.0)  # the weighted residual is the points' rms distance
+    chain = skeleton._chain(j)
+    rots = np.ascontiguousarray(rot[chain])
+    residual, it = ik_dls(np.asarray(start.root_translation, dtype=np.float64),
+                          skeleton._chain_offsets(j), rots, local,
+                          np.ascontiguousarray(cols[on]),
+                          skeleton.lower[idx[on]].ravel().astype(np.float64),
+                          skeleton.upper[idx[on]].ravel().astype(np.float64), goals,
+                          float(tol), int(max_iter), float(damping), float(step))
     rot[chain] = rots
     return IKResult(start.replace(rotations=rot), float(residual), int(it),
                     bool(residual <= tol))

@@ -37,7 +37,7 @@ from mhvlib.contact import Command, Face, parse_commands
 from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.position import PositionResult, edit_position_contacts
 from mhvlib.editing.result import EditParams, EditResult
-from mhvlib.editing.scene import Contact, ContactEnd, Performer, make_performer
+from mhvlib.editing.scene import Contact, ContactEnd, Part, Performer, make_performer
 from mhvlib.errors import ParameterError, VideoError
 from mhvlib.metrics import pair_metrics, penetration_depth, surface_gap
 from mhvlib.mhv import MHV
@@ -248,9 +248,15 @@ def edit_group(performers: Sequence[Performer], contacts: Sequence[Contact],
             for e in ends:
                 part = perfs[e.performer].parts[e.part]
                 if e.performer in videos:  # edited already: on the timeline
-                    step_perfs.append(make_performer(
-                        videos[e.performer], part.interest,
-                        _turned(part.lateral, transforms[e.performer]), list(timed_segs)))
+                    made = make_performer(videos[e.performer], part.interest,
+                                          _turned(part.lateral, transforms[e.performer]),
+                                          list(timed_segs))
+                    if role[0] == "timed" and e is ends[0]:  # its earlier parts, held (§5.7)
+                        made = Performer(made.video, made.parts + tuple(
+                            Part(q.interest, timed_segs, (), q.lateral, q.main)
+                            for q in (perfs[e.performer].parts[u] for w, u in sorted(used)
+                                      if w == e.performer and u != e.part)))
+                    step_perfs.append(made)
                 else:
                     if len(part.segments) != len(cmds):
                         raise ParameterError(

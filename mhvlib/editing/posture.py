@@ -56,6 +56,7 @@ from scipy.optimize import minimize
 from mhvlib.contact import Command
 from mhvlib.editing.track import ContactTrack, attached_point
 from mhvlib.errors import ParameterError
+from mhvlib.ik import FRAME_LOCAL
 from mhvlib.skeleton import Pose, Skeleton
 
 __all__ = [
@@ -173,6 +174,13 @@ class PostureSide:
     aims : ((3,) float or None, (3,) float or None)
         World directions the contact normal at the start and the end disc is turned
         towards by the facing terms (docs/method.md §5.6), or None (no facing term).
+    holds : tuple of Hold
+        The performer's earlier parts kept in place while its torso changes
+        (:mod:`mhvlib.editing.hold`, docs/method.md §5.7); their chains' start and end
+        rotations are variables too when ``vary_sub``.
+    hold_targets : tuple of ((3, 3) float, (3, 3) float)
+        Per hold, the world points (:data:`mhvlib.ik.FRAME_LOCAL` of its bone) to keep at
+        the start and at the end.
     """
 
     skeleton: Skeleton
@@ -186,11 +194,33 @@ class PostureSide:
     vary_end: bool
     vary_sub: bool
     aims: tuple = (None, None)
+    holds: tuple = ()
+    hold_targets: tuple = ()
 
     @property
     def n_vars(self) -> int:
         n = (len(self.root_axes) + 3 * len(self.sub)) if self.vary_sub else 0
-        return n + 3 * len(self.main) * (int(self.vary_start) + int(self.vary_end))
+        return (n + 3 * len(self.main) * (int(self.vary_start) + int(self.vary_end))
+                + self._n_hold())
+
+    def _n_hold(self) -> int:
+        """Variables of the held chains: a start and an end block each, with the torso."""
+        return 6 * sum(len(h.chain) for h in self.holds) if self.vary_sub else 0
+
+    def _hold_offset(self) -> int:
+        return self.n_vars - self._n_hold()
+
+    def _hold_blocks(self, x: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Per hold, its chain's start and end rotations ``((k, 3), (k, 3))`` from ``x``."""
+        if not (self.vary_sub and self.holds):
+            return [(self.start.rotations[h.chain], self.end.rotations[h.chain])
+                    for h in self.holds]
+        i, out = self._hold_offset(), []
+        for h in self.holds:
+            k = 3 * len(h.chain)
+            out.append((x[i:i + k].reshape(-1, 3), x[i + k:i + 2 * k].reshape(-1, 3)))
+            i += 2 * k
+        return out
 
     def unpack(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(d_root (3,), d_rot (J, 3), main_start (k, 3), main_end (k, 3))`` from ``x``."""
@@ -222,10 +252,13 @@ class PostureSide:
         without building (and validating) :class:`~mhvlib.skeleton.Pose` objects: the
         objective asks for them at every evaluation."""
         d_root, d_rot, ms, me = self.unpack(x)
+        held = self._hold_blocks(x) if self.vary_sub and self.holds else ()
         out = []
-        for base, m in ((self.start, ms), (self.end, me)):
+        for w, (base, m) in enumerate(((self.start, ms), (self.end, me))):
             rot = base.rotations + d_rot
             rot[self.main] = m
+            for h, blocks in zip(self.holds, held):
+                rot[h.chain] = blocks[w]
             out.append((base.root_translation + d_root, rot))
         return out[0], out[1]
 
@@ -237,7 +270,36 @@ class PostureSide:
             parts.append(self.start.rotations[self.main].ravel())
         if self.vary_end:
             parts.append(self.end.rotations[self.main].ravel())
+        if self.vary_sub:
+            for h in self.holds:
+                parts += [self.start.rotations[h.chain].ravel(),
+                          self.end.rotations[h.chain].ravel()]
         return np.concatenate(parts) if parts else np.zeros(0)
+
+    def held(self, x: np.ndarray, which: str, arrays: tuple | None = None
+             ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Per hold, its bone's frame points at the start or end, ``(3, 3)``, their targets
+        ``(3, 3)`` and their Jacobian ``(3, 3, n_vars)`` (none unless ``vary_sub``: without
+        a torso change the held chains do not move)."""
+        if not (self.vary_sub and self.holds):
+            return []
+        start, end = self.pose_arrays(x) if arrays is None else arrays
+        root, rot = start if which == "start" else end
+        w = 0 if which == "start" else 1
+        out, i = [], self._hold_offset()
+        n_sub = len(self.root_axes) + 3 * len(self.sub)
+        for h, targets in zip(self.holds, self.hold_targets):
+            k = 3 * len(h.chain)
+            wrt = np.concatenate([self.sub, h.chain])
+            P, J = np.zeros((3, 3)), np.zeros((3, 3, self.n_vars))
+            for r, local in enumerate(FRAME_LOCAL):
+                P[r], Jfull = self.skeleton.point_jacobian(root, rot, h.bone, local, wrt)
+                J[r, :, :len(self.root_axes)] = Jfull[:, -3:][:, self.root_axes]
+                J[r, :, len(self.root_axes):n_sub] = Jfull[:, :3 * len(self.sub)]
+                J[r, :, i + w * k:i + (w + 1) * k] = Jfull[:, 3 * len(self.sub):-3]
+            out.append((P, np.asarray(targets[w], dtype=np.float64), J))
+            i += 2 * k
+        return out
 
     def contact(self, x: np.ndarray, which: str, arrays: tuple | None = None
                 ) -> tuple[np.ndarray, np.ndarray]:
@@ -330,6 +392,15 @@ def pose_change(side: PostureSide, x: np.ndarray, w_sub: float, w_main: float
             e += w_main * float(d @ d)
             g[i:i + k] = 2 * w_main * d
             i += k
+    if side.vary_sub:  # the held chains (§5.7) change at the start and the end like l_main
+        i = side._hold_offset()
+        for h in side.holds:
+            k = 3 * len(h.chain)
+            for base in (side.start, side.end):
+                d = x[i:i + k] - base.rotations[h.chain].ravel()
+                e += w_main * float(d @ d)
+                g[i:i + k] = 2 * w_main * d
+                i += k
     return e, g
 
 
@@ -354,6 +425,12 @@ def limit_penalty(side: PostureSide, x: np.ndarray, weight: float) -> tuple[floa
             for j in side.main:
                 blocks.append((i, j, np.zeros(3)))
                 i += 3
+    if side.vary_sub:
+        for h in side.holds:
+            for _ in range(2):
+                for j in h.chain:
+                    blocks.append((i, j, np.zeros(3)))
+                    i += 3
     for i0, j, base in blocks:
         q = x[i0:i0 + 3] + base
         over = np.maximum(q - sk.upper[j], 0.0) - np.maximum(sk.lower[j] - q, 0.0)
@@ -408,7 +485,8 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
     """The posture objective of eq. 7-9 (continuous) or 11-12 (instantaneous), and its gradient.
 
     ``E = Σ_c λ_c e_c + Σ_c P_c + λ3 ρ(v^A_st − v^B_st) + λ4 ρ(v^A_end − v^B_end)
-    [+ λ_f Σ_c (1 − n^c_st · t^c_st) + λ_f Σ_c (1 − n^c_end · t^c_end)]``
+    [+ λ_f Σ_c (1 − n^c_st · t^c_st) + λ_f Σ_c (1 − n^c_end · t^c_end)]
+    [+ (λ_h / 3) Σ_c Σ_holds Σ_r ρ(h_r − h*_r) at the start and the end]``
 
     with ``e_c`` :func:`pose_change`, ``P_c`` :func:`limit_penalty` and ``ρ``
     :func:`smoothed_norm`; the start term only when the command touches at
@@ -419,7 +497,10 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
     paper's: with ``weights.facing > 0`` the surface normal ``n^c`` at each
     contact point (:meth:`PostureSide.normal`) is turned towards its aim ``t^c``
     (:attr:`PostureSide.aims`, directions that face each other), so the touching
-    surfaces face (docs/method.md §5.6).
+    surfaces face (docs/method.md §5.6).  The second bracket, also the project's, holds a
+    performer's earlier contacts while its torso leans for a later one (§5.7): the three
+    frame points ``h_r`` of each held bone (:meth:`PostureSide.held`) stay at their
+    captured ``h*_r``, with ``λ_h = max(λ3, λ4)``, an exact penalty as the contacts are.
 
     Parameters
     ----------
@@ -436,7 +517,7 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
     terms : dict, optional
         Filled with each term's value: ``"pose 0"``, ``"pose 1"`` (``λ_c e_c``),
         ``"limits"``, ``"contact start"``, ``"contact end"``, ``"facing start"``,
-        ``"facing end"`` (the used ones), summing to E.
+        ``"facing end"``, ``"hold start"``, ``"hold end"`` (the used ones), summing to E.
 
     Returns
     -------
@@ -487,6 +568,15 @@ def posture_energy(x: np.ndarray, sides: Sequence[PostureSide], command: Command
                 f += value
                 terms[f"facing {which}"] = terms.get(f"facing {which}", 0.0) + value
                 grads[k] += gu @ normal[1]
+    lam_hold = max(lam_contact) / 3  # each of a held bone's three points, as a contact's
+    for k, (side, xc) in enumerate(zip(sides, xs)):
+        for which in ("start", "end"):
+            for P, T, J in side.held(xc, which, arrays[k]):
+                for r in range(3):
+                    value, gd = smoothed_norm(P[r] - T[r], eps, lam_hold)
+                    f += value
+                    terms[f"hold {which}"] = terms.get(f"hold {which}", 0.0) + value
+                    grads[k] += gd @ J[r]
     return f, np.concatenate(grads)
 
 

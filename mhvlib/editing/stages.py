@@ -24,6 +24,7 @@ import numpy as np
 
 from mhvlib.contact import Command
 from mhvlib.editing.clearance import clear_frames, closest_approach, movable_vertices, walked
+from mhvlib.editing.hold import Hold, held_frames, hold_pose, holds_for
 from mhvlib.editing.motion import (
     DiscPose,
     DiscResult,
@@ -56,6 +57,7 @@ from mhvlib.editing.track import (
     reattach,
 )
 from mhvlib.errors import ParameterError, VideoError
+from mhvlib.ik import frame_points
 from mhvlib.meshing import closest_point, submesh
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
@@ -76,6 +78,7 @@ __all__ = [
     "posture_stage",
     "resolve_ends",
     "surface_stage",
+    "timed_holds",
 ]
 
 Say = Callable[[str], None]
@@ -159,6 +162,9 @@ class PostureStage:
     slides : bool
         A continuous contact here slides: its ends close their gap along ``normal`` only
         (:func:`~mhvlib.editing.track.meeting_points`).
+    holds : tuple of tuple of Hold
+        Per end, its performer's earlier parts kept in place (a ``"timed"`` end whose
+        torso may lean, :func:`timed_holds`); every disc is given back their frames.
     """
 
     tracks: tuple[ContactTrack, ...]
@@ -177,6 +183,17 @@ class PostureStage:
     shares: tuple[float, float] = (0.5, 0.5)
     roles: tuple[str, ...] = ("edit", "edit")
     slides: bool = False
+    holds: tuple[tuple[Hold, ...], ...] = ()
+
+    def held(self, k: int, skeleton, pose: Pose, source: int, tol: float = 1e-7,
+             max_iter: int = 200) -> Pose:
+        """End ``k``'s ``pose`` with its holds' bones put back where they are in its original
+        disc ``source`` (:func:`~mhvlib.editing.hold.hold_pose`); ``pose`` without holds."""
+        holds = self.holds[k] if self.holds else ()
+        if not holds:
+            return pose
+        frames = held_frames(skeleton, self.originals[k][int(source)], holds)
+        return hold_pose(skeleton, pose, holds, frames, tol, max_iter)[0]
 
 
 @dataclass(frozen=True, eq=False)
@@ -209,8 +226,20 @@ class Stage:
 ROLES = ("edit", "kept", "timed")
 """What an edit may do to a contact end (docs/method.md §5.7): ``"edit"`` everything (the
 paper's), ``"kept"`` nothing (the end's performer is given as the output: a partner edited
-before, or one the user keeps), ``"timed"`` only its own part's chain (its performer was
-placed and timed by an earlier contact: a second hand)."""
+before, or one the user keeps), ``"timed"`` its own part's chain and its torso, with its
+performer's other parts (the earlier contacts) held where they are (:func:`timed_holds`), but
+not its place or its timing (its performer was placed and timed by an earlier contact: a
+second hand)."""
+
+
+def timed_holds(end: End) -> tuple[Hold, ...] | None:
+    """The holds of a ``"timed"`` end: its performer's other parts (the ones earlier contacts
+    used, :func:`~mhvlib.editing.group.edit_group` gives them), kept in place while the
+    torso leans (:func:`~mhvlib.editing.hold.holds_for`).  None when one of them cannot be
+    held apart from this part (one chain carries the other): the torso then stays."""
+    sk = end.who.video.skeleton
+    return holds_for(sk, end.part.main, [(q.interest, q.main) for q in end.who.parts
+                                         if q is not end.part])
 
 
 ROLE_PAIRS = (("edit", "edit"), ("edit", "kept"), ("timed", "kept"))
@@ -314,7 +343,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
                     placement.laterals[0], placement.laterals[1])
     shares = ((1.0, 0.0) if roles[1] == "kept"
               else closing_shares([placement.mhvs[k][i] for k in range(len(ends))]))
-    tracks, originals, sides, gens = [], [], [], []
+    tracks, originals, sides, gens, holds = [], [], [], [], []
     for k, (end, normal) in enumerate(zip(ends, (n, -n))):
         sk, seg, mhv = end.who.video.skeleton, end.part.segments[i], placement.mhvs[k][i]
         frames = [placement.videos[end.performer].frames[f] for f in seg.frames]
@@ -329,10 +358,18 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         else:
             start, delta = last.frames[k][0].frame.pose, prev.deltas[k]
         moves = shares[k] > 0  # a part that stays keeps its captured postures
-        sides.append(make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
-                               p.posture, moves and prev is None and cmd.uses_start,
-                               moves and cmd.uses_end,
-                               moves and prev is None and roles[k] == "edit"))
+        hk = timed_holds(end) if roles[k] == "timed" else None
+        holds.append(hk or ())
+        leans = roles[k] == "edit" or bool(hk)  # a timed torso leans only with its holds
+        side = make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
+                         p.posture if roles[k] == "edit" else replace(p.posture, root_axes=""),
+                         moves and prev is None and cmd.uses_start, moves and cmd.uses_end,
+                         moves and prev is None and leans)
+        if hk:
+            side = replace(side, holds=hk, hold_targets=tuple(
+                (frame_points(a), frame_points(b)) for a, b in
+                zip(held_frames(sk, poses[0], hk), held_frames(sk, poses[-1], hk))))
+        sides.append(side)
         video = placement.videos[end.performer]
         w = max(seg.n_frames, round(NEIGHBOURS_S * video.fps))
         before = range(max(0, seg.start - w), seg.start)
@@ -391,7 +428,8 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
             starts[0] = _onto_kept(ends[1], gens[1], starts[0], 0)
     return PostureStage(tuple(tracks), n, post, deltas, tuple(starts), tuple(stops),
                         tuple(gens), tuple(originals), prev is None, time.perf_counter() - t,
-                        tuple(sides), faced, mismatch, shares, tuple(roles), slide is not None)
+                        tuple(sides), faced, mismatch, shares, tuple(roles), slide is not None,
+                        tuple(holds))
 
 
 def _onto_kept(kept: End, gens: SurfaceSources, point: np.ndarray, disc: int) -> np.ndarray:
@@ -494,8 +532,10 @@ def boundary_stage(ends: Sequence[End], st: PostureStage, cmd: Command, p: EditP
         if st.roles[k] == "kept":
             made.append(kept_frame(st, k, tr.n_discs - 1))
             continue
-        dp = solve_disc(end.who.video.skeleton, st.posture.ends[k], tr, tr.n_discs - 1,
-                        st.ends[k], end.part.main, p.ik_tol, p.ik_iter, align=align[k])
+        sk = end.who.video.skeleton
+        dp = solve_disc(sk, st.posture.ends[k], tr, tr.n_discs - 1, st.ends[k], end.part.main,
+                        p.ik_tol, p.ik_iter, align=align[k])
+        dp = replace(dp, pose=st.held(k, sk, dp.pose, tr.n_discs - 1, p.ik_tol, p.ik_iter))
         made.append(disc_mesh(end, k, st, dp, st.ends[k], p))
     made, _, _ = clear_disc(ends, st, made, [st.ends[k] for k in range(len(ends))], p,
                             _others_at(st, others, st.tracks[-1].n_discs - 1))
@@ -623,6 +663,11 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
                    targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False,
                    align=align[k], starts=starts[k])
         for k, end in enumerate(ends))
+    if any(st.holds):  # the earlier parts given back their frames, disc by disc (§5.7)
+        poses = tuple([dp if (j == 0 and not st.first) else
+                       replace(dp, pose=st.held(k, end.who.video.skeleton, dp.pose, dp.source,
+                                                p.ik_tol, p.ik_iter))
+                       for j, dp in enumerate(poses[k])] for k, end in enumerate(ends))
     return Stage(discs, tuple(targets), poses, seconds=time.perf_counter() - t)
 
 

@@ -119,18 +119,29 @@ def test_both_hands_land_on_both_shoulders_together(shoulders):
     assert (ra - rb) @ fb < -0.2
 
 
-def test_a_second_hand_changes_its_own_arm_only(shoulders):
-    sc, r = shoulders
+def _holds_the_first_hand(r, sk, palm: str) -> None:
+    """The first hand of A stays where the first contact put it while the second hand's
+    edit leans the torso (§5.7): its palm bone's frame, and the vertices it alone carries."""
     before = r.steps[1].performers[0].video  # A after the first contact
     after = r.videos[0]
-    sk = after.skeleton
-    right = sc.parts[0][0]
-    for f in range(len(after)):
-        np.testing.assert_allclose(after.frames[f].pose.rotations[sk.index("r_elbow")],
-                                   before.frames[f].pose.rotations[sk.index("r_elbow")])
-        m = right.vertex_mask(before.frames[f], sk)
-        np.testing.assert_allclose(after.frames[f].vertices[m], before.frames[f].vertices[m],
-                                   atol=1e-9)
+    w = sk.index(palm)
+    carried = [w, *(int(d) for d in sk.descendants(w))]
+    checked = 0
+    for fa, fb in zip(after.frames, before.frames):
+        np.testing.assert_allclose(sk.fk_pose(fa.pose)[w], sk.fk_pose(fb.pose)[w], atol=1e-5)
+        m = fb.weight_on(carried) > 0.999  # (a vertex also on the forearm moves with it)
+        np.testing.assert_allclose(fa.vertices[m], fb.vertices[m], atol=1e-4)  # 0.1 mm
+        checked += int(m.sum())
+    assert checked >= 5 * len(after)
+
+
+def test_a_second_hand_leans_the_torso_and_holds_the_first_hand(shoulders):
+    _, r = shoulders
+    sk = r.videos[0].skeleton
+    _holds_the_first_hand(r, sk, "r_wrist")
+    torso = r.steps[1].segment_edits[0].posture.sub_deltas[0]
+    assert np.degrees(np.abs(torso[1]).max()) > 0.5  # solved together: the torso took a part
+    np.testing.assert_array_equal(torso[0], 0.0)  # and the feet stay where they were placed
 
 
 def test_a_two_handed_handshake_covers_the_shake_without_undoing_it():
@@ -143,9 +154,7 @@ def test_a_two_handed_handshake_covers_the_shake_without_undoing_it():
     # the left hand lands at the end of the first segment and rides through the second
     left = np.array(rep["contacts"][1]["surface_gap_every_frame_mm"])
     assert left[0] > 100 and rep["contacts"][1]["frames"][0] == r.timeline[0].stop
-    before, after = r.steps[1].performers[0].video, r.videos[0]
-    j = after.skeleton.index("r_elbow")
-    np.testing.assert_allclose(after.rotations[:, j], before.rotations[:, j])
+    _holds_the_first_hand(r, r.videos[0].skeleton, "r_wrist")
     assert all(v.passed for v in group_verdicts(r, rep))
 
 
