@@ -9,7 +9,8 @@ per segment, and ``N_i`` of the first contact.
 * :func:`hands_on_shoulders`: both of A's hands on standing B's shoulders, from
   behind (two MHVs of one performer against two of another);
 * :func:`two_handed_handshake`: A shakes B's right hand and covers it with the left
-  (two of A's hands on one of B's);
+  (two of A's hands on one of B's); :func:`two_handed_reach`, the same with A's left arm
+  captured short, so that covering leans the torso (both of A's contacts solved together);
 * :func:`high_five_and_shoulder`: A and B high-five while C lays a hand on B's
   left shoulder (three performers);
 * :func:`three_way_high_five`: A and B slap, and C slaps the side of B's hand
@@ -23,7 +24,7 @@ per segment, and ``N_i`` of the first contact.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -145,7 +146,9 @@ def hands_on_shoulders(seed: int = 0, mode: str = "captured-like", resolution: f
 
 
 def two_handed_handshake(seed: int = 0, mode: str = "captured-like",
-                         resolution: float = 150.0, fps: float = 10.0) -> GroupScenario:
+                         resolution: float = 150.0, fps: float = 10.0,
+                         left_arm: Sequence[float] = (50.0, 40.0, 65.0, 90.0)
+                         ) -> GroupScenario:
     """A shakes B's right hand (``C0,0`` twice) and covers it with the left hand.
 
     Two adults (180 and 172 cm) shake close, the elbows bent (70°), as a two-handed
@@ -156,18 +159,20 @@ def two_handed_handshake(seed: int = 0, mode: str = "captured-like",
     rides along through the second).  B was edited by the first contact, so it is kept,
     and only A's left arm is fitted to it (role ``"timed"``, docs/method.md §5.7).
 
-    **Fragile**: the second hand's IK starts from the captured left arm, and of eight
-    captured arm poses around this one (±5° of flexion, elbow, adduction, twist) three
-    passed every check; the others turned the arm 40-104° away from its capture.  The
-    paper's handshake (an extended arm, a 110 cm partner) puts B's hand 0.85-0.97 m from
-    A's left shoulder, beyond the straight arm: the torso would have to turn, which a
-    second contact does not do.
+    ``left_arm`` is A's captured left-arm key pose for the cover, (shoulder flexion, elbow
+    flexion, adduction, twist) in degrees (:func:`data_synth.motions.arm`).  The left hand's
+    edit leans A's torso where its arm alone falls short, A's right hand held where the
+    shake put it (docs/method.md §5.7).  Over 24 captured left arms (flexion 30-60°, elbow
+    40-80°, adduction 50 or 65°; :mod:`data_synth.reach`) every edit touches (surface gap
+    at most 3 mm) and 9 pass every check; the others turn an arm joint 25-114° from its
+    capture on the way in (IK of the approach's discs; docs/method.md §5.7).
     """
     pa = synth_performer(1.80, name="A (180 cm)")
     pb = synth_performer(1.72, name="B (172 cm)")
     shake = motions.handshake(pa.skeleton, (12, 11), start=(30, 70), rise=0.12, fall=0.14,
                               biases=(1.0, 0.8))
-    over = motions.arm("l", 50, 40, adduction=65, twist=90)  # forward, across, palm down
+    fl, el, ad, tw = (float(x) for x in left_arm)
+    over = motions.arm("l", fl, el, adduction=ad, twist=tw)  # forward, across, palm down
     ma = _with_left_arm(pa.skeleton, shake, [motions.arm("l", 8, 12), over, over])
     mb = motions.handshake(pb.skeleton, (16, 12), start=(30, 70), rise=0.13, fall=0.13,
                            biases=(1.35, 1.0))
@@ -180,6 +185,23 @@ def two_handed_handshake(seed: int = 0, mode: str = "captured-like",
         (_contact((0, 0), (1, 0), ["C0,0", "C0,0"]),
          _contact((0, 1), (1, 1), ["C+,0", "C0,0"])), (13, 11), 0,
         "Two-handed handshake: A's right hand shakes B's, A's left covers it.")
+
+
+REACH_ARM = (35.0, 60.0, 65.0, 90.0)
+"""The left-arm key pose of :func:`two_handed_reach`: 19 cm short of B's hand."""
+
+
+def two_handed_reach(seed: int = 0, mode: str = "captured-like", resolution: float = 150.0,
+                     fps: float = 10.0) -> GroupScenario:
+    """:func:`two_handed_handshake` with A's left arm captured short of B's hand
+    (:data:`REACH_ARM`: less forward, the elbow bent): the cover is 19 cm beyond what the arm
+    reaches from its capture, so the left hand's edit leans A's torso (5-6°) and holds A's
+    right hand where the shake put it (posture editing solves both contacts together,
+    docs/method.md §5.7).  Edited with the arm alone, the same scene turns the arm 33° from
+    its capture (the verdict's limit is 25°)."""
+    sc = two_handed_handshake(seed, mode, resolution, fps, left_arm=REACH_ARM)
+    return replace(sc, name="two_handed_reach",
+                   description="Two-handed handshake whose covering hand must lean the torso.")
 
 
 def _with_left_arm(skeleton, motion: motions.Motion, keys: Sequence[dict]) -> motions.Motion:
@@ -390,6 +412,7 @@ over 0.5-2.2 s, the synthetic one to and fro from 0.5 s to its end."""
 
 
 GROUPS = {"hands_on_shoulders": hands_on_shoulders, "two_handed_handshake": two_handed_handshake,
+          "two_handed_reach": two_handed_reach,
           "high_five_and_shoulder": high_five_and_shoulder,
           "three_way_high_five": three_way_high_five, "shoulder_rub": shoulder_rub,
           "cmu_shoulder_rub": cmu_shoulder_rub}

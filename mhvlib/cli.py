@@ -19,7 +19,7 @@ into ``DIR/<experiment>/``:
 ``mhv reproduce cmu-handshake|cmu-high-five --out DIR [--separately]`` does
 the same on real motion capture (data/cmu, dressed with a procedural body):
 as captured, or with B first moved, turned and time-warped (issue 6).
-``mhv reproduce hands-on-shoulders|two-handed-handshake|high-five-and-shoulder|
+``mhv reproduce hands-on-shoulders|two-handed-handshake|two-handed-reach|high-five-and-shoulder|
 three-way-high-five|shoulder-rub|cmu-shoulder-rub`` edits a scene of more hands or people
 (:mod:`mhvlib.cli_groups`).
 

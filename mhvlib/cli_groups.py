@@ -1,8 +1,8 @@
 """``mhv reproduce`` of the group scenes (docs/method.md §5.7): more hands, more people.
 
-``mhv reproduce hands-on-shoulders|two-handed-handshake|high-five-and-shoulder|
-three-way-high-five|shoulder-rub|cmu-shoulder-rub --out DIR`` edits one scene of
-:mod:`data_synth.groups` with :func:`mhvlib.editing.group.edit_group` and writes into
+``mhv reproduce hands-on-shoulders|two-handed-handshake|two-handed-reach|
+high-five-and-shoulder|three-way-high-five|shoulder-rub|cmu-shoulder-rub --out DIR`` edits one
+scene of :mod:`data_synth.groups` with :func:`mhvlib.editing.group.edit_group` and writes into
 ``DIR/<scene>/``: ``input_a/``, ``input_b/`` ... and ``edited_a/`` ... (docs/format.md),
 ``report.json`` (:func:`~mhvlib.editing.group.group_report`, a verdict per contact, and
 for the shoulder rubs their facts: :func:`data_synth.groups.rub_report`),
@@ -26,6 +26,7 @@ __all__ = ["GROUP_SCENES", "reproduce_group"]
 
 GROUP_SCENES = {"hands-on-shoulders": "hands_on_shoulders",
                 "two-handed-handshake": "two_handed_handshake",
+                "two-handed-reach": "two_handed_reach",
                 "high-five-and-shoulder": "high_five_and_shoulder",
                 "three-way-high-five": "three_way_high_five",
                 "shoulder-rub": "shoulder_rub",

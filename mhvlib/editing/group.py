@@ -15,14 +15,15 @@ fitted to what the earlier ones made:
    generation gives it meshes;
 3. a contact between two performers already edited (a second hand) keeps one
    end (the part an earlier contact used, else a part that stays, else the
-   second end) and edits only the other end's own chain (role ``"timed"``): no
-   position editing, no time warp, no change of the torso that carries the
-   earlier contacts.
+   second end) and edits the other (role ``"timed"``): no position editing, no
+   time warp; its new part's chain and its torso are posed together with its
+   earlier contacts, which are held where they are (the step's performer carries
+   its earlier parts after the new one, :mod:`mhvlib.editing.hold`).
 
 So every contact is made by the edit that saw it last, and later ones do not
 undo earlier ones: a kept performer is not changed at all, and a timed one
-only in the chain of its new part.  :func:`group_report` measures every
-contact again on the final videos.
+keeps the frames of the bones that carry its earlier contacts.
+:func:`group_report` measures every contact again on the final videos.
 """
 
 from __future__ import annotations
@@ -34,8 +35,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mhvlib.contact import Command, Face, parse_commands
+from mhvlib.editing.hold import holds_for, lean_report
 from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.position import PositionResult, edit_position_contacts
+from mhvlib.editing.posture import torso_joints
 from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.editing.scene import Contact, ContactEnd, Part, Performer, make_performer
 from mhvlib.errors import ParameterError, VideoError
@@ -46,7 +49,8 @@ from mhvlib.segmentation import Segment, segments_from_boundaries
 from mhvlib.verdict import Verdict, verdict
 from mhvlib.video import Video3D
 
-__all__ = ["GroupResult", "contact_editor", "edit_group", "group_report", "group_verdicts"]
+__all__ = ["GroupResult", "contact_editor", "edit_group", "group_report", "group_verdicts",
+           "step_lean"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -420,3 +424,25 @@ def group_verdicts(result: GroupResult, report: dict | None = None) -> list[Verd
     return [verdict(step, {"after": {k: c[k] for k in ("max_surface_gap_mm",
                                                           "max_penetration_mm")}})
             for step, c in zip(result.steps, report["contacts"])]
+
+
+def step_lean(result: GroupResult, step: int) -> dict | None:
+    """:func:`~mhvlib.editing.hold.lean_report` of a ``"timed"`` step of a group edit: how far
+    its performer's torso leaned and how far the bones carrying its earlier contacts moved,
+    per output frame (docs/method.md §5.7); None for a step that is not timed or holds
+    nothing.  ``step`` counts from 0 (the first contact's is never timed)."""
+    if not 0 <= step < len(result.steps):
+        raise ParameterError(f"step {step} is not one of the {len(result.steps)} steps")
+    if result.roles[step][0] != "timed":
+        return None
+    res = result.steps[step]
+    who = res.performers[0]
+    sk = who.video.skeleton
+    new, *earlier = who.parts
+    holds = holds_for(sk, new.main, [(q.interest, q.main) for q in earlier])
+    if not holds:
+        return None
+    perf = result.step_ends[step][0].performer
+    out = lean_report(who.video, result.videos[perf], holds, torso_joints(sk, new.main))
+    out["bones"] = [sk.names[h.bone] for h in holds]
+    return out

@@ -19,11 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mhvlib.errors import VideoError
 from mhvlib.ik import solve_ik_frame
 from mhvlib.interest import Interest
 from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.video import Video3D
 
-__all__ = ["Hold", "held_frames", "hold_pose", "holds_for"]
+__all__ = ["Hold", "held_frames", "hold_pose", "holds_for", "lean_report"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,3 +104,45 @@ def hold_pose(skeleton: Skeleton, pose: Pose, holds: Sequence[Hold], frames: np.
         res = solve_ik_frame(skeleton, pose, h.bone, T, h.chain, tol, max_iter)
         pose, worst = res.pose, max(worst, res.residual)
     return pose, worst
+
+
+def lean_report(before: Video3D, after: Video3D, holds: Sequence[Hold],
+                torso: Sequence[int]) -> dict:
+    """What a second hand's edit did to its performer, frame by frame: how far the torso
+    leaned and how far each held bone moved (docs/method.md §5.7).
+
+    Parameters
+    ----------
+    before, after : Video3D
+        The performer before the step (as the earlier contacts left it) and after it, on
+        one timeline.
+    holds : sequence of Hold
+    torso : sequence of int
+        The torso joints the step may turn (:func:`~mhvlib.editing.posture.torso_joints`).
+
+    Returns
+    -------
+    dict
+        ``torso_deg (F,)``: the largest change of a torso joint's rotation, degrees;
+        ``held_mm (F, h)``: each held bone's origin moved, millimetres; ``held_deg (F, h)``:
+        each held bone turned, degrees.
+    """
+    from mhvlib.metrics import rotation_angles_deg  # metrics imports the editing package
+
+    if len(before) != len(after):
+        raise VideoError(f"before has {len(before)} frames and after {len(after)}; give the "
+                         "performer before and after one step, on one timeline")
+    sk = after.skeleton
+    torso = np.asarray(torso, dtype=np.int64)
+    ang = rotation_angles_deg(before.rotations[:, torso], after.rotations[:, torso])
+    moved, turned = [], []
+    for fb, fa in zip(before.frames, after.frames):
+        Tb, Ta = held_frames(sk, fb.pose, holds), held_frames(sk, fa.pose, holds)
+        moved.append(np.linalg.norm(Ta[:, :3, 3] - Tb[:, :3, 3], axis=-1) * 1e3)
+        rel = np.einsum("hji,hjk->hik", Tb[:, :3, :3], Ta[:, :3, :3])
+        cos = np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0)
+        turned.append(np.degrees(np.arccos(cos)))
+    n = len(holds)
+    return {"torso_deg": ang.max(axis=1) if len(torso) else np.zeros(len(after)),
+            "held_mm": np.array(moved).reshape(-1, n),
+            "held_deg": np.array(turned).reshape(-1, n)}

@@ -17,7 +17,7 @@ from mhvlib.viz.edit_view import (
     save_mp4,
     surface_source_view,
 )
-from mhvlib.viz.group_view import group_masks, group_strip, plot_group_contacts
+from mhvlib.viz.group_view import group_masks, group_strip, plot_group_contacts, plot_lean
 from mhvlib.viz.mhv_view import FACE_COLOURS, plot_disc_spacing, plot_mhv, render_mhv
 from mhvlib.viz.plan_view import PHASE_COLOURS, plot_plan
 from mhvlib.viz.render import (
@@ -52,6 +52,7 @@ __all__ = [
     "plot_feet",
     "plot_group_contacts",
     "plot_ik_disc",
+    "plot_lean",
     "plot_mhv",
     "plot_plan",
     "render_animation",

@@ -8,7 +8,7 @@ from mhvlib.editing.group import GroupResult
 from mhvlib.viz._figures import figure_for
 from mhvlib.viz.render import frame_strip
 
-__all__ = ["group_masks", "group_strip", "plot_group_contacts"]
+__all__ = ["group_masks", "group_strip", "plot_group_contacts", "plot_lean"]
 
 
 def group_masks(result: GroupResult, videos=None) -> list[list[np.ndarray]]:
@@ -109,5 +109,49 @@ def plot_group_contacts(report: dict, threshold_mm: float = 5.0, ax=None):
     ax.set_ylabel("mm (log)")
     ax.set_title("every contact of the group, measured on the final videos")
     ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_lean(lean: dict, gaps_mm=None, axes=None):
+    """A second hand's edit, frame by frame (docs/method.md §5.7): how far its performer's
+    torso leaned (degrees, left) and how far each bone carrying an earlier contact moved
+    (millimetres, log scale, right), with the second contact's surface gap when given.
+
+    Parameters
+    ----------
+    lean : dict
+        From :func:`mhvlib.editing.group.step_lean`.
+    gaps_mm : (F,) float, optional
+        The second contact's surface gap on every output frame
+        (``group_report(...)["contacts"][k]["surface_gap_every_frame_mm"]``).
+    axes : two matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        fig, axes = plt.subplots(1, 2, figsize=(9, 3.2))
+    else:
+        fig = axes[0].figure
+    left, right = axes
+    frames = np.arange(len(lean["torso_deg"]))
+    left.plot(frames, lean["torso_deg"], "-", color="tab:purple", lw=1.5)
+    left.set(xlabel="output frame", ylabel="degrees", ylim=(0, max(1.0, 1.2 * float(
+        np.max(lean["torso_deg"], initial=0.0)))), title="torso lean (largest joint change)")
+    floor = 1e-6
+    for k, bone in enumerate(lean["bones"]):
+        right.plot(frames, np.maximum(lean["held_mm"][:, k], floor), "-", lw=1.5,
+                   label=f"held {bone}: moved, max {lean['held_mm'][:, k].max():.1e} mm")
+    if gaps_mm is not None:
+        right.plot(frames, np.maximum(np.asarray(gaps_mm, dtype=float), floor), "--",
+                   color="tab:orange", lw=1.2, label="second hand: surface gap")
+    right.set_yscale("log")
+    right.set(xlabel="output frame", ylabel="mm (log; 0 drawn at 1e-6)",
+              title="first hand held, second closing")
+    right.legend(fontsize=7)
     fig.tight_layout()
     return fig

@@ -10,8 +10,15 @@ from data_synth.groups import (
     rub_report,
     three_way_high_five,
     two_handed_handshake,
+    two_handed_reach,
 )
-from mhvlib.editing.group import contact_editor, edit_group, group_report, group_verdicts
+from mhvlib.editing.group import (
+    contact_editor,
+    edit_group,
+    group_report,
+    group_verdicts,
+    step_lean,
+)
 from mhvlib.editing.motion import smooth_path, time_discs, timed_targets
 from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.position import unmoved
@@ -156,6 +163,33 @@ def test_a_two_handed_handshake_covers_the_shake_without_undoing_it():
     assert left[0] > 100 and rep["contacts"][1]["frames"][0] == r.timeline[0].stop
     _holds_the_first_hand(r, r.videos[0].skeleton, "r_wrist")
     assert all(v.passed for v in group_verdicts(r, rep))
+
+
+def test_a_second_hand_short_of_its_target_leans_the_torso_and_holds_the_first():
+    """The covering arm, captured 19 cm short of B's hand, gets there with the torso's help
+    (both of A's contacts in one posture objective, §5.7): the cover's end gap closes in
+    posture editing, the torso leans a few degrees, A's right hand stays where the shake put
+    it, and both contacts are good.  With the arm alone the same scene turned the arm 42° from
+    its capture at this resolution (31.5° at 150), over the verdict's 25°."""
+    from data_synth.reach import reach_sweep
+
+    (row,) = reach_sweep([(35.0, 60.0, 65.0, 90.0)], resolution=RES)
+    assert row["posture_gap_mm"][0] > 150 and row["posture_gap_mm"][1] < 1.0
+    assert 3.0 < row["torso_deg"] < 15.0
+    assert max(row["surface_gap_mm"]) <= 5.0 and max(row["penetration_mm"]) <= 3.0
+    assert row["verdicts"] == [True, True], row["failed"]
+    r = two_handed_reach(resolution=RES).edit()
+    _holds_the_first_hand(r, r.videos[0].skeleton, "r_wrist")
+    lean = step_lean(r, 1)
+    assert lean["bones"] == ["r_wrist"] and lean["held_mm"].shape == (len(r.videos[0]), 1)
+    assert lean["held_mm"].max() < 0.01 and lean["held_deg"].max() < 0.01
+    assert lean["torso_deg"].max() == pytest.approx(row["torso_deg"], abs=0.1)
+    assert step_lean(r, 0) is None  # the first contact's step is never timed
+    with pytest.raises(ParameterError, match="not one of the 2 steps"):
+        step_lean(r, 2)
+    root = r.videos[0].skeleton.index("pelvis")
+    np.testing.assert_allclose(r.videos[0].rotations[:, root],
+                               r.steps[1].performers[0].video.rotations[:, root])
 
 
 @pytest.fixture(scope="module")

@@ -272,3 +272,16 @@ def test_the_gap_plot_has_minor_grid_lines_unless_asked_not_to():
     assert not [t for t in ax_l.yaxis.get_minor_ticks() if t.gridline.get_visible()
                 and ax_l.get_ylim()[0] <= t.get_loc() <= ax_l.get_ylim()[1]]
     np.testing.assert_array_equal(ax_f.lines[0].get_ydata(), ax_l.lines[0].get_ydata())
+
+
+def test_plot_lean_draws_the_torso_and_the_held_bones():
+    from mhvlib.viz import plot_lean
+
+    lean = {"torso_deg": np.full(5, 4.0), "held_mm": np.array([[0.0], [1e-4], [2e-4], [0], [0]]),
+            "held_deg": np.zeros((5, 1)), "bones": ["r_wrist"]}
+    fig = plot_lean(lean, gaps_mm=[50.0, 10.0, 1.0, 0.0, 0.0])
+    left, right = fig.axes
+    np.testing.assert_allclose(left.lines[0].get_ydata(), 4.0)
+    assert right.get_yscale() == "log" and len(right.lines) == 2
+    assert "max 2.0e-04 mm" in right.lines[0].get_label()
+    assert right.lines[1].get_ydata()[-1] == 1e-6  # 0 drawn at the floor
