@@ -164,8 +164,8 @@ def two_handed_handshake(seed: int = 0, mode: str = "captured-like",
     edit leans A's torso where its arm alone falls short, A's right hand held where the
     shake put it (docs/method.md §5.7).  Over 24 captured left arms (flexion 30-60°, elbow
     40-80°, adduction 50 or 65°; :mod:`data_synth.reach`) every edit touches (surface gap
-    at most 3 mm) and 9 pass every check; the others turn an arm joint 25-114° from its
-    capture on the way in (IK of the approach's discs; docs/method.md §5.7).
+    at most 3 mm) and 10 pass every check; the others end with an arm joint 25-52° from its
+    capture, over the verdict's 25° (docs/method.md §5.7).
     """
     pa = synth_performer(1.80, name="A (180 cm)")
     pb = synth_performer(1.72, name="B (172 cm)")

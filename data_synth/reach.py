@@ -1,13 +1,14 @@
 """How far a second hand's edit carries: the two-handed handshake over captured left arms.
 
-``python -m data_synth.reach [--resolution 100] [--json FILE]`` edits
+``python -m data_synth.reach [--resolution 100] [--arm-alone] [--json FILE]`` edits
 :func:`data_synth.groups.two_handed_handshake` once per captured left-arm key pose of a grid
 (:data:`LEFT_ARMS`: shoulder flexion 30-60°, elbow 40-80°, adduction 50 or 65°, twist 90°)
 and prints, per pose, how far the posture edit had to bring the covering hand, how much the
 torso leaned for it, both contacts' surface gap and penetration on the final videos, and
-both verdicts (docs/method.md §5.7).  The arm is the performer's: a user's own take has
-some arm, not the one the shipped scene was tuned on, so this says how often the edit is
-good for an arm it was not made for.
+both verdicts (docs/method.md §5.7); ``--arm-alone`` edits the covering arm without the torso
+(``PostureWeights(timed_torso=False)``), to compare.  The arm is the performer's: a user's own
+take has some arm, not the one the shipped scene was tuned on, so this says how often the edit
+is good for an arm it was not made for.
 """
 
 from __future__ import annotations
@@ -17,11 +18,13 @@ import itertools
 import json
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from data_synth.groups import two_handed_handshake
 from mhvlib.editing.group import group_report, group_verdicts
+from mhvlib.editing.result import physical_params
 
 __all__ = ["LEFT_ARMS", "reach_row", "reach_sweep"]
 
@@ -30,13 +33,18 @@ LEFT_ARMS = tuple((float(f), float(e), float(a), 90.0)
 """The captured left-arm key poses swept, (flexion, elbow, adduction, twist) degrees."""
 
 
-def reach_row(left_arm: Sequence[float], resolution: float = 100.0, seed: int = 0) -> dict:
+def reach_row(left_arm: Sequence[float], resolution: float = 100.0, seed: int = 0,
+              torso: bool = True) -> dict:
     """One captured left arm's edit, measured: ``left_arm``, ``posture_gap_mm`` (the cover's
     end gap before and after posture editing), ``torso_deg`` (the largest torso joint
     change), ``surface_gap_mm`` and ``penetration_mm`` per contact, ``verdicts`` (True per
-    contact when every check passes) and ``failed`` (the failed checks' names and values)."""
+    contact when every check passes) and ``failed`` (the failed checks' names and values).
+    ``torso=False``: the covering arm alone moves (``PostureWeights(timed_torso=False)``)."""
+    p = physical_params()
+    if not torso:
+        p = replace(p, posture=replace(p.posture, timed_torso=False))
     result = two_handed_handshake(seed=seed, resolution=resolution,
-                                  left_arm=tuple(left_arm)).edit()
+                                  left_arm=tuple(left_arm)).edit(p)
     report = group_report(result)
     verdicts = group_verdicts(result, report)
     posture = result.steps[1].segment_edits[0].posture
@@ -52,11 +60,12 @@ def reach_row(left_arm: Sequence[float], resolution: float = 100.0, seed: int = 
 
 
 def reach_sweep(arms: Sequence[Sequence[float]] = LEFT_ARMS, resolution: float = 100.0,
-                seed: int = 0, progress: Callable[[dict], None] | None = None) -> list[dict]:
+                seed: int = 0, progress: Callable[[dict], None] | None = None,
+                torso: bool = True) -> list[dict]:
     """:func:`reach_row` of every arm in ``arms`` (``progress`` is called with each row)."""
     rows = []
     for arm in arms:
-        rows.append(reach_row(arm, resolution, seed))
+        rows.append(reach_row(arm, resolution, seed, torso))
         if progress is not None:
             progress(rows[-1])
     return rows
@@ -77,10 +86,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--resolution", type=float, default=100.0)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None, help="write the rows to this file")
+    ap.add_argument("--arm-alone", action="store_true",
+                    help="the covering arm alone moves, the torso stays (timed_torso=False)")
     args = ap.parse_args(argv)
     print(f"{'left arm':>14}  cover's end gap (posture)  ...", flush=True)
     rows = reach_sweep(resolution=args.resolution, seed=args.seed,
-                       progress=lambda r: print(_line(r), flush=True))
+                       progress=lambda r: print(_line(r), flush=True),
+                       torso=not args.arm_alone)
     good = sum(all(r["verdicts"]) for r in rows)
     touch = sum(max(r["surface_gap_mm"]) <= 5.0 for r in rows)
     print(f"both verdicts good: {good} of {len(rows)}; both contacts within 5 mm: {touch} of "

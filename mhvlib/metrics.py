@@ -36,7 +36,7 @@ from mhvlib.meshing import submesh
 from mhvlib.physical import penetration
 from mhvlib.queries import QueryCache
 from mhvlib.skinning import edges
-from mhvlib.transforms import r_to_R
+from mhvlib.transforms import rotation_angles_deg
 from mhvlib.video import Frame, Video3D
 
 __all__ = [
@@ -368,30 +368,6 @@ def touched_bones(frames_a: Sequence[Frame], masks_a: Sequence[np.ndarray],
     order = np.argsort(-counts, kind="stable")
     return {} if total == 0 else {str(names[j]): round(float(counts[j] / total), 4)
                                   for j in order if counts[j] > 0}
-
-
-def rotation_angles_deg(reference: np.ndarray, rotations: np.ndarray) -> np.ndarray:
-    """Angle of the relative rotation between two sets of rotation vectors, degrees.
-
-    Parameters
-    ----------
-    reference, rotations : (..., 3) float
-        Rotation vectors (broadcast against each other).
-
-    Returns
-    -------
-    angles : (...) float64
-        ``angle(R_ref^T R)`` in ``[0, 180]``.
-
-    Examples
-    --------
-    >>> float(rotation_angles_deg(np.zeros(3), np.array([0.0, 0.0, np.pi / 6])).round(9))
-    30.0
-    """
-    rel = np.swapaxes(r_to_R(np.asarray(reference, float)), -1, -2) @ r_to_R(
-        np.asarray(rotations, float))
-    cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
-    return np.degrees(np.arccos(cos))
 
 
 def interpolated_original(rotations: np.ndarray, s_old: np.ndarray, s_new: np.ndarray

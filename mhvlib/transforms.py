@@ -27,6 +27,7 @@ __all__ = [
     "T_inv",
     "left_jacobian",
     "r_to_R",
+    "rotation_angles_deg",
     "rotation_z",
     "skew",
 ]
@@ -129,6 +130,30 @@ def T_apply_inverse(T: np.ndarray, point: np.ndarray) -> np.ndarray:
     point : (3,) float
     """
     return (T_inv(T) @ np.append(np.asarray(point, dtype=np.float64), 1.0))[:3]
+
+
+def rotation_angles_deg(reference: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """Angle of the relative rotation between two sets of rotation vectors, degrees.
+
+    Parameters
+    ----------
+    reference, rotations : (..., 3) float
+        Rotation vectors (broadcast against each other).
+
+    Returns
+    -------
+    angles : (...) float64
+        ``angle(R_ref^T R)`` in ``[0, 180]``.
+
+    Examples
+    --------
+    >>> float(rotation_angles_deg(np.zeros(3), np.array([0.0, 0.0, np.pi / 6])).round(9))
+    30.0
+    """
+    rel = np.swapaxes(r_to_R(np.asarray(reference, float)), -1, -2) @ r_to_R(
+        np.asarray(rotations, float))
+    cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0)
+    return np.degrees(np.arccos(cos))
 
 
 def rotation_z(angle: float) -> np.ndarray:

@@ -22,7 +22,7 @@ LAYERS = {
     4: ("mhv",),
     5: ("contact", "templates", "phases"),
     6: ("editing.track", "editing.position", "editing.posture", "editing.motion",
-        "editing.surface", "editing.clearance"),
+        "editing.surface", "editing.clearance", "editing.hold"),
     7: ("editing.scene",),
     8: ("editing.result",),
     9: ("editing.stages",),

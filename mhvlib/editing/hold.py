@@ -23,6 +23,7 @@ from mhvlib.errors import VideoError
 from mhvlib.ik import solve_ik_frame
 from mhvlib.interest import Interest
 from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.transforms import R_to_r, rotation_angles_deg
 from mhvlib.video import Video3D
 
 __all__ = ["Hold", "held_frames", "hold_pose", "holds_for", "lean_report"]
@@ -127,8 +128,6 @@ def lean_report(before: Video3D, after: Video3D, holds: Sequence[Hold],
         ``held_mm (F, h)``: each held bone's origin moved, millimetres; ``held_deg (F, h)``:
         each held bone turned, degrees.
     """
-    from mhvlib.metrics import rotation_angles_deg  # metrics imports the editing package
-
     if len(before) != len(after):
         raise VideoError(f"before has {len(before)} frames and after {len(after)}; give the "
                          "performer before and after one step, on one timeline")
@@ -139,9 +138,7 @@ def lean_report(before: Video3D, after: Video3D, holds: Sequence[Hold],
     for fb, fa in zip(before.frames, after.frames):
         Tb, Ta = held_frames(sk, fb.pose, holds), held_frames(sk, fa.pose, holds)
         moved.append(np.linalg.norm(Ta[:, :3, 3] - Tb[:, :3, 3], axis=-1) * 1e3)
-        rel = np.einsum("hji,hjk->hik", Tb[:, :3, :3], Ta[:, :3, :3])
-        cos = np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0)
-        turned.append(np.degrees(np.arccos(cos)))
+        turned.append(rotation_angles_deg(R_to_r(Tb[:, :3, :3]), R_to_r(Ta[:, :3, :3])))
     n = len(holds)
     return {"torso_deg": ang.max(axis=1) if len(torso) else np.zeros(len(after)),
             "held_mm": np.array(moved).reshape(-1, n),

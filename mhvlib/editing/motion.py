@@ -40,12 +40,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.linalg import cg
 
-from mhvlib.editing.track import ContactTrack
+from mhvlib.editing.track import ContactTrack, attached_point
 from mhvlib.errors import ParameterError
 from mhvlib.ik import solve_ik
 from mhvlib.skeleton import Pose, Skeleton
 
 __all__ = [
+    "REACH_RETRY_M",
+    "REACH_STEPS",
     "DiscPose",
     "DiscResult",
     "check_disc_count",
@@ -58,6 +60,7 @@ __all__ = [
     "disc_starts",
     "nearest_discs",
     "optimise_discs",
+    "reachable_disc",
     "resample",
     "smooth_path",
     "solve_disc",
@@ -540,6 +543,65 @@ def solve_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, disc: int,
     res = solve_ik(skeleton, init, bone, target, main, tol=ik_tol, max_iter=ik_iter,
                    local_point=local, align=pair)
     return DiscPose(res.pose, int(disc), res.residual, res.iterations, init)
+
+
+REACH_RETRY_M = 1e-3
+"""Metres: a disc that does not touch whose IK ends further than this from its target is
+aimed again at the part of the way it reaches (:func:`reachable_disc`)."""
+
+REACH_STEPS = 6
+"""Bisection steps of :func:`reachable_disc` (the way's fraction to 1/64)."""
+
+
+def reachable_disc(skeleton: Skeleton, init: Pose, track: ContactTrack, first: DiscPose,
+                   target: np.ndarray, main: np.ndarray, ik_tol: float = 1e-7,
+                   ik_iter: int = 200, reached: float = 1e-4) -> DiscPose:
+    """A disc that does not touch, aimed at the part of the way to ``target`` it reaches
+    (docs/method.md §5.3 c).
+
+    Such a disc's target is a path (the contact point's captured path shifted towards the
+    contact), not a contact.  When the arm cannot reach it, damped least squares ends at the
+    closest pose it finds, which at full stretch is one that turns the wrist (up to 90° on the
+    two-handed handshake's approach) for the last millimetres.  So the target is moved back
+    along the way from where ``init`` puts the contact point, ``p0 + α (target − p0)``, to the
+    largest ``α`` (bisection, :data:`REACH_STEPS` steps) whose IK lands within ``reached``.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    init : Pose
+        Where IK started (:func:`disc_starts`).
+    track : ContactTrack
+    first : DiscPose
+        :func:`solve_disc`'s pose for the whole way, returned when no part of it is reached.
+    target : (3,) float
+    main : (k,) int
+    ik_tol, ik_iter : float, int
+    reached : float, default: 1e-4
+        Metres.
+
+    Returns
+    -------
+    DiscPose
+        Its ``residual`` is the distance to ``target`` itself.
+    """
+    disc = int(first.source)
+    bone, local = int(track.bones[disc]), track.local[disc]
+    target = np.asarray(target, dtype=np.float64)
+    p0 = attached_point(skeleton, init, bone, local)
+    lo, hi, best = 0.0, 1.0, None
+    for _ in range(REACH_STEPS):
+        a = 0.5 * (lo + hi)
+        dp = solve_disc(skeleton, init, track, disc, p0 + a * (target - p0), main, ik_tol,
+                        ik_iter)
+        if dp.residual <= reached:
+            lo, best = a, dp
+        else:
+            hi = a
+    if best is None:
+        return first
+    miss = float(np.linalg.norm(attached_point(skeleton, best.pose, bone, local) - target))
+    return DiscPose(best.pose, disc, miss, best.iterations, init)
 
 
 def disc_starts(skeleton: Skeleton, originals: Sequence[Pose], track: ContactTrack,

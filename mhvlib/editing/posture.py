@@ -109,6 +109,10 @@ class PostureWeights:
     minimiser : {"BFGS", "CG"}, default: "BFGS"
         ``scipy.optimize.minimize``'s method: quasi-Newton, or the paper's conjugate
         gradients (the same minimum, about four times the iterations; module doc).
+    timed_torso : bool, default: True
+        A performer's later contact (a second hand, role ``"timed"``) is posed together
+        with its earlier ones: its torso may lean, the earlier parts held where they are
+        (docs/method.md §5.7).  False: the torso stays and the new part's chain alone moves.
     """
 
     lambdas: tuple[float, float, float, float] = (1.0, 1.0, 10.0, 10.0)
@@ -122,6 +126,7 @@ class PostureWeights:
     gtol: float = 1e-5
     facing: float = 0.0
     minimiser: str = "BFGS"
+    timed_torso: bool = True
 
     def __post_init__(self) -> None:
         if self.minimiser not in MINIMISERS:

@@ -26,12 +26,14 @@ from mhvlib.contact import Command
 from mhvlib.editing.clearance import clear_frames, closest_approach, movable_vertices, walked
 from mhvlib.editing.hold import Hold, held_frames, hold_pose, holds_for
 from mhvlib.editing.motion import (
+    REACH_RETRY_M,
     DiscPose,
     DiscResult,
     contact_targets,
     disc_poses,
     disc_starts,
     optimise_discs,
+    reachable_disc,
     smooth_path,
     solve_disc,
     time_discs,
@@ -358,7 +360,7 @@ def posture_stage(i: int, ends: Sequence[End], placement: Placement, cmds: Seque
         else:
             start, delta = last.frames[k][0].frame.pose, prev.deltas[k]
         moves = shares[k] > 0  # a part that stays keeps its captured postures
-        hk = timed_holds(end) if roles[k] == "timed" else None
+        hk = timed_holds(end) if roles[k] == "timed" and p.posture.timed_torso else None
         holds.append(hk or ())
         leans = roles[k] == "edit" or bool(hk)  # a timed torso leans only with its holds
         side = make_side(sk, start, with_delta(poses[-1], delta), tr, end.part.main,
@@ -649,9 +651,12 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
                           sources=None if discs[k].frames is None
                           else np.rint(discs[k].frames[:-1]).astype(int))
               for k, end in enumerate(ends)]
+    def touches(j: int) -> bool:
+        return cmd.is_continuous or (j == 0 and st.first and cmd.uses_start)
+
     align = [[None] * (n - 1) for _ in ends]
     for j in range(n - 1):  # where the pair touches, its normals turn to face (§5.6)
-        if cmd.is_continuous or (j == 0 and st.first and cmd.uses_start):
+        if touches(j):
             facing = _facing(ends, st, [s[j][1] for s in starts])
             for k in range(len(ends)):
                 align[k][j] = facing[k]
@@ -662,6 +667,13 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
                    st.posture.starts[k], st.posture.ends[k], st.deltas[k], discs[k].s[:-1],
                    targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False,
                    align=align[k], starts=starts[k])
+        for k, end in enumerate(ends))
+    poses = tuple(  # a disc that does not touch goes as far towards its target as it reaches
+        [reachable_disc(end.who.video.skeleton, starts[k][j][0], tracks[k], dp, targets[k][j],
+                        end.part.main, p.ik_tol, p.ik_iter)
+         if (st.roles[k] != "kept" and dp.residual > REACH_RETRY_M and not touches(j)
+             and not (j == 0 and not st.first)) else dp
+         for j, dp in enumerate(poses[k])]
         for k, end in enumerate(ends))
     if any(st.holds):  # the earlier parts given back their frames, disc by disc (§5.7)
         poses = tuple([dp if (j == 0 and not st.first) else

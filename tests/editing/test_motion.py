@@ -160,3 +160,40 @@ def test_disc_counts_must_be_whole_numbers_and_the_checked_value_is_used():
         check_disc_counts([13], [(12, 16), (11, 12)])
     with pytest.raises(ParameterError, match=r"outside \[12, 16\]"):
         check_disc_count(17, 12, 16)
+
+
+# --------------------------------------------------------------------------- motion: IK
+def test_a_disc_that_cannot_reach_goes_as_far_as_it_reaches(chain):
+    """The chain's tip (3 m of bone from the root) aimed 5 m away along a line from where it
+    starts: IK alone ends stretched, off the way; reachable_disc stops on the way, at the
+    farthest point it reaches (to IK's tolerance), and reports the miss from the target."""
+    from mhvlib.editing.motion import REACH_STEPS, reachable_disc, solve_disc
+    from mhvlib.editing.track import ContactTrack, attached_point
+    from mhvlib.mhv import Face
+    from mhvlib.skeleton import Pose
+
+    tip = chain.index("tip")
+    track = ContactTrack(Face.ZERO, np.zeros((2, 3)), np.array([0.0, 1.0]), np.full(2, tip),
+                         np.zeros((2, 3)), np.arange(2), np.zeros((2, 3)), None)
+    rot = np.zeros((chain.n_joints, 3))
+    rot[1] = [0.0, 0.0, 1.2]  # bent: the tip starts at 2.2 m or so from the root, off the x axis
+    init = Pose(np.zeros(3), rot)
+    main = np.array([1, 2])
+    p0 = attached_point(chain, init, tip, np.zeros(3))
+    target = p0 + 5.0 * (np.array([4.0, 0.0, 0.0]) - p0) / np.linalg.norm([4.0, 0.0, 0.0] - p0)
+    whole = solve_disc(chain, init, track, 0, target, main)
+    assert whole.residual > 1.0  # out of reach
+    dp = reachable_disc(chain, init, track, whole, target, main)
+    q = attached_point(chain, dp.pose, tip, np.zeros(3))
+    way = (target - p0) / np.linalg.norm(target - p0)
+    along = float((q - p0) @ way)
+    assert np.linalg.norm((q - p0) - along * way) < 1e-4  # on the way
+    step = np.linalg.norm(target - p0) / 2 ** REACH_STEPS
+    reach = 1.0 + 1.0  # j1 and j2 turn: the tip's distance from j1 is at most 2 m
+    j1 = chain.fk_pose(init)[1, :3, 3]
+    assert np.linalg.norm(q - j1) <= reach + 1e-6
+    assert np.linalg.norm(p0 + (along + step) * way - j1) > reach - step  # about the farthest
+    assert dp.residual == pytest.approx(np.linalg.norm(q - target))
+    # nothing on the way reachable (no joint may turn): the first try is given back
+    stuck = reachable_disc(chain, init, track, whole, target, np.array([3]))
+    assert stuck is whole
