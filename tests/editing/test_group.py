@@ -185,6 +185,9 @@ def test_a_second_hand_short_of_its_target_leans_the_torso_and_holds_the_first()
     assert lean["held_mm"].max() < 0.01 and lean["held_deg"].max() < 0.01
     assert lean["torso_deg"].max() == pytest.approx(row["torso_deg"], abs=0.1)
     assert step_lean(r, 0) is None  # the first contact's step is never timed
+    (alone,) = reach_sweep([(35.0, 60.0, 65.0, 90.0)], resolution=RES, torso=False)
+    assert alone["torso_deg"] == 0.0 and alone["verdicts"] == [False, False]
+    assert any("joint change" in f for f in alone["failed"][1])
     with pytest.raises(ParameterError, match="not one of the 2 steps"):
         step_lean(r, 2)
     root = r.videos[0].skeleton.index("pelvis")
