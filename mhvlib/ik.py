@@ -25,7 +25,8 @@ from mhvlib._kernels import ik_dls
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose, Skeleton
 
-__all__ = ["ALIGN_LEVER", "FRAME_LEVER", "IKResult", "frame_points", "solve_ik", "solve_ik_frame"]
+__all__ = ["ALIGN_LEVER", "FRAME_LEVER", "FRAME_LOCAL", "IKResult", "frame_points", "solve_ik",
+           "solve_ik_frame"]
 
 ALIGN_LEVER = 0.1
 """Metres: how far along an aligned direction its second point lies (``solve_ik(align=)``);
@@ -37,6 +38,7 @@ FRAME_LEVER = 0.1
 (:func:`solve_ik_frame`); a 1° turn of the bone then moves them 1.7 mm."""
 
 FRAME_LOCAL = np.array([[0.0, 0.0, 0.0], [FRAME_LEVER, 0.0, 0.0], [0.0, FRAME_LEVER, 0.0]])
+FRAME_LOCAL.setflags(write=False)
 """``(3, 3)``: the three points, in a bone's frame, that fix where the bone is and how it is
 turned (its origin and :data:`FRAME_LEVER` along its x and y axes)."""
 

@@ -42,7 +42,11 @@ posture is fixed to the previous segment's result and only the end is free.
 * Beyond the paper: facing terms (eq. 12b, docs/method.md §5.6) turn the surface
   normals at the contact points towards aims that face each other
   (:func:`facing_energy`, ``PostureWeights.facing``); a side whose part stays
-  (docs/method.md §5.2, ``closing_shares``) is given no variables.
+  (docs/method.md §5.2, ``closing_shares``) is given no variables; a performer's second
+  hand is posed with its earlier contacts (docs/method.md §5.7): its side carries
+  ``holds``, the bones of its earlier parts, whose chains' start and end rotations are
+  variables too and whose frames the hold term keeps where they were
+  (:meth:`PostureSide.held`, ``PostureWeights.timed_torso``).
 """
 
 from __future__ import annotations
