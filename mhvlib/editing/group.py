@@ -35,12 +35,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from mhvlib.contact import Command, Face, parse_commands
-from mhvlib.editing.hold import holds_for, lean_report
+from mhvlib.editing.hold import lean_report
 from mhvlib.editing.pipeline import Editor
 from mhvlib.editing.position import PositionResult, edit_position_contacts
 from mhvlib.editing.posture import torso_joints
 from mhvlib.editing.result import EditParams, EditResult
 from mhvlib.editing.scene import Contact, ContactEnd, Part, Performer, make_performer
+from mhvlib.editing.stages import End, timed_holds
 from mhvlib.errors import ParameterError, VideoError
 from mhvlib.metrics import pair_metrics, penetration_depth, surface_gap
 from mhvlib.mhv import MHV
@@ -435,14 +436,13 @@ def step_lean(result: GroupResult, step: int) -> dict | None:
         raise ParameterError(f"step {step} is not one of the {len(result.steps)} steps")
     if result.roles[step][0] != "timed":
         return None
-    res = result.steps[step]
-    who = res.performers[0]
-    sk = who.video.skeleton
-    new, *earlier = who.parts
-    holds = holds_for(sk, new.main, [(q.interest, q.main) for q in earlier])
+    who = result.steps[step].performers[0]
+    perf = result.step_ends[step][0].performer
+    new = who.parts[0]  # the step's own part, then the earlier ones it held
+    holds = timed_holds(End(perf, who, new))
     if not holds:
         return None
-    perf = result.step_ends[step][0].performer
+    sk = who.video.skeleton
     out = lean_report(who.video, result.videos[perf], holds, torso_joints(sk, new.main))
     out["bones"] = [sk.names[h.bone] for h in holds]
     return out

@@ -668,18 +668,18 @@ def motion_stage(i: int, ends: Sequence[End], st: PostureStage, cmd: Command, n:
                    targets[k][:-1], not st.first, p.ik_tol, p.ik_iter, with_end=False,
                    align=align[k], starts=starts[k])
         for k, end in enumerate(ends))
-    poses = tuple(  # a disc that does not touch goes as far towards its target as it reaches
-        [reachable_disc(end.who.video.skeleton, starts[k][j][0], tracks[k], dp, targets[k][j],
-                        end.part.main, p.ik_tol, p.ik_iter)
-         if (st.roles[k] != "kept" and dp.residual > REACH_RETRY_M and not touches(j)
-             and not (j == 0 and not st.first)) else dp
-         for j, dp in enumerate(poses[k])]
-        for k, end in enumerate(ends))
-    if any(st.holds):  # the earlier parts given back their frames, disc by disc (§5.7)
-        poses = tuple([dp if (j == 0 and not st.first) else
-                       replace(dp, pose=st.held(k, end.who.video.skeleton, dp.pose, dp.source,
-                                                p.ik_tol, p.ik_iter))
-                       for j, dp in enumerate(poses[k])] for k, end in enumerate(ends))
+
+    def finish(k: int, j: int, dp: DiscPose) -> DiscPose:
+        if st.roles[k] == "kept" or (j == 0 and not st.first):  # as given / the previous last
+            return dp
+        sk = ends[k].who.video.skeleton
+        if dp.residual > REACH_RETRY_M and not touches(j):  # as far as it reaches (§5.3)
+            dp = reachable_disc(sk, starts[k][j][0], tracks[k], dp, targets[k][j],
+                                ends[k].part.main, p.ik_tol, p.ik_iter)
+        # the earlier parts given back their frames (§5.7; the pose itself without holds)
+        return replace(dp, pose=st.held(k, sk, dp.pose, dp.source, p.ik_tol, p.ik_iter))
+
+    poses = tuple([finish(k, j, dp) for j, dp in enumerate(poses[k])] for k in range(len(ends)))
     return Stage(discs, tuple(targets), poses, seconds=time.perf_counter() - t)
 
 
