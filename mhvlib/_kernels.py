@@ -21,7 +21,8 @@ import numba
 import numpy as np
 
 __all__ = ["bridge_mask", "chain_point_jacobian", "faces_touching", "ik_dls", "in_box",
-           "min_segment_distance", "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
+           "longest_edge_squared", "min_segment_distance", "row_argmax", "signed_volume",
+           "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -352,6 +353,19 @@ def signed_volume(V, F):  # pragma: no cover - compiled
                   + V[a, 1] * (V[b, 2] * V[c, 0] - V[b, 0] * V[c, 2])
                   + V[a, 2] * (V[b, 0] * V[c, 1] - V[b, 1] * V[c, 0]))
     return total
+
+
+@_jit
+def longest_edge_squared(V, F):  # pragma: no cover - compiled
+    """The squared length of the longest side of the faces ``F (m, 3) int`` of ``V (n, 3)``
+    (every side of every face, no edge list; 0 without faces)."""
+    best = 0.0
+    for f in range(F.shape[0]):
+        for k in range(3):
+            a, b = F[f, k], F[f, (k + 1) % 3]
+            dx, dy, dz = V[a, 0] - V[b, 0], V[a, 1] - V[b, 1], V[a, 2] - V[b, 2]
+            best = max(best, dx * dx + dy * dy + dz * dz)
+    return best
 
 
 @_jit

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Grid", "closest_point", "contour", "longest_edge", "submesh", "weld"]
+__all__ = ["Grid", "closest_point", "contour", "is_closed", "longest_edge", "submesh",
+           "vertex_components", "weld"]
 
 
 class Grid:
@@ -104,6 +105,47 @@ def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10, orient: bool = True
     return (V, F) if volume >= 0 else (V, F[:, ::-1].copy())
 
 
+def is_closed(faces: np.ndarray) -> bool:
+    """Whether every edge of a triangle mesh is a side of exactly two of its faces.
+
+    A closed surface's winding number is an integer that changes only across the surface,
+    and 0 outside its bounding box (:meth:`mhvlib.queries.MeshQuery.vertices_inside` uses
+    both).
+
+    Examples
+    --------
+    >>> tetrahedron = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+    >>> is_closed(tetrahedron), is_closed(tetrahedron[:3])
+    (True, False)
+    """
+    F = np.asarray(faces, dtype=np.int64)
+    if not len(F):
+        return False
+    a, b = F.ravel(), F[:, [1, 2, 0]].ravel()
+    key = np.sort(np.minimum(a, b) * (int(F.max()) + 1) + np.maximum(a, b))
+    runs = np.diff(np.flatnonzero(np.concatenate([[True], key[1:] != key[:-1], [True]])))
+    return bool((runs == 2).all())
+
+
+def vertex_components(faces: np.ndarray, n_vertices: int) -> np.ndarray:
+    """The connected component of every vertex through the faces' edges, ``(n,) int``
+    (a vertex no face uses is a component of its own).
+
+    Examples
+    --------
+    >>> vertex_components(np.array([[0, 1, 2], [3, 4, 5]]), 7)
+    array([0, 0, 0, 1, 1, 1, 2], dtype=int32)
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    F = np.asarray(faces, dtype=np.int64)
+    n = int(n_vertices)
+    graph = coo_matrix((np.ones(2 * len(F), dtype=np.int8),
+                        (F[:, [0, 1]].ravel(), F[:, [1, 2]].ravel())), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
+
+
 def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
             ) -> tuple[np.ndarray, np.ndarray]:
     """The part of a mesh on the vertices ``mask`` selects.
@@ -143,13 +185,11 @@ def longest_edge(vertices: np.ndarray, faces: np.ndarray) -> float:
     >>> longest_edge(np.array([[0.0, 0, 0], [3, 0, 0], [0, 4, 0]]), np.array([[0, 1, 2]]))
     5.0
     """
-    V = np.asarray(vertices, dtype=np.float64)
-    F = np.asarray(faces, dtype=np.int64)
-    longest = 0.0
-    for a, b in ((0, 1), (1, 2), (2, 0)):
-        d = V[F[:, a]] - V[F[:, b]]
-        longest = max(longest, float(np.einsum("ij,ij->i", d, d).max()))
-    return float(np.sqrt(longest))
+    from mhvlib._kernels import longest_edge_squared
+
+    V = np.ascontiguousarray(vertices, dtype=np.float64)
+    F = np.ascontiguousarray(faces, dtype=np.int64)
+    return float(np.sqrt(longest_edge_squared(V, F)))
 
 
 def closest_point(vertices: np.ndarray, faces: np.ndarray, point: np.ndarray

@@ -25,7 +25,7 @@ from mhvlib._arrays import bounds
 from mhvlib._checks import float_array, int_array
 from mhvlib._kernels import faces_touching, in_box, signed_volume
 from mhvlib.errors import GeometryError
-from mhvlib.meshing import longest_edge
+from mhvlib.meshing import is_closed, longest_edge, vertex_components
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
@@ -119,6 +119,11 @@ class MeshQuery:
         return d2, sel[i], c
 
     @cached_property
+    def closed(self) -> bool:
+        """Every edge a side of exactly two faces (:func:`mhvlib.meshing.is_closed`)."""
+        return is_closed(self.faces)
+
+    @cached_property
     def winding(self):
         """libigl's fast-winding-number hierarchy of the mesh (``igl.FastWindingNumberBVH``),
         built on first use and kept: about 30 ms for a 20k-vertex body, then well under a
@@ -143,6 +148,10 @@ class MeshQuery:
         Only the vertices in this mesh's bounding box are tested (a closed surface's
         inside is in its box); the answer is kept per frame object, so the surface gap
         and the penetration of one frame pair share one winding-number evaluation.
+
+        Two bodies apart are answered without the winding numbers, exactly, when this
+        mesh is closed (:meth:`apart`): the hierarchy, most of the report's time, is then
+        built only for the frames that come close.
         """
         cache = self.__dict__.setdefault("_inside", {})
         key = id(frame)
@@ -150,11 +159,36 @@ class MeshQuery:
         if hit is None or hit[0] is not frame:
             out = np.zeros(len(frame.vertices), dtype=bool)
             near = self.near_box(frame.vertices, 0.0)
+            if near.any() and self.closed:
+                near = self.apart(frame, near)
             if near.any():
                 out[near] = self.inside(frame.vertices[near])
             hit = (frame, out)
             cache[key] = hit
         return hit[1]
+
+    def apart(self, frame, near: np.ndarray) -> np.ndarray:
+        """Of a frame's vertices ``near`` (in this closed mesh's box, ``(n,) bool``), those
+        whose side of the surface the winding number must still decide, ``(n,) bool``.
+
+        When no vertex of the frame is within ``e_frame + e_this`` (the two longest edges)
+        of a vertex of this mesh, none of the frame's edges crosses this surface (a point
+        of an edge that crosses is within ``e_frame`` of both its ends and within
+        ``e_this`` of the crossed face's corners), so the winding number, an integer that
+        changes only across the surface, is the same at every vertex of a connected part
+        of the frame; a part with a vertex outside the box is outside, 0.  Only the parts
+        wholly in the box are left to test.  Otherwise, all of ``near``.
+        """
+        other = np.ascontiguousarray(frame.vertices, dtype=np.float64)
+        reach = (self.longest_edge + longest_edge(other, frame.faces)) * (1 + 1e-9)
+        mine = self.vertices[in_box(self.vertices, *(b + s * reach for b, s in
+                                                     zip(bounds(other[near]), (-1, 1))))]
+        if len(mine):  # the closest pair of the two vertex sets (a tree on the fewer)
+            few, many = sorted((mine, other[near]), key=len)
+            if np.isfinite(cKDTree(few).query(many, distance_upper_bound=reach)[0]).any():
+                return near
+        part = vertex_components(frame.faces, len(other))
+        return near & ~np.isin(part, part[~near])
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         """Distance of every point to the surface, negative inside, ``(k,) float64``."""

@@ -194,3 +194,12 @@ def test_bridge_mask_finds_the_faces_the_sparse_products_find(handshake_low):
         np.testing.assert_array_equal(got, want)
         found += len(got)
     assert found > 20  # the comparison saw bridges, not only empty answers
+
+
+def test_longest_edge_is_the_longest_side_of_any_face():
+    rng = np.random.default_rng(2)
+    V = rng.normal(size=(30, 3))
+    F = rng.integers(0, 30, size=(50, 3))
+    sides = [np.linalg.norm(V[F[:, i]] - V[F[:, (i + 1) % 3]], axis=1) for i in range(3)]
+    assert K.longest_edge_squared(V, F) == pytest.approx(np.max(sides) ** 2, rel=1e-15)
+    assert K.longest_edge_squared(V, F[:0]) == 0.0

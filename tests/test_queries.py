@@ -102,3 +102,54 @@ def test_a_few_points_are_measured_on_the_faces_near_them_as_on_the_whole_tree()
     np.testing.assert_allclose(q.squared_distance(many)[0],
                                igl.point_mesh_squared_distance(many, V, F)[0], atol=1e-15)
     assert "tree" in q.__dict__  # many points: the tree, built once and kept
+
+
+def _spheres(centre, radius, subdivisions=3):
+    return _frame(trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
+                  .apply_translation(centre))
+
+
+def test_bodies_apart_are_answered_without_the_winding_numbers():
+    """A closed mesh's inside among another frame's vertices in its box: two spheres apart
+    (one reaching into the other's box), and a small sphere wholly inside a big one (no
+    vertex near the big one's surface, but every vertex in its box): the same answers as
+    the winding number of every vertex, and the hierarchy built only where it must be."""
+    big = _spheres((0, 0, 0), 0.3)
+    apart = _spheres((0.42, 0.2, 0.0), 0.1)  # its box overlaps big's box, 2 cm clear
+    within = _spheres((0.05, 0, 0), 0.1)
+    touching = _spheres((0.35, 0, 0), 0.1)  # 5 cm inside
+    for other, inside, built in ((apart, 0, False), (within, len(within.vertices), True),
+                                 (touching, None, True)):
+        q = MeshQuery.of(big)
+        got = q.vertices_inside(other)
+        assert ("winding" in q.__dict__) is built
+        every = MeshQuery.of(big).inside(other.vertices)
+        np.testing.assert_array_equal(got, every)
+        if inside is not None:
+            assert got.sum() == inside
+    assert 0 < MeshQuery.of(big).vertices_inside(touching).sum() < len(touching.vertices)
+
+
+def test_an_open_mesh_is_always_asked_for_its_winding_numbers():
+    """Without a closed surface the winding number varies off the surface (near a hole), so
+    the shortcut for bodies apart does not apply."""
+    from mhvlib.meshing import is_closed
+
+    bowl = trimesh.creation.icosphere(subdivisions=3, radius=0.3)
+    bowl = _frame(trimesh.Trimesh(bowl.vertices, bowl.faces[bowl.triangles_center[:, 2] < 0.2]))
+    assert not is_closed(bowl.faces)
+    q = MeshQuery.of(bowl)
+    q.vertices_inside(_spheres((0.0, 0.0, 0.1), 0.05))
+    assert "winding" in q.__dict__
+
+
+def test_mesh_topology_helpers():
+    """is_closed and vertex_components on two boxes, one with a face removed."""
+    from mhvlib.meshing import is_closed, vertex_components
+
+    box = trimesh.creation.box((0.1, 0.1, 0.1))
+    F = np.concatenate([box.faces, box.faces + len(box.vertices)])
+    assert is_closed(F) and not is_closed(F[1:]) and not is_closed(F[:0])
+    labels = vertex_components(F, 2 * len(box.vertices) + 1)
+    assert len(set(labels[:8])) == 1 and len(set(labels[8:16])) == 1
+    assert len(set(labels.tolist())) == 3  # the two boxes and the unused vertex
