@@ -77,6 +77,7 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
 
     from mhvlib.io import save_video, write_glb, write_text_atomic
     from mhvlib.viz import (
+        FrameRenderer,
         comparison_strip,
         frame_strip,
         interest_masks,
@@ -97,31 +98,35 @@ def _write_outputs(tmp: Path, result, report: dict, tag: str, gif: bool = True) 
     save_video(result.a, tmp / "edited_a")
     save_video(result.b, tmp / "edited_b")
     _progress(f"[{tag}] rendering strips and plots")
-    hl_in = [interest_masks(a, result.interests[0]), interest_masks(b, result.interests[1])]
-    save_image(frame_strip([a, b], n=6, highlight=hl_in), tmp / "simultaneous_strip.png")
-    save_image(comparison_strip(result, n=6), tmp / "comparison_strip.png")
-    for key, v in (("a", a), ("b", b)):
-        save_image(render_frames([v], [0], colour_by_bone=True, show_skeleton=True,
-                                 view=(1.0, -0.7, 0.25), title=v.name), tmp / f"bones_{key}.png")
-    fig = plot_contact_gap(report)
-    fig.savefig(tmp / "contact_gap.png", dpi=110)
-    plt.close(fig)
-    fig, axes = plt.subplots(len(result.segment_edits), 1,
-                             figsize=(7, 2.2 * len(result.segment_edits)), squeeze=False)
-    for i, ax in enumerate(axes[:, 0]):
-        plot_disc_positions(result, i, ax=ax)
-    fig.tight_layout()
-    fig.savefig(tmp / "disc_positions.png", dpi=110)
-    plt.close(fig)
-    _progress(f"[{tag}] writing edited.glb (an animated glTF: Blender, web viewers)")
-    write_glb(tmp / "edited.glb", list(result.videos))
-    if gif:
-        _progress(f"[{tag}] rendering edited.gif and edited.mp4 ({len(result.a)} frames)")
-        images = render_animation(list(result.videos),
-                                  highlight=[interest_masks(v, it) for v, it in
-                                             zip(result.edited, result.interests)])
-        save_gif(list(result.videos), tmp / "edited.gif", images=images)
-        save_mp4(images, tmp / "edited.mp4", result.a.fps)
+    with FrameRenderer() as window:  # one window for every picture: its shaders compiled once
+        hl_in = [interest_masks(a, result.interests[0]), interest_masks(b, result.interests[1])]
+        save_image(frame_strip([a, b], n=6, highlight=hl_in, window=window),
+                   tmp / "simultaneous_strip.png")
+        save_image(comparison_strip(result, n=6, window=window), tmp / "comparison_strip.png")
+        for key, v in (("a", a), ("b", b)):
+            save_image(render_frames([v], [0], colour_by_bone=True, show_skeleton=True,
+                                     view=(1.0, -0.7, 0.25), title=v.name, window=window),
+                       tmp / f"bones_{key}.png")
+        fig = plot_contact_gap(report)
+        fig.savefig(tmp / "contact_gap.png", dpi=110)
+        plt.close(fig)
+        fig, axes = plt.subplots(len(result.segment_edits), 1,
+                                 figsize=(7, 2.2 * len(result.segment_edits)), squeeze=False)
+        for i, ax in enumerate(axes[:, 0]):
+            plot_disc_positions(result, i, ax=ax)
+        fig.tight_layout()
+        fig.savefig(tmp / "disc_positions.png", dpi=110)
+        plt.close(fig)
+        _progress(f"[{tag}] writing edited.glb (an animated glTF: Blender, web viewers)")
+        write_glb(tmp / "edited.glb", list(result.videos))
+        if gif:
+            _progress(f"[{tag}] rendering edited.gif and edited.mp4 ({len(result.a)} frames)")
+            images = render_animation(list(result.videos),
+                                      highlight=[interest_masks(v, it) for v, it in
+                                                 zip(result.edited, result.interests)],
+                                      window=window)
+            save_gif(list(result.videos), tmp / "edited.gif", images=images)
+            save_mp4(images, tmp / "edited.mp4", result.a.fps)
     write_text_atomic(tmp / "report.json", json.dumps(report, indent=2))
 
 

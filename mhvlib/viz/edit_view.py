@@ -14,7 +14,7 @@ from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.metrics import baseline_frames
 from mhvlib.video import Video3D
 from mhvlib.viz._figures import figure_for
-from mhvlib.viz.render import FrameRenderer, _bounds, frame_strip, render_frames
+from mhvlib.viz.render import FrameRenderer, _bounds, frame_strip, kept_or_new, render_frames
 
 __all__ = [
     "comparison_strip",
@@ -335,12 +335,14 @@ def plot_ik_disc(skeleton, start, pose, track, disc: int, target: np.ndarray,
 def render_animation(videos: Sequence[Video3D],
                      highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
                      size: tuple[int, int] = (420, 360),
-                     view: tuple[float, float, float] = (0.2, -1, 0.3)) -> list[np.ndarray]:
-    """Every frame of videos played together, one camera for all, ``(h, w, 3) uint8`` each."""
+                     view: tuple[float, float, float] = (0.2, -1, 0.3),
+                     window: FrameRenderer | None = None) -> list[np.ndarray]:
+    """Every frame of videos played together, one camera for all, ``(h, w, 3) uint8`` each
+    (in ``window`` when given, :func:`~mhvlib.viz.render.kept_or_new`)."""
     n = max(len(v) for v in videos)
     bounds = _bounds(videos, [list(range(len(v))) for v in videos])
     images = []
-    with FrameRenderer(size) as window:  # one window for every frame
+    with kept_or_new(window, size) as window:  # one window for every frame
         for k in range(n):
             hl = None
             if highlight is not None:

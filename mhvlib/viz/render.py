@@ -7,6 +7,7 @@ unless the user set it, which keeps X warnings out of notebooks.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 from collections.abc import Sequence
@@ -18,8 +19,8 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["FrameRenderer", "bone_colours", "bone_palette", "frame_strip", "render_frames",
-           "save_image", "side_view", "skeleton_lines"]
+__all__ = ["FrameRenderer", "bone_colours", "bone_palette", "frame_strip", "kept_or_new",
+           "render_frames", "save_image", "side_view", "skeleton_lines"]
 
 PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
 HIGHLIGHT = "#e03c31"
@@ -128,6 +129,14 @@ class FrameRenderer:
     def __exit__(self, *exc) -> None:
         self.close()
 
+    def resize(self, size: tuple[int, int]) -> FrameRenderer:
+        """Make later pictures ``size`` (width, height) pixels, keeping the window; returns
+        itself."""
+        self.size = (int(size[0]), int(size[1]))
+        if self._pl is not None and tuple(self._pl.window_size) != self.size:
+            self._pl.window_size = list(self.size)
+        return self
+
     def close(self) -> None:
         """Free the window (a later :meth:`render` opens a new one)."""
         if self._pl is not None:
@@ -195,6 +204,17 @@ class FrameRenderer:
         return np.array(pl.screenshot(return_img=True))[..., :3]  # one render per picture
 
 
+def kept_or_new(window: FrameRenderer | None, size: tuple[int, int]
+                ) -> contextlib.AbstractContextManager[FrameRenderer]:
+    """For a ``with`` block: ``window`` resized to ``size`` and left open, or (``None``) a new
+    window of that size, closed after the block.  Functions that draw several pictures
+    take a ``window`` so that a caller drawing many (``mhv reproduce``'s strips and
+    animation) pays a new window's first render once."""
+    if window is None:
+        return FrameRenderer(size)
+    return contextlib.nullcontext(window.resize(size))
+
+
 def render_frames(
     videos: Sequence[Video3D],
     indices: Sequence[int],
@@ -206,6 +226,7 @@ def render_frames(
     size: tuple[int, int] = (360, 480),
     title: str | None = None,
     marks: np.ndarray | None = None,
+    window: FrameRenderer | None = None,
 ) -> np.ndarray:
     """Render one frame of each video together in one picture.
 
@@ -229,6 +250,8 @@ def render_frames(
     marks : (k, 3) float, optional
         Points drawn as red dots over the meshes (e.g. vertices inside the other body,
         too few to see as a colour).
+    window : FrameRenderer, optional
+        Draw in this kept window (:func:`kept_or_new`) instead of a new one.
 
     Returns
     -------
@@ -238,7 +261,7 @@ def render_frames(
     --------
     FrameRenderer : the same pictures from a kept window, for many in a row.
     """
-    with FrameRenderer(size) as r:
+    with kept_or_new(window, size) as r:
         return r.render(videos, indices, highlight, colour_by_bone, show_skeleton, bounds, view,
                         title, marks)
 
@@ -287,6 +310,7 @@ def frame_strip(
     n: int = 6,
     highlight: Sequence[Sequence[np.ndarray] | None] | None = None,
     labels: Sequence[str] | None = None,
+    window: FrameRenderer | None = None,
     **kwargs,
 ) -> np.ndarray:
     """A strip of frames side by side, as the paper's figures 13-17.
@@ -302,6 +326,8 @@ def frame_strip(
     highlight : per video, a sequence of per-frame vertex masks, optional
     labels : sequence of str, optional
         A caption per picture; default: the frame numbers.
+    window : FrameRenderer, optional
+        Draw in this kept window (:func:`kept_or_new`); default: a new one for the strip.
     **kwargs
         Passed to :func:`render_frames`; without ``view``, two videos are seen from
         the side (:func:`side_view`).
@@ -320,7 +346,7 @@ def frame_strip(
         kwargs = {**kwargs, "view": side_view(videos, frames, highlight)}
     pictures = []
     size = kwargs.pop("size", (360, 480))
-    with FrameRenderer(size) as window:  # one window for the strip: one render per picture
+    with kept_or_new(window, size) as window:  # one window: one render per picture
         for j, f in enumerate(frames):
             hl = None
             if highlight is not None:

@@ -228,6 +228,24 @@ def test_a_kept_window_renders_each_picture_anew_and_as_a_new_window_would(hands
     assert np.abs(alone.astype(int) - later).mean() < 0.5
 
 
+def test_strips_and_pictures_drawn_in_one_kept_window_of_changing_size(handshake_low):
+    """A caller's window (``window=``, as mhv reproduce passes one) is resized for each use,
+    left open, and draws what new windows draw."""
+    from mhvlib.viz import FrameRenderer
+
+    videos = [handshake_low.a, handshake_low.b]
+    with FrameRenderer((90, 80)) as window:
+        strip = frame_strip(videos, n=2, size=(120, 100), window=window)
+        bones = render_frames([videos[0]], [0], colour_by_bone=True, size=(70, 90),
+                              window=window)
+        assert window._pl is not None and window.size == (70, 90)  # still open
+    assert strip.shape == (100, 240, 3) and bones.shape == (90, 70, 3)
+    alone = frame_strip(videos, n=2, size=(120, 100))
+    assert np.abs(alone.astype(int) - strip).mean() < 0.5
+    alone = render_frames([videos[0]], [0], colour_by_bone=True, size=(70, 90))
+    assert np.abs(alone.astype(int) - bones).mean() < 0.5
+
+
 def test_the_normals_plot_draws_each_edits_angles_per_contact_frame(handshake_edit):
     import matplotlib.pyplot as plt
 
