@@ -20,9 +20,9 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["bridge_mask", "chain_point_jacobian", "faces_touching", "ik_dls", "in_box",
-           "longest_edge_squared", "min_segment_distance", "row_argmax", "signed_volume",
-           "skin_csr", "skin_dense"]
+__all__ = ["bridge_mask", "chain_point_jacobian", "faces_touching", "fk_one", "ik_dls", "in_box",
+           "longest_edge_squared", "min_segment_distance", "rotvec_matrix", "row_argmax",
+           "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -111,6 +111,49 @@ def _rodrigues(r, R):  # pragma: no cover - compiled
     R[0, 0], R[0, 1], R[0, 2] = co + c * x * x, c * x * y - s * z, c * x * z + s * y
     R[1, 0], R[1, 1], R[1, 2] = c * x * y + s * z, co + c * y * y, c * y * z - s * x
     R[2, 0], R[2, 1], R[2, 2] = c * x * z - s * y, c * y * z + s * x, co + c * z * z
+
+
+@_jit
+def rotvec_matrix(r, R):  # pragma: no cover - compiled
+    """``R (3, 3) = exp([r]×)`` by way of the unit quaternion, in the very operations of
+    scipy's ``Rotation.from_rotvec(r).as_matrix()`` (the same bits: checked in the tests),
+    so a compiled forward kinematics changes no result."""
+    x, y, z = r[0], r[1], r[2]
+    angle = math.sqrt(x * x + y * y + z * z)
+    if angle <= 1e-3:
+        a2 = angle * angle
+        scale = 0.5 - a2 / 48 + a2 * a2 / 3840
+    else:
+        scale = math.sin(angle / 2) / angle
+    qx, qy, qz, qw = x * scale, y * scale, z * scale, math.cos(angle / 2)
+    x2, y2, z2, w2 = qx * qx, qy * qy, qz * qz, qw * qw
+    xy, zw, xz, yw, yz, xw = qx * qy, qz * qw, qx * qz, qy * qw, qy * qz, qx * qw
+    R[0, 0], R[0, 1], R[0, 2] = x2 - y2 - z2 + w2, 2 * (xy - zw), 2 * (xz + yw)
+    R[1, 0], R[1, 1], R[1, 2] = 2 * (xy + zw), -x2 + y2 - z2 + w2, 2 * (yz - xw)
+    R[2, 0], R[2, 1], R[2, 2] = 2 * (xz - yw), 2 * (yz + xw), -x2 - y2 + z2 + w2
+
+
+@_jit
+def fk_one(root, rots, offsets, parents):  # pragma: no cover - compiled
+    """World transforms ``(J, 4, 4)`` of one pose: root translation ``(3,)``, rotation vectors
+    ``(J, 3)``, joint offsets ``(J, 3)`` and parents ``(J,) int`` (each after its parent).
+    Each product is numpy's (``np.dot`` of two 4 x 4), so the bits are
+    :meth:`mhvlib.skeleton.Skeleton.fk`'s before it was compiled."""
+    J = rots.shape[0]
+    W = np.zeros((J, 4, 4))
+    R = np.empty((3, 3))
+    for j in range(J):
+        L = np.zeros((4, 4))
+        rotvec_matrix(rots[j], R)
+        L[:3, :3] = R
+        for a in range(3):
+            L[a, 3] = offsets[j, a] + root[a] if j == 0 else offsets[j, a]
+        L[3, 3] = 1.0
+        if j == 0:
+            W[0] = L
+        else:
+            W[j] = np.dot(W[parents[j]], L)
+    return W
 
 
 @_jit

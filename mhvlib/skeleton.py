@@ -222,6 +222,12 @@ class Skeleton:
             raise SkeletonError(
                 f"{t.shape[0]} root translations for {r.shape[0]} frames of rotations")
         F, J = r.shape[:2]
+        if F == 1:  # one pose: compiled, the same bits (mhvlib._kernels.fk_one)
+            from mhvlib._kernels import fk_one
+
+            world = fk_one(np.ascontiguousarray(t[0]), np.ascontiguousarray(r[0]),
+                           self._offsets_c, self._parents_c)[None]
+            return world[0] if single else world
         local = np.zeros((F, J, 4, 4))
         local[:, :, :3, :3] = r_to_R(r)
         local[:, :, :3, 3] = self.offsets
@@ -229,18 +235,17 @@ class Skeleton:
         local[:, :, 3, 3] = 1.0
         world = np.empty_like(local)
         world[:, 0] = local[:, 0]
-        if F == 1:  # one pose: a plain loop of 4x4 products has the least overhead
-            W, L, par = world[0], local[0], self._parent_list
-            for j in range(1, J):
-                np.matmul(W[par[j]], L[j], out=W[j])
-        else:
-            for level in self._levels:  # one batched product per tree depth
-                world[:, level] = world[:, self.parents[level]] @ local[:, level]
+        for level in self._levels:  # one batched product per tree depth
+            world[:, level] = world[:, self.parents[level]] @ local[:, level]
         return world[0] if single else world
 
     @cached_property
-    def _parent_list(self) -> list[int]:
-        return [int(p) for p in self.parents]
+    def _offsets_c(self) -> np.ndarray:
+        return np.ascontiguousarray(self.offsets, dtype=np.float64)
+
+    @cached_property
+    def _parents_c(self) -> np.ndarray:
+        return np.ascontiguousarray(self.parents, dtype=np.int64)
 
     @cached_property
     def _levels(self) -> list[np.ndarray]:

@@ -203,3 +203,37 @@ def test_longest_edge_is_the_longest_side_of_any_face():
     sides = [np.linalg.norm(V[F[:, i]] - V[F[:, (i + 1) % 3]], axis=1) for i in range(3)]
     assert K.longest_edge_squared(V, F) == pytest.approx(np.max(sides) ** 2, rel=1e-15)
     assert K.longest_edge_squared(V, F[:0]) == 0.0
+
+
+def test_rotation_vectors_become_scipys_matrices_to_the_bit():
+    """rotvec_matrix repeats scipy's quaternion route, small angles (its series) included."""
+    rng = np.random.default_rng(3)
+    r = np.concatenate([rng.normal(size=(3000, 3)), 1e-3 * rng.normal(size=(2000, 3)),
+                        1e-7 * rng.normal(size=(200, 3)), np.zeros((1, 3)),
+                        [[np.pi, 0, 0], [0, -2 * np.pi, 0]]])
+    R = np.empty((3, 3))
+    expected = r_to_R(r)
+    for k in range(len(r)):
+        K.rotvec_matrix(r[k], R)
+        np.testing.assert_array_equal(R, expected[k])
+
+
+def test_one_poses_forward_kinematics_is_the_numpy_products_to_the_bit():
+    """fk_one against the transforms built and multiplied down the tree in numpy (the code
+    it replaced), on random poses of the synthetic performer's skeleton."""
+    from data_synth.performer import make_performer
+
+    sk = make_performer(1.75).skeleton
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        t, rots = rng.normal(size=3), rng.normal(scale=0.8, size=(sk.n_joints, 3))
+        local = np.tile(np.eye(4), (sk.n_joints, 1, 1))
+        local[:, :3, :3] = r_to_R(rots)
+        local[:, :3, 3] = sk.offsets
+        local[0, :3, 3] += t
+        world = np.empty_like(local)
+        world[0] = local[0]
+        for j in range(1, sk.n_joints):
+            world[j] = world[sk.parents[j]] @ local[j]
+        np.testing.assert_array_equal(K.fk_one(t, rots, sk.offsets, sk.parents), world)
+        np.testing.assert_array_equal(sk.fk(t, rots), world)
