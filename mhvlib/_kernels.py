@@ -20,7 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["bridge_mask", "chain_point_jacobian", "faces_touching", "fk_one", "ik_dls", "in_box",
+__all__ = ["bridge_mask", "chain_point_jacobian", "edge_lengths", "faces_touching", "fk_one",
+           "ik_dls", "in_box", "kept_faces",
            "longest_edge_squared", "min_segment_distance", "rotvec_matrix", "row_argmax",
            "signed_volume", "skin_csr", "skin_dense"]
 
@@ -396,6 +397,42 @@ def signed_volume(V, F):  # pragma: no cover - compiled
                   + V[a, 1] * (V[b, 2] * V[c, 0] - V[b, 0] * V[c, 2])
                   + V[a, 2] * (V[b, 0] * V[c, 1] - V[b, 1] * V[c, 0]))
     return total
+
+
+@_jit
+def edge_lengths(V, E):  # pragma: no cover - compiled
+    """The length of every edge ``E (k, 2) int`` of ``V (n, 3)``, ``(k,)``: the squares of
+    the differences summed left to right, as :func:`mhvlib._arrays.row_norms` (the same
+    bits)."""
+    out = np.empty(E.shape[0])
+    for k in range(E.shape[0]):
+        a, b = E[k, 0], E[k, 1]
+        dx, dy, dz = V[a, 0] - V[b, 0], V[a, 1] - V[b, 1], V[a, 2] - V[b, 2]
+        out[k] = math.sqrt(dx * dx + dy * dy + dz * dz)
+    return out
+
+
+@_jit
+def kept_faces(F, mask):  # pragma: no cover - compiled
+    """The faces of ``F (m, 3) int`` whose three vertices ``mask (n,) bool`` keeps, in their
+    order, re-indexed into the kept vertices (numbered in their order), ``(p, 3) int64``."""
+    remap = np.empty(mask.shape[0], dtype=np.int64)
+    k = 0
+    for i in range(mask.shape[0]):
+        remap[i] = k if mask[i] else -1
+        k += 1 if mask[i] else 0
+    count = 0
+    for f in range(F.shape[0]):
+        if mask[F[f, 0]] and mask[F[f, 1]] and mask[F[f, 2]]:
+            count += 1
+    out = np.empty((count, 3), dtype=np.int64)
+    count = 0
+    for f in range(F.shape[0]):
+        if mask[F[f, 0]] and mask[F[f, 1]] and mask[F[f, 2]]:
+            out[count, 0], out[count, 1], out[count, 2] = (remap[F[f, 0]], remap[F[f, 1]],
+                                                           remap[F[f, 2]])
+            count += 1
+    return out
 
 
 @_jit

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mhvlib.errors import GeometryError
+
 __all__ = ["Grid", "closest_point", "contour", "is_closed", "longest_edge", "submesh",
            "vertex_components", "weld"]
 
@@ -169,12 +171,17 @@ def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
     >>> submesh(V, np.array([[0, 1, 2], [1, 2, 3]]), np.array([False, True, True, True]))[1]
     array([[0, 1, 2]])
     """
-    mask = np.asarray(mask, dtype=bool)
-    faces = np.asarray(faces, dtype=np.int64)
-    keep = mask[faces[:, 0]] & mask[faces[:, 1]] & mask[faces[:, 2]]  # no (m, 3) temporary
-    remap = -np.ones(len(mask), dtype=np.int64)
-    remap[mask] = np.arange(int(mask.sum()))
-    return np.asarray(vertices)[mask], remap[faces[keep]]
+    from mhvlib._kernels import kept_faces
+
+    mask = np.ascontiguousarray(mask, dtype=bool)
+    faces = np.ascontiguousarray(faces, dtype=np.int64)
+    V = np.asarray(vertices)
+    if mask.shape != (len(V),) or faces.ndim != 2 or faces.shape[1] != 3:
+        raise GeometryError(f"submesh needs (n, 3) faces and an (n,) mask of the {len(V)} "
+                         f"vertices, got faces {faces.shape} and mask {mask.shape}")
+    if len(faces) and (faces.min() < 0 or faces.max() >= len(V)):
+        raise GeometryError(f"faces index vertices {faces.min()}..{faces.max()} of {len(V)}")
+    return V[mask], kept_faces(faces, mask)
 
 
 def longest_edge(vertices: np.ndarray, faces: np.ndarray) -> float:

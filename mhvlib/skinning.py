@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from mhvlib._arrays import row_norms
 from mhvlib._checks import float_array, int_array
+from mhvlib._kernels import edge_lengths as _edge_lengths
 from mhvlib._kernels import skin_csr, skin_dense
 from mhvlib.errors import GeometryError
 from mhvlib.skeleton import Pose, Skeleton
@@ -116,10 +116,17 @@ def edges(faces: np.ndarray) -> np.ndarray:
 
 
 def edge_lengths(vertices: np.ndarray, edges: np.ndarray) -> np.ndarray:
-    """Length of every edge, ``(E,) float64``, for ``vertices (n, 3)`` and ``edges (E, 2)``."""
-    V = np.asarray(vertices, dtype=np.float64)
-    e = np.asarray(edges, dtype=np.int64)
-    return row_norms(V[e[:, 0]] - V[e[:, 1]])
+    """Length of every edge, ``(E,) float64``, for ``vertices (n, 3)`` and ``edges (E, 2)``
+    (compiled: :func:`mhvlib._kernels.edge_lengths`)."""
+    V = np.ascontiguousarray(vertices, dtype=np.float64)
+    e = np.ascontiguousarray(edges, dtype=np.int64)
+    if e.ndim != 2 or e.shape[1] != 2 or V.ndim != 2 or V.shape[1] != 3:
+        raise GeometryError(f"edge lengths need (n, 3) vertices and (E, 2) edges, got "
+                            f"{V.shape} and {e.shape}")
+    if len(e) and (e.min() < 0 or e.max() >= len(V)):
+        raise GeometryError(f"edges index vertices {e.min()}..{e.max()} but there are "
+                            f"{len(V)}")
+    return _edge_lengths(V, e)
 
 
 def length_distortion(before: np.ndarray, after: np.ndarray) -> tuple[float, float]:

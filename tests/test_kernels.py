@@ -237,3 +237,38 @@ def test_one_poses_forward_kinematics_is_the_numpy_products_to_the_bit():
             world[j] = world[sk.parents[j]] @ local[j]
         np.testing.assert_array_equal(K.fk_one(t, rots, sk.offsets, sk.parents), world)
         np.testing.assert_array_equal(sk.fk(t, rots), world)
+
+
+def test_edge_lengths_are_row_norms_to_the_bit_and_bad_edges_are_refused():
+    from mhvlib._arrays import row_norms
+    from mhvlib.errors import GeometryError
+    from mhvlib.skinning import edge_lengths
+
+    rng = np.random.default_rng(6)
+    V = rng.normal(size=(40, 3))
+    E = rng.integers(0, 40, size=(100, 2))
+    np.testing.assert_array_equal(edge_lengths(V, E), row_norms(V[E[:, 0]] - V[E[:, 1]]))
+    assert edge_lengths(V, E[:0]).shape == (0,)
+    for bad in (E + 40, E - 41, E[:, :1]):
+        with pytest.raises(GeometryError):
+            edge_lengths(V, bad)
+
+
+def test_submesh_keeps_the_faces_numpys_masks_keep_and_refuses_bad_masks():
+    from mhvlib.errors import GeometryError
+    from mhvlib.meshing import submesh
+
+    rng = np.random.default_rng(7)
+    V = rng.normal(size=(60, 3))
+    F = rng.integers(0, 60, size=(200, 3))
+    mask = rng.random(60) < 0.6
+    keep = mask[F].all(axis=1)
+    remap = np.cumsum(mask) - 1
+    Vs, Fs = submesh(V, F, mask)
+    np.testing.assert_array_equal(Vs, V[mask])
+    np.testing.assert_array_equal(Fs, remap[F[keep]])
+    assert submesh(V, F, np.zeros(60, bool))[1].shape == (0, 3)
+    with pytest.raises(GeometryError, match="mask"):
+        submesh(V, F, mask[:-1])
+    with pytest.raises(GeometryError, match="index"):
+        submesh(V, F + 1, mask)
