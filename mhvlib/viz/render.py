@@ -8,6 +8,7 @@ unless the user set it, which keeps X warnings out of notebooks.
 from __future__ import annotations
 
 import contextlib
+import copy
 import io
 import os
 from collections.abc import Sequence
@@ -19,8 +20,9 @@ from mhvlib.errors import ParameterError
 from mhvlib.io.atomic import write_bytes_atomic
 from mhvlib.video import Frame, Video3D
 
-__all__ = ["FrameRenderer", "bone_colours", "bone_palette", "frame_strip", "kept_or_new",
-           "render_frames", "save_image", "side_view", "skeleton_lines"]
+__all__ = ["SUPERSAMPLE", "TITLE_SIZE", "FrameRenderer", "bone_colours", "bone_palette",
+           "downsample", "frame_strip", "kept_or_new", "render_frames", "save_image",
+           "side_view", "skeleton_lines"]
 
 PERFORMER_COLOURS = ("#d9a066", "#7da7d9", "#a0c080", "#c090c0")
 HIGHLIGHT = "#e03c31"
@@ -105,6 +107,35 @@ def _bounds(videos: Sequence[Video3D], indices: Sequence[Sequence[int]]) -> np.n
     return np.stack([lo, hi])
 
 
+SUPERSAMPLE = 2
+"""Pictures are rendered this many times wider and taller, without multisampling, and
+averaged down (a box of ``SUPERSAMPLE²`` samples a pixel).  In software OpenGL (llvmpipe)
+multisampling has a cost of its own per picture whatever its size, paid again when the
+picture is read back: a 20k-triangle sphere at 360 x 480 took 30 + 31 ms to render and read
+with 8 samples against 12 + 16 ms at 720 x 960 without; a picture of the handshake's two
+bodies 101-108 ms against 74-76 ms supersampled, its pixels 0.37 of 255 apart on average."""
+
+
+TITLE_SIZE = 7
+"""A picture's caption, in pyvista's font size (twice as many pixels tall, about 13)."""
+
+
+def downsample(image: np.ndarray, factor: int) -> np.ndarray:
+    """The mean of every ``factor`` x ``factor`` block of an ``(h, w, c) uint8`` image, rounded
+    to the nearest integer, ``(h // factor, w // factor, c) uint8``."""
+    f = int(factor)
+    if f == 1:
+        return np.asarray(image)
+    h, w = image.shape[0] // f, image.shape[1] // f
+    kind = np.uint16 if f <= 16 else np.uint32  # f² · 255 fits
+    a = np.asarray(image)[:h * f, :w * f].astype(kind)
+    total = np.zeros((h, w) + a.shape[2:], dtype=kind)
+    for i in range(f):  # strided slices: a reduction over the block axes costs 7x more
+        for j in range(f):
+            total += a[i::f, j::f]
+    return ((total + (f * f) // 2) // (f * f)).astype(np.uint8)
+
+
 class FrameRenderer:
     """An off-screen view kept from one picture to the next.
 
@@ -117,11 +148,21 @@ class FrameRenderer:
     ----------
     size : (int, int), default: (360, 480)
         Width and height in pixels.
+    supersample : int, default: :data:`SUPERSAMPLE`
+        Render this many times wider and taller and average down (1: one sample a pixel,
+        edges stepped).
     """
 
-    def __init__(self, size: tuple[int, int] = (360, 480)) -> None:
+    def __init__(self, size: tuple[int, int] = (360, 480),
+                 supersample: int = SUPERSAMPLE) -> None:
+        if int(supersample) < 1:
+            raise ParameterError(f"supersample must be at least 1, got {supersample!r}")
         self.size = (int(size[0]), int(size[1]))
+        self.supersample = int(supersample)
         self._pl = None
+
+    def _window_size(self) -> list[int]:
+        return [self.size[0] * self.supersample, self.size[1] * self.supersample]
 
     def __enter__(self) -> FrameRenderer:
         return self
@@ -133,8 +174,8 @@ class FrameRenderer:
         """Make later pictures ``size`` (width, height) pixels, keeping the window; returns
         itself."""
         self.size = (int(size[0]), int(size[1]))
-        if self._pl is not None and tuple(self._pl.window_size) != self.size:
-            self._pl.window_size = list(self.size)
+        if self._pl is not None and list(self._pl.window_size) != self._window_size():
+            self._pl.window_size = self._window_size()
         return self
 
     def close(self) -> None:
@@ -161,10 +202,12 @@ class FrameRenderer:
         if len(videos) != len(indices):
             raise ParameterError(f"{len(videos)} videos but {len(indices)} frame indices")
         if self._pl is None:
-            self._pl = pv.Plotter(off_screen=True, window_size=list(self.size))
+            theme = copy.deepcopy(pv.global_theme)
+            theme.multi_samples = 0  # supersampled instead (SUPERSAMPLE)
+            self._pl = pv.Plotter(off_screen=True, window_size=self._window_size(), theme=theme)
             self._pl.set_background("white")
             self._rendered = False
-        pl = self._pl
+        pl, s = self._pl, self.supersample
         pl.clear_actors()
         idx = [min(int(i), len(v) - 1) for v, i in zip(videos, indices)]
         opacity = 0.45 if show_skeleton else 1.0
@@ -182,12 +225,14 @@ class FrameRenderer:
             add_shaded(pl, mesh, f.vertices, f.faces, scalars="rgb", rgb=True, opacity=opacity,
                        render=False)
             if show_skeleton:
-                pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3, render=False)
-                pl.add_mesh(pv.PolyData(v.joint_positions()[i]), color="black", point_size=8,
-                            render_points_as_spheres=True, style="points", render=False)
+                pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3 * s,
+                            render=False)
+                pl.add_mesh(pv.PolyData(v.joint_positions()[i]), color="black",
+                            point_size=8 * s, render_points_as_spheres=True, style="points",
+                            render=False)
         if marks is not None and len(marks):
             pl.add_mesh(pv.PolyData(np.asarray(marks, dtype=np.float64).reshape(-1, 3)),
-                        color="red", point_size=9, render_points_as_spheres=True,
+                        color="red", point_size=9 * s, render_points_as_spheres=True,
                         style="points", render=False)
         b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
         place_camera(pl, b[0], b[1], view)
@@ -197,11 +242,16 @@ class FrameRenderer:
                          i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
         pl.add_mesh(floor, color="#e8e8e8", render=False)
         if title:
-            pl.add_text(title, font_size=9, color="black", render=False)
+            # a text actor, its size in pixels whatever the window's (a corner annotation
+            # scales with the window: its text would grow in a supersampled one)
+            height = self._window_size()[1]
+            pl.add_text(title, font_size=TITLE_SIZE * s, color="black", render=False,
+                        position=(4 * s, height - (4 + 2 * TITLE_SIZE) * s))
         if self._rendered:  # a window's first screenshot renders it, later ones do not
             pl.render()
         self._rendered = True
-        return np.array(pl.screenshot(return_img=True))[..., :3]  # one render per picture
+        image = np.asarray(pl.screenshot(return_img=True))[..., :3]  # one render per picture
+        return downsample(image, s)
 
 
 def kept_or_new(window: FrameRenderer | None, size: tuple[int, int]

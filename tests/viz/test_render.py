@@ -303,3 +303,34 @@ def test_plot_lean_draws_the_torso_and_the_held_bones():
     assert right.get_yscale() == "log" and len(right.lines) == 2
     assert "max 2.0e-04 mm" in right.lines[0].get_label()
     assert right.lines[1].get_ydata()[-1] == 1e-6  # 0 drawn at the floor
+
+
+def test_downsample_is_the_rounded_mean_of_each_block():
+    from mhvlib.viz.render import downsample
+
+    rng = np.random.default_rng(8)
+    img = rng.integers(0, 256, size=(12, 9, 3), dtype=np.uint8)
+    for f in (1, 2, 3):
+        h, w = 12 // f, 9 // f
+        mean = img[:h * f, :w * f].reshape(h, f, w, f, 3).astype(float).mean(axis=(1, 3))
+        np.testing.assert_array_equal(downsample(img, f), np.floor(mean + 0.5))
+    assert downsample(np.full((4, 4, 3), 255, np.uint8), 2).max() == 255  # no overflow
+
+
+def test_supersampled_pictures_match_single_sampled_ones_but_for_their_edges(high_five_low):
+    """The default (SUPERSAMPLE x SUPERSAMPLE samples a pixel) against one sample a pixel:
+    the same picture, the difference only where edges are smoothed; a caption the same size
+    either way; supersample 0 refused."""
+    from mhvlib.viz import FrameRenderer
+
+    videos = [high_five_low.a, high_five_low.b]
+    with FrameRenderer((120, 160)) as fine, FrameRenderer((120, 160), supersample=1) as coarse:
+        a = fine.render(videos, [0, 0], title="frame 0")
+        b = coarse.render(videos, [0, 0], title="frame 0")
+    assert a.shape == b.shape == (160, 120, 3)
+    diff = np.abs(a.astype(int) - b).max(axis=2)
+    assert np.mean(diff > 40) < 0.03  # edges only
+    ink = [np.nonzero(im[:20].min(axis=2) < 128) for im in (a, b)]  # the caption's pixels
+    assert abs(np.ptp(ink[0][1]) - np.ptp(ink[1][1])) <= 2
+    with pytest.raises(ParameterError, match="supersample"):
+        FrameRenderer(supersample=0)
