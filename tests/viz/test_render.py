@@ -334,3 +334,19 @@ def test_supersampled_pictures_match_single_sampled_ones_but_for_their_edges(hig
     assert abs(np.ptp(ink[0][1]) - np.ptp(ink[1][1])) <= 2
     with pytest.raises(ParameterError, match="supersample"):
         FrameRenderer(supersample=0)
+
+
+def test_save_image_writes_the_pixels_and_refuses_what_is_not_a_picture(tmp_path):
+    from PIL import Image
+
+    from mhvlib.viz import save_image
+
+    img = np.random.default_rng(9).integers(0, 256, size=(20, 30, 3), dtype=np.uint8)
+    save_image(img, tmp_path / "a.png")
+    np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "a.png")), img)
+    save_image(img / 255.0, tmp_path / "b.png")
+    np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "b.png")), img)
+    for bad in (img[..., 0], img * 2.0, img.astype(np.int32)):
+        with pytest.raises(ParameterError):
+            save_image(bad, tmp_path / "c.png")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.png", "b.png"]
