@@ -95,8 +95,10 @@ def bridge_faces(faces: np.ndarray, weights: sp.csr_array, skeleton: Skeleton,
     # some pair is always close
     tree = tree_hops(skeleton) if tree is None else np.asarray(tree)
     near = np.ascontiguousarray(tree < hops)
-    mask = bridge_mask(F, W.indptr.astype(np.int64), W.indices.astype(np.int64),
-                       W.data.astype(np.float64), inside, near, float(significant))
+    # the index arrays as they are (scipy's int32, mostly: the kernel is compiled for them,
+    # where a conversion copied both on every call)
+    mask = bridge_mask(F, W.indptr, W.indices, W.data.astype(np.float64, copy=False), inside,
+                       near, float(significant))
     return np.flatnonzero(mask).astype(np.int64)
 
 
