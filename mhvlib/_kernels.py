@@ -20,7 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["bridge_mask", "chain_point_jacobian", "edge_lengths", "faces_touching", "fk_one",
+__all__ = ["bridge_mask", "cell_corners", "chain_point_jacobian", "crossing_cells",
+           "edge_lengths", "faces_touching", "fk_one",
            "ik_dls", "in_box", "kept_faces",
            "longest_edge_squared", "min_segment_distance", "rotvec_matrix", "row_argmax",
            "signed_volume", "skin_csr", "skin_dense"]
@@ -540,3 +541,62 @@ def bridge_mask(F, indptr, indices, data, inside, near, significant):  # pragma:
                             close = True
         out[f] = not close
     return out
+
+
+@_jit
+def crossing_cells(S, level):  # pragma: no cover - compiled
+    """``(nx-1, ny-1, nz-1) bool``: the cells of the grid values ``S (nx, ny, nz)`` (C
+    order) whose eight corners are not all on one side, ``S > level`` or not: the cells in
+    which marching cubes puts triangles (libigl's cube type neither 0 nor 255)."""
+    nx, ny, nz = S.shape
+    out = np.empty((nx - 1, ny - 1, nz - 1), dtype=np.bool_)
+    for x in range(nx - 1):
+        for y in range(ny - 1):
+            r0, r1, r2, r3 = S[x, y], S[x + 1, y], S[x + 1, y + 1], S[x, y + 1]
+            o = out[x, y]
+            for z in range(nz - 1):  # the four rows are read in memory order
+                n = ((r0[z] > level) + (r1[z] > level) + (r2[z] > level) + (r3[z] > level)
+                     + (r0[z + 1] > level) + (r1[z + 1] > level) + (r2[z + 1] > level)
+                     + (r3[z + 1] > level))
+                o[z] = (n > 0) & (n < 8)
+    return out
+
+
+@_jit
+def cell_corners(base, S, level, origin, spacing):  # pragma: no cover - compiled
+    """The sparse input of libigl's marching cubes for the cells whose first corners are
+    the grid points ``base (k,) int64`` (numbered x fastest, as libigl numbers a dense
+    grid; in that order, so the triangles come in the dense call's order).
+
+    Returns ``values (m,)`` (``S - level`` at the corners the cells use, in order of first
+    use), ``points (m, 3)`` (``origin + spacing * index``, the dense grid's expression)
+    and ``corners (k, 8) int64`` (rows into both, in libigl's corner order: x, then y,
+    then the same four one layer up in z).
+    """
+    nx, ny, nz = S.shape
+    off = np.array([0, 1, 1 + nx, nx, nx * ny, 1 + nx * ny, 1 + nx + nx * ny, nx + nx * ny])
+    mark = np.zeros(nx * ny * nz, dtype=np.int32)  # a grid point's row + 1, 0 if unused
+    k = base.shape[0]
+    GI = np.empty((k, 8), dtype=np.int64)
+    m = 0
+    for i in range(k):
+        for j in range(8):
+            p = base[i] + off[j]
+            if mark[p] == 0:
+                m += 1
+                mark[p] = m
+            GI[i, j] = mark[p] - 1
+    GV = np.empty((m, 3))
+    values = np.empty(m)
+    for i in range(k):
+        for j in range(8):
+            p = base[i] + off[j]
+            if mark[p] > 0:  # first visit: fill the row, then mark it filled
+                q = mark[p] - 1
+                mark[p] = -mark[p]
+                x, y, z = p % nx, (p // nx) % ny, p // (nx * ny)
+                GV[q, 0] = origin[0] + spacing * x
+                GV[q, 1] = origin[1] + spacing * y
+                GV[q, 2] = origin[2] + spacing * z
+                values[q] = S[x, y, z] - level
+    return values, GV, GI

@@ -49,6 +49,13 @@ def contour(grid: Grid, level: float = 0.0, orient: bool = True
     ``orient`` checks it by the enclosed volume, which a surface cut open by the grid's
     box (a part of a larger one) does not have: pass False for those.
 
+    Only the cells the surface crosses are handed to libigl (its sparse form: their
+    corners' values and positions, :func:`mhvlib._kernels.crossing_cells` and
+    :func:`mhvlib._kernels.cell_corners`), in the order its dense form visits them, so
+    the mesh is the dense call's, vertex for vertex and bit for bit
+    (``tests/test_meshing.py``), without building the positions of every grid point
+    (a body's grid has about a million, of which some 6 % are near its surface).
+
     Returns
     -------
     vertices : (n, 3) float64
@@ -56,16 +63,20 @@ def contour(grid: Grid, level: float = 0.0, orient: bool = True
     """
     import igl
 
-    n = [int(x) for x in grid.shape]
-    gx = [grid.origin[d] + grid.spacing * np.arange(n[d]) for d in range(3)]
-    # the grid points in Fortran order (x fastest), written column by column: a meshgrid and
-    # three Fortran-order copies cost more than the marching cubes themselves
-    GV = np.empty((n[0] * n[1] * n[2], 3))
-    GV[:, 0] = np.tile(gx[0], n[1] * n[2])
-    GV[:, 1] = np.tile(np.repeat(gx[1], n[0]), n[2])
-    GV[:, 2] = np.repeat(gx[2], n[0] * n[1])
-    V, F, _ = igl.marching_cubes(grid.S.ravel(order="F") - level, GV, int(n[0]), int(n[1]),
-                                 int(n[2]), 0.0)
+    from mhvlib._kernels import cell_corners, crossing_cells
+
+    S = np.ascontiguousarray(grid.S, dtype=np.float64)
+    if S.ndim != 3 or min(S.shape) < 2:
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    nx, ny = S.shape[:2]
+    x, y, z = np.nonzero(crossing_cells(S, float(level)))
+    base = np.sort(x + nx * (y + ny * z))  # libigl's dense order: x fastest
+    if not len(base):
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    values, GV, GI = cell_corners(base, S, float(level),
+                                  np.ascontiguousarray(grid.origin, dtype=np.float64),
+                                  float(grid.spacing))
+    V, F, _ = igl.marching_cubes(values, GV, GI, 0.0)
     return weld(np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64), orient=orient)
 
 
@@ -103,7 +114,9 @@ def weld(V: np.ndarray, F: np.ndarray, tol: float = 1e-10, orient: bool = True
     V, F = V[used], remap[F]
     if not orient:
         return V, F
-    volume = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum()
+    from mhvlib._kernels import signed_volume  # compiled: np.cross cost 1.8 ms a body
+
+    volume = signed_volume(np.ascontiguousarray(V, dtype=np.float64), F)
     return (V, F) if volume >= 0 else (V, F[:, ::-1].copy())
 
 
