@@ -41,11 +41,13 @@ def line(start, end, n: int, bias: float = 1.0) -> np.ndarray:
     return (1 - s) * np.asarray(start, float) + s * np.asarray(end, float)
 
 
-def hand_on_path(path, root=(0.0, 0.0, 0.0), body: bool = True, fps: float = 10.0) -> Video3D:
-    """A video whose hand joint follows ``path (F, 3)``; ``body`` adds a box at ``root``."""
+def hand_on_path(path, root=(0.0, 0.0, 0.0), body: bool = True, fps: float = 10.0,
+                 subdivisions: int = 2) -> Video3D:
+    """A video whose hand joint follows ``path (F, 3)``; ``body`` adds a box at ``root``;
+    the hand's box has its faces subdivided ``subdivisions`` times (0: 12 triangles)."""
     frames = []
     for p in np.asarray(path, dtype=np.float64):
-        V, F = box(p + [0.05, 0, 0])
+        V, F = box(p + [0.05, 0, 0], subdivisions=subdivisions)
         W = np.zeros((len(V), 3))
         W[:, 1] = 1.0
         if body:

@@ -20,11 +20,10 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["bridge_mask", "cell_corners", "chain_point_jacobian", "crossing_cells",
-           "edge_lengths", "faces_touching", "fk_one",
-           "ik_dls", "in_box", "kept_faces",
-           "longest_edge_squared", "min_segment_distance", "rotvec_matrix", "row_argmax",
-           "signed_volume", "skin_csr", "skin_dense"]
+__all__ = ["ball_dilation", "bridge_mask", "cell_corners", "chain_point_jacobian", "crossing_cells",
+           "edge_lengths", "faces_touching", "fk_one", "ik_dls", "in_box", "kept_faces",
+           "longest_edge_squared", "longest_sides", "min_segment_distance", "rotvec_matrix",
+           "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -600,3 +599,53 @@ def cell_corners(base, S, level, origin, spacing):  # pragma: no cover - compile
                 GV[q, 2] = origin[2] + spacing * z
                 values[q] = S[x, y, z] - level
     return values, GV, GI
+
+
+@_jit
+def longest_sides(V, F):  # pragma: no cover - compiled
+    """The longest side of every face ``F (m, 3) int`` of ``V (n, 3)``, ``(m,) float64``."""
+    out = np.empty(F.shape[0])
+    for f in range(F.shape[0]):
+        best = 0.0
+        for k in range(3):
+            a, b = F[f, k], F[f, (k + 1) % 3]
+            dx, dy, dz = V[a, 0] - V[b, 0], V[a, 1] - V[b, 1], V[a, 2] - V[b, 2]
+            best = max(best, dx * dx + dy * dy + dz * dz)
+        out[f] = math.sqrt(best)
+    return out
+
+
+@_jit
+def ball_dilation(cells, radius, shape):  # pragma: no cover - compiled
+    """``shape (3,)`` bool grid: every grid point within ``radius`` (Euclidean, in cells)
+    of one of ``cells (k, 3) int`` (which may lie outside the grid)."""
+    r = math.floor(radius)
+    n = 0
+    for x in range(-r, r + 1):
+        for y in range(-r, r + 1):
+            for z in range(-r, r + 1):
+                if x * x + y * y + z * z <= radius * radius:
+                    n += 1
+    off = np.empty((n, 3), dtype=np.int64)
+    n = 0
+    for x in range(-r, r + 1):
+        for y in range(-r, r + 1):
+            for z in range(-r, r + 1):
+                if x * x + y * y + z * z <= radius * radius:
+                    off[n, 0], off[n, 1], off[n, 2] = x, y, z
+                    n += 1
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    seen = np.zeros((nx + 2 * r, ny + 2 * r, nz + 2 * r), dtype=np.bool_)
+    out = np.zeros((nx, ny, nz), dtype=np.bool_)
+    for s in range(cells.shape[0]):
+        x, y, z = cells[s, 0], cells[s, 1], cells[s, 2]
+        if not (-r <= x < nx + r and -r <= y < ny + r and -r <= z < nz + r):
+            continue  # too far outside for its ball to reach the grid
+        if seen[x + r, y + r, z + r]:
+            continue
+        seen[x + r, y + r, z + r] = True
+        for o in range(n):
+            a, b, c = x + off[o, 0], y + off[o, 1], z + off[o, 2]
+            if 0 <= a < nx and 0 <= b < ny and 0 <= c < nz:
+                out[a, b, c] = True
+    return out

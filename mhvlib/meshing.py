@@ -7,7 +7,7 @@ import numpy as np
 from mhvlib.errors import GeometryError
 
 __all__ = ["Grid", "closest_point", "contour", "is_closed", "longest_edge", "submesh",
-           "vertex_components", "weld"]
+           "surface_samples", "vertex_components", "weld"]
 
 
 class Grid:
@@ -195,6 +195,44 @@ def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
     if len(faces) and (faces.min() < 0 or faces.max() >= len(V)):
         raise GeometryError(f"faces index vertices {faces.min()}..{faces.max()} of {len(V)}")
     return V[mask], kept_faces(faces, mask)
+
+
+def surface_samples(vertices: np.ndarray, faces: np.ndarray, step: float) -> np.ndarray:
+    """Points on a triangle mesh, every point of its surface within ``step / √3`` of one,
+    ``(k, 3) float64``.
+
+    The vertices, and on every face with a side longer than ``step`` the corners of its
+    barycentric grid of ``n = ⌈longest side / step⌉`` divisions: the grid's small
+    triangles are the face scaled by ``1 / n``, with no side above ``step``, and a point
+    of a triangle is within its longest side ``/ √3`` of a corner (the circumradius of an
+    acute triangle, whose largest angle is at least 60°; half the longest side for the
+    others).  The MHV envelope's narrow band is grown from these
+    (:func:`mhvlib.mhv._narrow_band_distance`), so that a coarse mesh's large triangles
+    are in it as well as its vertices.
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> len(surface_samples(V, np.array([[0, 1, 2]]), 2.0)), len(surface_samples(
+    ...     V, np.array([[0, 1, 2]]), 0.5))
+    (3, 10)
+    """
+    V = np.asarray(vertices, dtype=np.float64)
+    F = np.asarray(faces, dtype=np.int64)
+    if not step > 0:
+        raise GeometryError(f"the sampling step must be positive, got {step!r}")
+    from mhvlib._kernels import longest_sides
+
+    if len(F) and (F.min() < 0 or F.max() >= len(V)):
+        raise GeometryError(f"faces index vertices {F.min()}..{F.max()} of {len(V)}")
+    n = np.ceil(longest_sides(np.ascontiguousarray(V), np.ascontiguousarray(F)) / step)
+    out = [V]
+    for k in np.unique(n[n > 1]).astype(np.int64):
+        i, j = np.array([(i, j) for i in range(k + 1) for j in range(k + 1 - i)
+                         if 0 < i + j and (i, j) != (k, 0) and (i, j) != (0, k)]).T
+        w = np.stack([k - i - j, i, j], axis=1) / k  # the grid's corners but the face's
+        out.append(np.einsum("sc,mcd->msd", w, V[F[n == k]]).reshape(-1, 3))
+    return np.concatenate(out)
 
 
 def longest_edge(vertices: np.ndarray, faces: np.ndarray) -> float:

@@ -33,7 +33,7 @@ from mhvlib._checks import float_array, frozen
 from mhvlib._kernels import in_box
 from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.interest import Interest
-from mhvlib.meshing import Grid, contour, submesh
+from mhvlib.meshing import Grid, contour, submesh, surface_samples
 from mhvlib.segmentation import Segment, line_fit
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Video3D
@@ -548,7 +548,7 @@ def envelope_near(mhv: MHV, points: np.ndarray, radius: float, spacing: float = 
     The full :func:`envelope`'s vertices within ``radius`` of a point, with their labels
     and the faces between them, to rounding: the field is computed on the same grid
     points, only those within ``radius`` and two cells of a point, and it is the same
-    there (every frame's narrow band reaches them from the same vertices).  Not a closed
+    there (every frame's narrow band reaches them from the same surface samples).  Not a closed
     surface.  When the whole envelope was made already, that is returned.
 
     Position editing needs only the envelope near the contact points
@@ -586,10 +586,21 @@ def envelope_near(mhv: MHV, points: np.ndarray, radius: float, spacing: float = 
     return env
 
 
-def _band_reach(spacing: float, dilation: float | None) -> int:
-    """Cells around every vertex whose distances are computed exactly (the narrow band)."""
+_SAMPLE_STEP = 2.0
+"""The narrow band's surface samples are at most this many cells apart
+(:func:`mhvlib.meshing.surface_samples`)."""
+
+
+def _band_reach(spacing: float, dilation: float | None) -> float:
+    """The narrow band's radius in cells around the surface samples' grid points.
+
+    Marching cubes reads the field only at the ends of the cell edges the level set
+    ``d = δ`` crosses, and the field (a minimum of distances) changes by at most a cell
+    along one, so those ends are within ``δ + spacing`` of a frame's surface; such a
+    point is within ``_SAMPLE_STEP / √3`` cells of a surface sample, which is within
+    ``√3 / 2`` of a cell of its grid point."""
     delta = spacing if dilation is None else float(dilation)
-    return int(np.ceil((delta + 3 * spacing) / spacing)) + 1
+    return (delta + spacing) / spacing + _SAMPLE_STEP / np.sqrt(3.0) + np.sqrt(3.0) / 2
 
 
 def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
@@ -634,17 +645,23 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
 
 
 def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndarray,
-                          spacing: float, V: np.ndarray, F: np.ndarray, reach: int,
+                          spacing: float, V: np.ndarray, F: np.ndarray, reach: float,
                           far: float, only: np.ndarray | None = None) -> np.ndarray:
     """Signed distance to ``(V, F)`` near the surface, ``±far`` elsewhere, at grid points ``Q``
     (of them, only the ``only`` ones, ``(len(Q),) bool``: the others are ``+far``).
 
-    Only the points within ``reach`` cells of a vertex need the exact (and
-    costly) distance; for the rest the generalised winding number alone says
-    inside (``-far``) or outside (``+far``).  The level set ``d = dilation``
-    with ``dilation < reach * spacing`` is then the same as with exact
-    distances everywhere, at a fraction of the cost (measured: 1.5 s -> 0.1 s
-    for one 8k-triangle frame on a 276k-point block).
+    Only the points within ``reach`` cells (Euclidean, :func:`_band_reach`) of the grid
+    point of a surface sample (:func:`mhvlib.meshing.surface_samples`, at most
+    ``_SAMPLE_STEP`` cells apart: a coarse mesh's large triangles have no vertex near
+    most of their points) need the exact (and costly) distance; for the rest the
+    generalised winding number alone says inside (``-far``) or outside (``+far``).  The
+    level set ``d = dilation`` is then the same as with exact distances everywhere
+    (``tests/test_mhv.py``, on a box of 12 triangles), at a fraction of the cost
+    (measured: 1.5 s -> 0.1 s for one 8k-triangle frame on a 276k-point block).  The
+    band grew, before, from the vertices alone and a fixed number of cells: on the
+    synthetic handshake at resolution 60 (edges up to 8.6 cells of 6 mm) it missed 3018
+    of the grid points within two cells of a frame's surface, whose field was then
+    ``±far`` and the envelope wrong there.
 
     The distances are exact (libigl's AABB, ``igl.point_mesh_squared_distance``)
     and the sign is one fast winding number over the points in the mesh's box
@@ -655,17 +672,14 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     up to 9.8 mm off the exact level set; this is exact and about 15 % faster.
     """
     import igl
-    from scipy.ndimage import binary_dilation
 
-    # the band of every vertex, also of those outside the block (a block cut by a box: the
+    from mhvlib._kernels import ball_dilation
+
+    # the band of every sample, also of those outside the block (a block cut by a box: the
     # points near its edge are in the band as they are in the whole grid)
-    cells = np.floor((V - origin) / spacing + 0.5).astype(np.int64) + reach
-    padded = np.asarray(shape) + 2 * reach
-    cells = cells[np.all((cells >= 0) & (cells < padded), axis=1)]
-    band = np.zeros(tuple(padded), dtype=bool)
-    band[tuple(cells.T)] = True
-    band = binary_dilation(band, iterations=reach)
-    band = band[reach:-reach, reach:-reach, reach:-reach].ravel()
+    samples = surface_samples(V, F, _SAMPLE_STEP * spacing)
+    cells = np.floor((samples - origin) / spacing + 0.5).astype(np.int64)
+    band = ball_dilation(cells, float(reach), np.asarray(shape, dtype=np.int64)).ravel()
     box = in_box(Q, *bounds(V))
     if only is not None:
         box &= only

@@ -272,3 +272,26 @@ def test_submesh_keeps_the_faces_numpys_masks_keep_and_refuses_bad_masks():
         submesh(V, F, mask[:-1])
     with pytest.raises(GeometryError, match="index"):
         submesh(V, F + 1, mask)
+
+
+def test_longest_sides_and_the_ball_dilation_against_numpy_and_scipy():
+    from scipy.ndimage import distance_transform_edt
+
+    rng = np.random.default_rng(8)
+    V = rng.normal(size=(30, 3))
+    F = rng.integers(0, 30, size=(50, 3))
+    sides = np.max([np.linalg.norm(V[F[:, i]] - V[F[:, (i + 1) % 3]], axis=1)
+                    for i in range(3)], axis=0)
+    np.testing.assert_allclose(K.longest_sides(V, F), sides, rtol=1e-15)
+    shape = np.array([17, 12, 9])
+    cells = rng.integers(-6, 20, size=(40, 3))  # some outside the grid, some too far to reach
+    for radius in (0.0, 1.0, 2.5, 4.02):
+        r = int(np.floor(radius)) + 1
+        free = np.ones(tuple(shape + 2 * r), dtype=bool)
+        inner = cells[np.all((cells >= -r) & (cells < shape + r), axis=1)] + r
+        free[tuple(inner.T)] = False
+        want = (distance_transform_edt(free) <= radius)[r:-r, r:-r, r:-r]
+        got = K.ball_dilation(cells, radius, shape)
+        np.testing.assert_array_equal(got, want)
+        assert got.any()
+    assert not K.ball_dilation(cells[:0], 3.0, shape).any()

@@ -64,3 +64,28 @@ def test_a_field_that_never_crosses_the_level_has_no_surface():
     flat = Grid(np.zeros(3), np.ones(3), 0.25, -1.0)
     flat.S = flat.S[:1]  # one layer of points: no cells
     assert contour(flat)[1].shape == (0, 3)
+
+
+def test_surface_samples_are_within_step_over_root_3_of_every_surface_point():
+    from scipy.spatial import cKDTree
+
+    from mhvlib.errors import GeometryError
+    from mhvlib.meshing import surface_samples
+
+    rng = np.random.default_rng(1)
+    V = rng.normal(scale=0.1, size=(40, 3))
+    F = rng.integers(0, 40, size=(60, 3))
+    F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])]
+    for step in (0.5, 0.05, 0.013):
+        S = surface_samples(V, F, step)
+        np.testing.assert_array_equal(S[:len(V)], V)  # the vertices first, as they are
+        b = rng.dirichlet(np.ones(3), size=(len(F), 200))  # points all over every face
+        P = np.einsum("fsc,fcd->fsd", b, V[F]).reshape(-1, 3)
+        d = cKDTree(S).query(P)[0]
+        assert d.max() <= step / np.sqrt(3) * (1 + 1e-12)
+        assert d.max() > step / 4  # as sparse as the bound allows, not far denser
+    assert len(surface_samples(V, F[:0], 0.1)) == len(V)
+    with pytest.raises(GeometryError, match="step"):
+        surface_samples(V, F, 0.0)
+    with pytest.raises(GeometryError, match="index"):
+        surface_samples(V, F + 40, 0.1)

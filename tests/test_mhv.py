@@ -230,3 +230,41 @@ def test_a_side_contact_is_sought_on_the_hand_when_the_interest_names_it():
     # the leading face is the whole volume's, palm bone named or not
     np.testing.assert_allclose(contact_points(named, "+").points,
                                contact_points(whole, "+").points, atol=1e-12)
+
+
+def _exact_envelope_mesh(mhv, spacing):
+    """The envelope's marching cubes on the exact field everywhere: every grid point's
+    distance to every frame's volume (signed by its winding number), no narrow band."""
+    import igl
+
+    from mhvlib._arrays import bounds
+    from mhvlib.meshing import Grid, contour
+
+    margin = 4 * spacing
+    lo, hi = bounds(np.concatenate(mhv.volumes))
+    grid = Grid(lo - margin, hi + margin, spacing, 4 * margin)
+    for V, F in zip(mhv.volumes, mhv.volume_faces):
+        vlo, vhi = bounds(V)
+        sl, Q = grid.block(vlo - margin, vhi + margin)
+        u = np.sqrt(igl.point_mesh_squared_distance(Q, V, F)[0])
+        d = np.where(igl.fast_winding_number(V, F, Q) > 0.5, -u, u)
+        grid.combine(sl, np.clip(d, -4 * margin, 4 * margin), np.minimum)
+    return contour(grid, level=spacing)
+
+
+@pytest.mark.parametrize("subdivisions", [0, 2])
+def test_the_narrow_band_envelope_is_the_exact_fields_on_coarse_triangles(subdivisions):
+    """A hand of 12 triangles (sides up to 18 cells of 6 mm, no vertex near most of their
+    points) and one of 192: the band grown from surface samples holds every grid point
+    the level set's cells read, so the mesh is the exact field's, vertex for vertex.  The
+    band grown from the vertices alone missed most of the 12-triangle box's faces."""
+    from mhvlib.mhv import _envelope_mesh
+
+    m = build_mhv(moving_hand(line([0.0, 0, 1.0], [0.05, 0.02, 1.12], 4), body=False,
+                              subdivisions=subdivisions), INTEREST)
+    assert len(m.volume_faces[0]) == (12 if subdivisions == 0 else 192)
+    V, F = _envelope_mesh(m, 0.006, None)
+    V0, F0 = _exact_envelope_mesh(m, 0.006)
+    assert len(F) > 1000
+    np.testing.assert_array_equal(V, V0)
+    np.testing.assert_array_equal(F, F0)
