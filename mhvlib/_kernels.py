@@ -20,10 +20,11 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["ball_dilation", "bridge_mask", "cell_corners", "chain_point_jacobian", "crossing_cells",
-           "edge_lengths", "faces_touching", "fk_one", "ik_dls", "in_box", "kept_faces",
-           "longest_edge_squared", "longest_sides", "min_segment_distance", "rotvec_matrix",
-           "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
+__all__ = ["ball_dilation", "bridge_mask", "cell_corners", "chain_point_jacobian",
+           "crossing_cells", "edge_lengths", "faces_near_point", "faces_touching", "fk_one",
+           "ik_dls", "in_box", "kept_faces", "longest_edge_squared", "longest_sides",
+           "min_segment_distance", "rotvec_matrix", "row_argmax", "signed_volume", "skin_csr",
+           "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -648,4 +649,40 @@ def ball_dilation(cells, radius, shape):  # pragma: no cover - compiled
             a, b, c = x + off[o, 0], y + off[o, 1], z + off[o, 2]
             if 0 <= a < nx and 0 <= b < ny and 0 <= c < nz:
                 out[a, b, c] = True
+    return out
+
+
+@_jit
+def faces_near_point(V, F, point, radius):  # pragma: no cover - compiled
+    """``(m,) bool``: the faces of ``F (m, 3) int`` whose bounding box comes within
+    ``radius`` of ``point (3,)``: every face with a point that near, however large.
+
+    Each vertex gets an outcode (beyond ``radius`` of the point on either side, per axis);
+    a face whose three codes share a bit lies wholly beyond on that side and is not read
+    further, so a body's faces cost about a vertex read each."""
+    n, m = V.shape[0], F.shape[0]
+    codes = np.empty(n, dtype=np.uint8)
+    for i in range(n):
+        c = 0
+        for k in range(3):
+            q = V[i, k] - point[k]
+            if q > radius:
+                c |= 1 << k
+            elif q < -radius:
+                c |= 8 << k
+        codes[i] = c
+    out = np.zeros(m, dtype=np.bool_)
+    r2 = radius * radius
+    for f in range(m):
+        if codes[F[f, 0]] & codes[F[f, 1]] & codes[F[f, 2]]:
+            continue
+        d2 = 0.0
+        for k in range(3):
+            a, b, c = V[F[f, 0], k], V[F[f, 1], k], V[F[f, 2], k]
+            lo, hi = min(a, b, c), max(a, b, c)
+            if point[k] < lo:
+                d2 += (lo - point[k]) ** 2
+            elif point[k] > hi:
+                d2 += (point[k] - hi) ** 2
+        out[f] = d2 <= r2
     return out

@@ -19,9 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mhvlib._arrays import row_sums
 from mhvlib._checks import float_array
-from mhvlib._kernels import faces_touching, in_box
+from mhvlib._kernels import faces_touching
 from mhvlib.errors import ParameterError
 from mhvlib.naming import find_joint
 from mhvlib.queries import QueryCache
@@ -235,20 +234,27 @@ def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: floa
     The area-weighted mean of the normals of the triangles with a corner within
     ``radius`` of the point's nearest surface point (the nearest triangle alone if
     none): one facet of a coarse mesh would tilt the normal by its own angle.  Only
-    the triangles with a corner within ``radius + reach`` of ``point`` are searched
-    (all of them when there are none): a contact point lies on its surface, and a
-    whole body's search tree costs more than the answer.
+    the triangles whose bounding box comes within ``radius + reach`` of ``point`` are
+    searched (a compiled pass; a contact point lies on its surface, and a whole body's
+    search tree costs more than the answer), and all of them when the nearest of those
+    is farther than ``reach``.  A triangle with a point that near is always among them,
+    however large; choosing them by their corners, as before, left out a coarse mesh's
+    large triangle under the point when another part's corners were near, and took that
+    part's normal (a box's top face, 5 cm under a small box, read as facing down).
     """
     import igl
 
+    from mhvlib._kernels import faces_near_point
+
     point = np.asarray(point, dtype=np.float64)
-    r = radius + reach
-    # the ball of radius r, tested only on the vertices in its box (a compiled pass)
-    idx = np.flatnonzero(in_box(np.ascontiguousarray(V, dtype=np.float64), point - r, point + r))
-    close = np.zeros(len(V), dtype=bool)
-    close[idx[row_sums((V[idx] - point) ** 2) <= r ** 2]] = True
-    sel = F[faces_touching(F, close)] if close.any() else F
-    _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
+    V = np.ascontiguousarray(V, dtype=np.float64)
+    F = np.ascontiguousarray(F, dtype=np.int64)
+    near_faces = faces_near_point(V, F, point, float(radius + reach))
+    sel = F[near_faces] if near_faces.any() else F
+    d2, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
+    if sel is not F and float(d2[0]) > reach ** 2:  # the triangles near c may be elsewhere
+        sel = F
+        _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
     T = V[sel]
     n = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])  # length: twice the area
     near = np.any(np.linalg.norm(T - c[0], axis=2) <= radius, axis=1)

@@ -295,3 +295,17 @@ def test_longest_sides_and_the_ball_dilation_against_numpy_and_scipy():
         np.testing.assert_array_equal(got, want)
         assert got.any()
     assert not K.ball_dilation(cells[:0], 3.0, shape).any()
+
+
+def test_faces_near_a_point_are_those_whose_box_comes_that_near():
+    rng = np.random.default_rng(9)
+    V = rng.normal(size=(50, 3))
+    F = rng.integers(0, 50, size=(300, 3))
+    p = rng.normal(size=3)
+    T = V[F]
+    gap = np.maximum(np.maximum(T.min(axis=1) - p, p - T.max(axis=1)), 0.0)
+    for r in (0.0, 0.3, 1.0, 5.0):
+        want = (gap ** 2).sum(axis=1) <= r * r
+        np.testing.assert_array_equal(K.faces_near_point(V, F, p, r), want)
+    inside = T.mean(axis=1)[0]  # a face's centroid is in its box: near at any radius
+    assert K.faces_near_point(V, F, inside, 0.0)[0]

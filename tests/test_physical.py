@@ -120,3 +120,22 @@ def test_contact_normals_of_facing_and_tilted_boxes():
     assert contact_normal_angle(a, turned, p, p) == pytest.approx(30.0, abs=1e-6)
     corner = surface_normal(a.vertices, a.faces, np.array([0.2, 0.2, 0.1]), radius=0.03)
     np.testing.assert_allclose(corner, [2 ** -0.5, 2 ** -0.5, 0.0], atol=1e-9)
+
+
+def test_a_large_triangle_under_the_point_is_searched_when_other_corners_are_near():
+    """A box of 12 triangles, 40 cm a side, and a 2 cm box 4 cm above the middle of its top
+    face: the point on the top face has no corner of the big box within the search ball
+    but all of the small one's.  Choosing the searched triangles by their corners read the
+    small box's underside (facing down); by their bounding boxes, the top face: up."""
+    big = _box((-0.2, -0.2, -0.2), (0.2, 0.2, 0.2))
+    small = _box((-0.01, -0.01, 0.24), (0.01, 0.01, 0.26))
+    V = np.concatenate([big.vertices, small.vertices])
+    F = np.concatenate([big.faces, small.faces + len(big.vertices)])
+    p = np.array([0.0, 0.0, 0.2])
+    np.testing.assert_allclose(surface_normal(V, F, p), [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(surface_normal(big.vertices, big.faces, p), [0, 0, 1],
+                               atol=1e-12)
+    # a point farther than `reach` from every triangle near it: the whole mesh is searched
+    far = np.array([0.0, 0.0, 0.2 + 0.1])
+    np.testing.assert_allclose(surface_normal(big.vertices, big.faces, far), [0, 0, 1],
+                               atol=1e-12)
