@@ -617,38 +617,29 @@ def longest_sides(V, F):  # pragma: no cover - compiled
 
 
 @_jit
-def ball_dilation(cells, radius, shape):  # pragma: no cover - compiled
-    """``shape (3,)`` bool grid: every grid point within ``radius`` (Euclidean, in cells)
-    of one of ``cells (k, 3) int`` (which may lie outside the grid)."""
-    r = math.floor(radius)
-    n = 0
-    for x in range(-r, r + 1):
-        for y in range(-r, r + 1):
-            for z in range(-r, r + 1):
-                if x * x + y * y + z * z <= radius * radius:
-                    n += 1
-    off = np.empty((n, 3), dtype=np.int64)
-    n = 0
-    for x in range(-r, r + 1):
-        for y in range(-r, r + 1):
-            for z in range(-r, r + 1):
-                if x * x + y * y + z * z <= radius * radius:
-                    off[n, 0], off[n, 1], off[n, 2] = x, y, z
-                    n += 1
+def ball_dilation(centres, radius, shape):  # pragma: no cover - compiled
+    """``shape (3,)`` bool grid: every grid point within ``radius`` (Euclidean) of one of
+    ``centres (k, 3) float``, given in grid cells from the grid's first point (they may lie
+    outside the grid)."""
     nx, ny, nz = shape[0], shape[1], shape[2]
-    seen = np.zeros((nx + 2 * r, ny + 2 * r, nz + 2 * r), dtype=np.bool_)
     out = np.zeros((nx, ny, nz), dtype=np.bool_)
-    for s in range(cells.shape[0]):
-        x, y, z = cells[s, 0], cells[s, 1], cells[s, 2]
-        if not (-r <= x < nx + r and -r <= y < ny + r and -r <= z < nz + r):
-            continue  # too far outside for its ball to reach the grid
-        if seen[x + r, y + r, z + r]:
-            continue
-        seen[x + r, y + r, z + r] = True
-        for o in range(n):
-            a, b, c = x + off[o, 0], y + off[o, 1], z + off[o, 2]
-            if 0 <= a < nx and 0 <= b < ny and 0 <= c < nz:
-                out[a, b, c] = True
+    r2 = radius * radius
+    for s in range(centres.shape[0]):
+        cx, cy, cz = centres[s, 0], centres[s, 1], centres[s, 2]
+        x0, x1 = max(math.ceil(cx - radius), 0), min(math.floor(cx + radius), nx - 1)
+        y0, y1 = max(math.ceil(cy - radius), 0), min(math.floor(cy + radius), ny - 1)
+        z0, z1 = max(math.ceil(cz - radius), 0), min(math.floor(cz + radius), nz - 1)
+        for x in range(x0, x1 + 1):
+            dx2 = (x - cx) ** 2
+            for y in range(y0, y1 + 1):
+                dxy2 = dx2 + (y - cy) ** 2
+                if dxy2 > r2:
+                    continue
+                h = math.sqrt(r2 - dxy2)  # the column of the ball at (x, y), one more
+                for z in range(max(math.ceil(cz - h) - 1, z0),  # each end: sqrt's rounding
+                               min(math.floor(cz + h) + 1, z1) + 1):
+                    if dxy2 + (z - cz) ** 2 <= r2:
+                        out[x, y, z] = True
     return out
 
 

@@ -592,15 +592,14 @@ _SAMPLE_STEP = 2.0
 
 
 def _band_reach(spacing: float, dilation: float | None) -> float:
-    """The narrow band's radius in cells around the surface samples' grid points.
+    """The narrow band's radius in cells around the surface samples.
 
     Marching cubes reads the field only at the ends of the cell edges the level set
     ``d = δ`` crosses, and the field (a minimum of distances) changes by at most a cell
-    along one, so those ends are within ``δ + spacing`` of a frame's surface; such a
-    point is within ``_SAMPLE_STEP / √3`` cells of a surface sample, which is within
-    ``√3 / 2`` of a cell of its grid point."""
+    along one, so those ends are within ``δ + spacing`` of a frame's surface, and so
+    within ``_SAMPLE_STEP / √3`` cells more of a surface sample."""
     delta = spacing if dilation is None else float(dilation)
-    return (delta + spacing) / spacing + _SAMPLE_STEP / np.sqrt(3.0) + np.sqrt(3.0) / 2
+    return (delta + spacing) / spacing + _SAMPLE_STEP / np.sqrt(3.0)
 
 
 def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
@@ -650,8 +649,8 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     """Signed distance to ``(V, F)`` near the surface, ``±far`` elsewhere, at grid points ``Q``
     (of them, only the ``only`` ones, ``(len(Q),) bool``: the others are ``+far``).
 
-    Only the points within ``reach`` cells (Euclidean, :func:`_band_reach`) of the grid
-    point of a surface sample (:func:`mhvlib.meshing.surface_samples`, at most
+    Only the points within ``reach`` cells (Euclidean, :func:`_band_reach`) of a surface
+    sample (:func:`mhvlib.meshing.surface_samples`, at most
     ``_SAMPLE_STEP`` cells apart: a coarse mesh's large triangles have no vertex near
     most of their points) need the exact (and costly) distance; for the rest the
     generalised winding number alone says inside (``-far``) or outside (``+far``).  The
@@ -678,8 +677,8 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     # the band of every sample, also of those outside the block (a block cut by a box: the
     # points near its edge are in the band as they are in the whole grid)
     samples = surface_samples(V, F, _SAMPLE_STEP * spacing)
-    cells = np.floor((samples - origin) / spacing + 0.5).astype(np.int64)
-    band = ball_dilation(cells, float(reach), np.asarray(shape, dtype=np.int64)).ravel()
+    band = ball_dilation(np.ascontiguousarray((samples - origin) / spacing), float(reach),
+                         np.asarray(shape, dtype=np.int64)).ravel()
     box = in_box(Q, *bounds(V))
     if only is not None:
         box &= only

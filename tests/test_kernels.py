@@ -275,8 +275,6 @@ def test_submesh_keeps_the_faces_numpys_masks_keep_and_refuses_bad_masks():
 
 
 def test_longest_sides_and_the_ball_dilation_against_numpy_and_scipy():
-    from scipy.ndimage import distance_transform_edt
-
     rng = np.random.default_rng(8)
     V = rng.normal(size=(30, 3))
     F = rng.integers(0, 30, size=(50, 3))
@@ -284,17 +282,17 @@ def test_longest_sides_and_the_ball_dilation_against_numpy_and_scipy():
                     for i in range(3)], axis=0)
     np.testing.assert_allclose(K.longest_sides(V, F), sides, rtol=1e-15)
     shape = np.array([17, 12, 9])
-    cells = rng.integers(-6, 20, size=(40, 3))  # some outside the grid, some too far to reach
+    centres = rng.uniform(-6, 20, size=(40, 3))  # some outside the grid, some out of reach
+    grid = np.indices(tuple(shape)).reshape(3, -1).T
     for radius in (0.0, 1.0, 2.5, 4.02):
-        r = int(np.floor(radius)) + 1
-        free = np.ones(tuple(shape + 2 * r), dtype=bool)
-        inner = cells[np.all((cells >= -r) & (cells < shape + r), axis=1)] + r
-        free[tuple(inner.T)] = False
-        want = (distance_transform_edt(free) <= radius)[r:-r, r:-r, r:-r]
-        got = K.ball_dilation(cells, radius, shape)
+        d2 = ((grid[:, None, :] - centres[None]) ** 2).sum(axis=2).min(axis=1)
+        want = (d2 <= radius * radius).reshape(tuple(shape))
+        got = K.ball_dilation(centres, radius, shape)
         np.testing.assert_array_equal(got, want)
-        assert got.any()
-    assert not K.ball_dilation(cells[:0], 3.0, shape).any()
+        assert got.any() or radius == 0.0
+    on_points = np.array([[3.0, 4.0, 5.0]])  # a centre on a grid point: itself at radius 0
+    assert K.ball_dilation(on_points, 0.0, shape).sum() == 1
+    assert not K.ball_dilation(centres[:0], 3.0, shape).any()
 
 
 def test_faces_near_a_point_are_those_whose_box_comes_that_near():

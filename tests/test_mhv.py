@@ -268,3 +268,4 @@ def test_the_narrow_band_envelope_is_the_exact_fields_on_coarse_triangles(subdiv
     assert len(F) > 1000
     np.testing.assert_array_equal(V, V0)
     np.testing.assert_array_equal(F, F0)
+
