@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mhvlib.errors import MHVError, ParameterError
+from mhvlib.errors import GeometryError, MHVError, ParameterError
 
 
 def frozen(a: np.ndarray) -> np.ndarray:
@@ -80,3 +80,11 @@ def positive(x: float, name: str) -> float:
     if not np.isfinite(v) or v <= 0:
         raise ParameterError(f"{name} must be positive and finite, got {x!r}")
     return v
+
+
+def index_range(index: np.ndarray, n: int, name: str) -> None:
+    """Raise a :class:`~mhvlib.errors.GeometryError` when ``index`` (faces or edges) holds
+    an index outside ``[0, n)`` of the ``n`` vertices."""
+    if index.size and (index.min() < 0 or index.max() >= n):
+        raise GeometryError(f"{name} index vertices {index.min()}..{index.max()}, outside "
+                            f"[0, {n})")

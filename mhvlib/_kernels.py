@@ -436,16 +436,24 @@ def kept_faces(F, mask):  # pragma: no cover - compiled
     return out
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _longest_side_squared(V, F, f):  # pragma: no cover - compiled
+    """The squared length of face ``f``'s longest side."""
+    best = 0.0
+    for k in range(3):
+        a, b = F[f, k], F[f, (k + 1) % 3]
+        dx, dy, dz = V[a, 0] - V[b, 0], V[a, 1] - V[b, 1], V[a, 2] - V[b, 2]
+        best = max(best, dx * dx + dy * dy + dz * dz)
+    return best
+
+
 @_jit
 def longest_edge_squared(V, F):  # pragma: no cover - compiled
     """The squared length of the longest side of the faces ``F (m, 3) int`` of ``V (n, 3)``
     (every side of every face, no edge list; 0 without faces)."""
     best = 0.0
     for f in range(F.shape[0]):
-        for k in range(3):
-            a, b = F[f, k], F[f, (k + 1) % 3]
-            dx, dy, dz = V[a, 0] - V[b, 0], V[a, 1] - V[b, 1], V[a, 2] - V[b, 2]
-            best = max(best, dx * dx + dy * dy + dz * dz)
+        best = max(best, _longest_side_squared(V, F, f))
     return best
 
 
@@ -607,12 +615,7 @@ def longest_sides(V, F):  # pragma: no cover - compiled
     """The longest side of every face ``F (m, 3) int`` of ``V (n, 3)``, ``(m,) float64``."""
     out = np.empty(F.shape[0])
     for f in range(F.shape[0]):
-        best = 0.0
-        for k in range(3):
-            a, b = F[f, k], F[f, (k + 1) % 3]
-            dx, dy, dz = V[a, 0] - V[b, 0], V[a, 1] - V[b, 1], V[a, 2] - V[b, 2]
-            best = max(best, dx * dx + dy * dy + dz * dz)
-        out[f] = math.sqrt(best)
+        out[f] = math.sqrt(_longest_side_squared(V, F, f))
     return out
 
 

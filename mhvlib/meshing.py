@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from mhvlib._checks import index_range
 from mhvlib.errors import GeometryError
 
 __all__ = ["Grid", "closest_point", "contour", "is_closed", "longest_edge", "submesh",
@@ -192,8 +193,7 @@ def submesh(vertices: np.ndarray, faces: np.ndarray, mask: np.ndarray
     if mask.shape != (len(V),) or faces.ndim != 2 or faces.shape[1] != 3:
         raise GeometryError(f"submesh needs (n, 3) faces and an (n,) mask of the {len(V)} "
                          f"vertices, got faces {faces.shape} and mask {mask.shape}")
-    if len(faces) and (faces.min() < 0 or faces.max() >= len(V)):
-        raise GeometryError(f"faces index vertices {faces.min()}..{faces.max()} of {len(V)}")
+    index_range(faces, len(V), "faces")
     return V[mask], kept_faces(faces, mask)
 
 
@@ -223,8 +223,7 @@ def surface_samples(vertices: np.ndarray, faces: np.ndarray, step: float) -> np.
         raise GeometryError(f"the sampling step must be positive, got {step!r}")
     from mhvlib._kernels import longest_sides
 
-    if len(F) and (F.min() < 0 or F.max() >= len(V)):
-        raise GeometryError(f"faces index vertices {F.min()}..{F.max()} of {len(V)}")
+    index_range(F, len(V), "faces")
     n = np.ceil(longest_sides(np.ascontiguousarray(V), np.ascontiguousarray(F)) / step)
     out = [V]
     for k in np.unique(n[n > 1]).astype(np.int64):

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from mhvlib._checks import float_array, int_array
+from mhvlib._checks import float_array, index_range, int_array
 from mhvlib._kernels import edge_lengths as _edge_lengths
 from mhvlib._kernels import skin_csr, skin_dense
 from mhvlib.errors import GeometryError
@@ -123,9 +123,7 @@ def edge_lengths(vertices: np.ndarray, edges: np.ndarray) -> np.ndarray:
     if e.ndim != 2 or e.shape[1] != 2 or V.ndim != 2 or V.shape[1] != 3:
         raise GeometryError(f"edge lengths need (n, 3) vertices and (E, 2) edges, got "
                             f"{V.shape} and {e.shape}")
-    if len(e) and (e.min() < 0 or e.max() >= len(V)):
-        raise GeometryError(f"edges index vertices {e.min()}..{e.max()} but there are "
-                            f"{len(V)}")
+    index_range(e, len(V), "edges")
     return _edge_lengths(V, e)
 
 
@@ -171,9 +169,7 @@ def edge_length_change(before: np.ndarray, after: np.ndarray, faces: np.ndarray)
     """
     V0 = float_array(before, (None, 3), "before", GeometryError)
     V1 = float_array(after, (V0.shape[0], 3), "after", GeometryError)
-    e = edges(faces)
-    if len(e) and (e.min() < 0 or e.max() >= len(V0)):
-        raise GeometryError(f"faces index vertices outside [0, {len(V0)})")
+    e = edges(faces)  # edge_lengths checks their indices
     return np.abs(edge_lengths(V1, e) - edge_lengths(V0, e))
 
 
