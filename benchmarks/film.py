@@ -9,9 +9,11 @@ the take's alone (:func:`benchmarks.run.bench_film` runs it twice and compares).
 
 The takes are recorded in ``"template"`` mode, one mesh of the rest pose skinned to every
 frame, as a long take at this resolution comes (a rigged mesh driven by motion capture):
-its frames share their faces and weights.  Re-meshing every frame as the captured-like
-mode does would take most of the run in marching cubes and hold 600 different
-topologies.
+its frames share their faces and weights and are lazy (:meth:`mhvlib.video.Frame.skinned`:
+a frame holds its pose and skins the rest mesh when its vertices are read), and so are the
+edit's frames made from them, so the take costs its poses, not 1.6 GB of input and 1.5 GB
+of output positions.  Re-meshing every frame as the captured-like mode does would take
+most of the run in marching cubes and hold 600 different topologies.
 """
 
 from __future__ import annotations
@@ -52,13 +54,14 @@ def run(resolution: float, scale: int) -> dict:
     r = edit_pair(a, b, ("C0,0", "C0,0"), (13 * scale, 11 * scale), pa.hand("r"), pb.hand("r"))
     t_edit = time.perf_counter() - t1
     vertices = int(np.mean(a.vertex_counts()))
-    position_mb = sum(f.vertices.nbytes for v in (a, b) for f in v.frames) / 2**20
+    position_mb = sum(f.n_vertices * 24 for v in (a, b) for f in v.frames) / 2**20  # if held
+    lazy = sum(f.lazy for v in r.videos for f in v.frames) / sum(len(v) for v in r.videos)
     return {"resolution": resolution, "scale": scale, "frames_in": [len(a), len(b)],
             "frames_out": len(r.a), "vertices": vertices, "capture_s": round(t_capture, 2),
             "edit_s": round(t_edit, 2),
             "stages_s": {k: round(v, 2) for k, v in r.runtime_s.items() if k != "total"},
             "max_gap_mm": round(float(r.contact_gap.max()) * 1000, 3),
-            "input_positions_mb": round(position_mb, 1),
+            "input_positions_mb": round(position_mb, 1), "lazy_output": round(lazy, 3),
             "peak_after_capture_mb": round(peak_capture), "peak_mb": round(_peak_mb())}
 
 

@@ -464,8 +464,9 @@ def bench_film() -> None:
     row(f"film take: {full['vertices'] // 1000}k vertices, {'+'.join(map(str, full['frames_in']))}"
         f" frames -> {full['frames_out']}", full["edit_s"], None, "<= 2 GB peak",
         full["peak_mb"] <= 2048,
-        f"peak {full['peak_mb']} MB (the two inputs' positions {full['input_positions_mb']:.0f}"
-        f" MB, {full['peak_after_capture_mb']} MB after capture); stages (s): {stages}; "
+        f"peak {full['peak_mb']} MB (the two inputs' positions, were they held, "
+        f"{full['input_positions_mb']:.0f} MB; {full['peak_after_capture_mb']} MB after capture;"
+        f" output frames lazy {100 * full['lazy_output']:.0f} %); stages (s): {stages}; "
         f"max gap {full['max_gap_mm']:.2f} mm; capture {full['capture_s']:.0f} s")
     for small, what in ((frames, "frames"), (vertices, "vertices")):
         ratio = size / (small["frames_out"] * small["vertices"])

@@ -11,7 +11,9 @@ Two modes:
     normals (``noise`` metres) stands for cloth wrinkles.
 ``"template"``
     One mesh of the rest pose, skinned to every frame by linear blend
-    skinning: one topology for the whole video (like CG animation).
+    skinning: one topology for the whole video (like CG animation).  Its frames are lazy
+    (:meth:`mhvlib.video.Frame.skinned`): each holds its pose and skins the rest mesh
+    when its vertices are read, so a long take at film resolution costs its poses.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from data_synth.motions import Motion
 from data_synth.performer import Performer
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose
-from mhvlib.skinning import skin_between
+from mhvlib.skinning import relative_transforms
 from mhvlib.transforms import Rt_to_T, rotation_z
 from mhvlib.video import Frame, Video3D, transform_pose
 
@@ -114,7 +116,7 @@ def record(
         W0 = skin_weights(performer.body, sk, rest, V0)
         template = Frame(V0, F0, W0, rest)  # every frame shares its faces and weights
         for p in poses:
-            frames.append(template.moved(skin_between(sk, V0, W0, rest, p), p))
+            frames.append(template.skinned(relative_transforms(sk, rest, p), p, lazy=True))
     else:
         for p in poses:
             V, F = mesh_body(performer.body, sk, p, spacing, offset=rng.random(3))

@@ -33,7 +33,7 @@ from mhvlib._checks import float_array, frozen
 from mhvlib._kernels import in_box
 from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.interest import Interest
-from mhvlib.meshing import Grid, contour, submesh, surface_samples
+from mhvlib.meshing import Grid, contour, surface_samples
 from mhvlib.segmentation import Segment, line_fit
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Video3D
@@ -286,7 +286,7 @@ def build_mhv(video: Video3D, interest: Interest, segment: Segment | None = None
     for i in seg.frames:
         f = video.frames[i]
         mask = interest.vertex_mask(f, sk, i)
-        V, F = submesh(f.vertices, f.faces, mask)
+        V, F = f.submesh(mask)
         volumes.append(frozen(np.array(V)))
         faces.append(frozen(F))
         bones.append(frozen(f.bone_labels()[mask]))

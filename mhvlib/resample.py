@@ -17,7 +17,7 @@ import numpy as np
 from mhvlib._checks import float_array
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose
-from mhvlib.skinning import skin_between
+from mhvlib.skinning import relative_transforms
 from mhvlib.video import Video3D
 
 __all__ = ["resample_poses", "resample_times", "resample_video"]
@@ -113,6 +113,6 @@ def resample_video(video: Video3D, fps: float) -> Video3D:
     for t, r, q in zip(times, root, rot):
         src = video.frames[min(round(t * video.fps), len(video) - 1)]
         pose = Pose(r, q)
-        V = skin_between(video.skeleton, src.vertices, src.weights, src.pose, pose)
-        frames.append(src.moved(V, pose))  # the source frame's faces and weights, shared
+        M = relative_transforms(video.skeleton, src.pose, pose)
+        frames.append(src.skinned(M, pose))  # the source frame's faces and weights, shared
     return Video3D(tuple(frames), video.skeleton, float(fps), f"{video.name} @ {fps:g} fps")

@@ -2,7 +2,10 @@
 
 In real 3D video every frame is reconstructed on its own, so every
 :class:`Frame` carries its own vertices, faces and skinning weights; nothing
-here assumes one topology across frames.
+here assumes one topology across frames.  A rigged mesh's take may instead be *lazy*
+(:meth:`Frame.skinned` with ``lazy=True``): each frame keeps its pose and skins its
+source mesh whenever its vertices are read, so a long take at film resolution costs its
+poses rather than frames x vertices x 24 bytes (docs/architecture.md).
 """
 
 from __future__ import annotations
@@ -14,9 +17,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from mhvlib._checks import float_array, frozen, int_array, positive
-from mhvlib._kernels import row_argmax
+from mhvlib._kernels import kept_faces, row_argmax
 from mhvlib.errors import GeometryError, VideoError
 from mhvlib.skeleton import Pose, Skeleton
+from mhvlib.skinning import skin
 from mhvlib.transforms import R_to_r, r_to_R
 
 __all__ = ["Frame", "Video3D", "concatenate", "skinning_weights", "transform_pose"]
@@ -76,6 +80,10 @@ class Frame:
         Given dense or sparse; ``weights.toarray()`` is the dense ``(n, J)`` array.
     pose : Pose
         The skeleton pose fitted to this frame.
+
+    A frame made by :meth:`skinned` with ``lazy=True`` (and any frame made from it) holds
+    no vertices: ``vertices`` skins them when read, the same bits each time; ``lazy`` says
+    which kind a frame is.
     """
 
     vertices: np.ndarray
@@ -130,6 +138,74 @@ class Frame:
         object.__setattr__(out, "pose", pose)
         return out
 
+    def skinned(self, transforms: np.ndarray, pose: Pose, lazy: bool | None = None) -> Frame:
+        """This frame's mesh deformed by linear blend skinning to ``pose``, its faces and
+        weights shared (docs/method.md §5.4).
+
+        Parameters
+        ----------
+        transforms : (J, 4, 4) float
+            Per-joint transforms from this frame's pose to ``pose``
+            (:func:`mhvlib.skinning.relative_transforms`).
+        pose : Pose
+            The new frame's pose.
+        lazy : bool, optional
+            Keep only the recipe (this frame and the transforms, a few hundred bytes) and
+            skin the vertices each time they are read, instead of holding them: a long take
+            of a rigged mesh then costs its poses, not frames x vertices x 24 bytes.  Default:
+            lazy when this frame is (frames derived from a lazy frame stay lazy).
+        """
+        M = float_array(transforms, (self.pose.n_joints, 4, 4), "transforms", copy=True)
+        if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
+            raise VideoError("a skinned frame needs a Pose of the same skeleton")
+        if lazy or (lazy is None and self.lazy):
+            return _derived(self, _Skinned(self, frozen(M)), pose)
+        return self.moved(skin(self.vertices, self.weights, M), pose)
+
+    def rigidly_moved(self, T: np.ndarray, pose: Pose) -> Frame:
+        """This frame moved by the rigid transform ``T (4, 4)`` with the new ``pose``: its
+        faces and weights shared; lazy when this frame is (see :meth:`skinned`)."""
+        T = frozen(float_array(T, (4, 4), "T", copy=True))
+        if self.lazy:
+            if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
+                raise VideoError("a moved frame needs a Pose of the same skeleton")
+            return _derived(self, _Rigid(self, T), pose)
+        return self.moved(_Rigid(self, T)(), pose)
+
+    def vertices_at(self, index: np.ndarray) -> np.ndarray:
+        """The vertices ``index`` (int array or ``(n,)`` bool mask) selects, ``(k, 3)``: a lazy
+        frame (:meth:`skinned`) computes those alone (an interest volume of a 100k-vertex
+        body: 2k skinned instead of 100k)."""
+        return self.vertices[self._rows(index)]
+
+    def submesh(self, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`mhvlib.meshing.submesh` of this frame: the vertices ``mask (n,) bool`` selects
+        and the faces among them, re-indexed (a lazy frame computes only those vertices)."""
+        mask = np.asarray(mask)
+        if mask.dtype != bool or mask.shape != (self.n_vertices,):
+            raise GeometryError(f"a frame's submesh needs an ({self.n_vertices},) bool mask, "
+                                f"got {mask.dtype} {mask.shape}")
+        return self.vertices_at(mask), kept_faces(self.faces, np.ascontiguousarray(mask))
+
+    def _rows(self, index: np.ndarray) -> np.ndarray:
+        """``index`` as checked row numbers, ``(k,) int64``."""
+        index = np.asarray(index)
+        n = self.n_vertices
+        if index.dtype == bool:
+            if index.shape != (n,):
+                raise GeometryError(f"a vertex mask must have shape ({n},), got {index.shape}")
+            return np.flatnonzero(index)
+        index = int_array(index, (None,), "vertex index", GeometryError)
+        if index.size and (index.min() < 0 or index.max() >= n):
+            raise GeometryError(f"vertex index outside [0, {n}): {index.min()}..{index.max()}")
+        return index
+
+    @property
+    def lazy(self) -> bool:
+        """Whether the vertices are computed from another frame each time they are read
+        (:meth:`skinned` with ``lazy=True``, and the frames made from such a frame)."""
+        return False
+
     def like(self, vertices: np.ndarray, faces: np.ndarray, weights: object, pose: Pose
              ) -> Frame:
         """A frame of ``(vertices, faces, weights, pose)`` that shares this frame's faces and
@@ -143,7 +219,7 @@ class Frame:
 
     @property
     def n_vertices(self) -> int:
-        return self.vertices.shape[0]
+        return self.weights.shape[0]  # one weight row a vertex: no lazy vertices computed
 
     @property
     def n_faces(self) -> int:
@@ -151,16 +227,82 @@ class Frame:
 
     def bone_labels(self) -> np.ndarray:
         """The dominant bone of every vertex, ``(n,) int64`` (figure 3 of the paper)."""
-        if "_labels" not in self.__dict__:  # computed once: frames are immutable
-            W = self.weights
-            object.__setattr__(self, "_labels", frozen(row_argmax(W.indptr, W.indices, W.data)))
-        return self.__dict__["_labels"]
+        W = self.weights  # read-only (skinning_weights): the labels are computed once and
+        labels = getattr(W, "_mhv_labels", None)  # kept with them, shared by every frame of
+        if labels is None:  # one rig (at 100k vertices, 0.8 MB a frame saved)
+            labels = frozen(row_argmax(W.indptr, W.indices, W.data))
+            W._mhv_labels = labels
+        return labels
 
     def weight_on(self, joints: np.ndarray) -> np.ndarray:
         """Each vertex's total weight on ``joints``, ``(n,) float64``."""
         sel = np.zeros(self.weights.shape[1])
         sel[np.asarray(joints, dtype=np.int64)] = 1.0
         return self.weights @ sel
+
+
+class _LazyFrame(Frame):
+    """A :class:`Frame` whose vertices are its recipe's result, made each time they are read
+    (read-only, like every frame's): its faces, weights and pose are held as any frame's."""
+
+    @property
+    def vertices(self) -> np.ndarray:  # type: ignore[override]
+        return frozen(self.__dict__["_recipe"]())
+
+    def vertices_at(self, index: np.ndarray) -> np.ndarray:
+        return frozen(self.__dict__["_recipe"].rows(self._rows(index)))
+
+    @property
+    def lazy(self) -> bool:
+        return True
+
+    def __reduce__(self) -> tuple:  # pickled as its recipe, not its vertices
+        return (_derived, (self.__dict__["_source"], self.__dict__["_recipe"], self.pose))
+
+
+def _derived(source: Frame, recipe: object, pose: Pose) -> Frame:
+    """A lazy frame of ``source``'s faces and weights whose vertices are ``recipe()``."""
+    out = object.__new__(_LazyFrame)
+    object.__setattr__(out, "faces", source.faces)
+    object.__setattr__(out, "weights", source.weights)
+    object.__setattr__(out, "pose", pose)
+    object.__setattr__(out, "_source", source)
+    object.__setattr__(out, "_recipe", recipe)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class _Skinned:
+    """Recipe: ``source``'s vertices skinned by per-joint ``transforms (J, 4, 4)``."""
+
+    source: Frame
+    transforms: np.ndarray
+
+    def __call__(self) -> np.ndarray:
+        f = self.source
+        return skin(f.vertices, f.weights, self.transforms)
+
+    def rows(self, index: np.ndarray) -> np.ndarray:
+        """The vertices ``index`` only: the same rows of the skinning, bit for bit."""
+        f = self.source
+        return skin(f.vertices_at(index), f.weights[index], self.transforms)
+
+
+@dataclass(frozen=True, eq=False)
+class _Rigid:
+    """Recipe: ``source``'s vertices moved by the rigid transform ``T (4, 4)``."""
+
+    source: Frame
+    T: np.ndarray
+
+    def __call__(self) -> np.ndarray:
+        R, t = self.T[:3, :3], self.T[:3, 3]
+        return self.source.vertices @ R.T + t
+
+    def rows(self, index: np.ndarray) -> np.ndarray:
+        """The vertices ``index`` only."""
+        R, t = self.T[:3, :3], self.T[:3, 3]
+        return self.source.vertices_at(index) @ R.T + t
 
 
 def _same_weights(weights: object, W: sp.csr_array) -> bool:
@@ -293,10 +435,10 @@ class Video3D:
     def transformed(self, T: np.ndarray) -> Video3D:
         """The whole video moved by one rigid transform ``T (4, 4)``: meshes and poses."""
         T = float_array(T, (4, 4), "T")
-        R, t = T[:3, :3], T[:3, 3]
+        R = T[:3, :3]
         if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
             raise VideoError("T must be a rigid transform (orthonormal rotation, det +1)")
-        frames = [f.moved(f.vertices @ R.T + t, transform_pose(self.skeleton, f.pose, T))
+        frames = [f.rigidly_moved(T, transform_pose(self.skeleton, f.pose, T))
                   for f in self.frames]
         return self.with_frames(frames)
 

@@ -35,3 +35,4 @@ def test_the_film_take_runs_small_in_its_own_process():
     assert out["max_gap_mm"] < 5.0
     assert out["peak_mb"] >= out["peak_after_capture_mb"] > 0
     assert out["input_positions_mb"] > 0
+    assert out["lazy_output"] == 1.0  # the rigged take's frames, and the edit's, are recipes

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from mhvlib.errors import GeometryError, VideoError
+from mhvlib.errors import GeometryError, ParameterError, VideoError
 from mhvlib.skeleton import Pose
 from mhvlib.transforms import Rt_to_T, rotation_z
 from mhvlib.video import Frame, Video3D, concatenate
@@ -127,3 +127,76 @@ def test_inputs_are_not_modified_and_arrays_are_read_only(chain):
     verts[0, 0] = 99.0
     assert f.vertices[0, 0] == 0.0
     assert not f.vertices.flags.writeable
+
+
+def _lazy_take(chain, n=4, seed=3):
+    """A rest frame skinned lazily to ``n`` random poses of the chain, and the same eagerly."""
+    from mhvlib.skinning import relative_transforms
+
+    rng = np.random.default_rng(seed)
+    W = rng.random((4, 4)) * (rng.random((4, 4)) < 0.6) + np.eye(4)
+    rest = _frame(chain, weights=W / W.sum(1, keepdims=True), pose=chain.rest_pose())
+    poses = [Pose(rng.normal(size=3), rng.normal(scale=0.5, size=(4, 3))) for _ in range(n)]
+    M = [relative_transforms(chain, rest.pose, p) for p in poses]
+    lazy = [rest.skinned(m, p, lazy=True) for m, p in zip(M, poses)]
+    eager = [rest.skinned(m, p) for m, p in zip(M, poses)]
+    return rest, lazy, eager
+
+
+def test_a_lazy_frame_is_the_eager_skinning_bit_for_bit_and_holds_no_vertices(chain):
+    from mhvlib.skinning import skin_between
+
+    rest, lazy, eager = _lazy_take(chain)
+    for f, g in zip(lazy, eager):
+        assert f.lazy and not g.lazy and not rest.lazy
+        assert f.faces is rest.faces and f.weights is rest.weights
+        np.testing.assert_array_equal(f.vertices, g.vertices)
+        np.testing.assert_array_equal(
+            g.vertices, skin_between(chain, rest.vertices, rest.weights, rest.pose, g.pose))
+        assert not f.vertices.flags.writeable and f.n_vertices == 4
+        held = [a for a in f.__dict__.values() if isinstance(a, np.ndarray)]
+        assert all(a is f.faces for a in held)  # its (shared) faces only: no positions kept
+    # reading some vertices computes the same rows; a submesh, the eager one's
+    mask = np.array([True, False, True, True])
+    for f, g in zip(lazy, eager):
+        np.testing.assert_array_equal(f.vertices_at(mask), g.vertices[mask])
+        np.testing.assert_array_equal(f.vertices_at(np.array([3, 0])), g.vertices[[3, 0]])
+        for a, b in zip(f.submesh(mask), g.submesh(mask)):
+            np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(eager[0].submesh(mask)[1], [[0, 2, 1]])
+    with pytest.raises(GeometryError, match=r"\(4,\) bool mask"):
+        lazy[0].submesh(np.array([1, 0, 1, 1]))
+    with pytest.raises(GeometryError, match="outside"):
+        lazy[0].vertices_at(np.array([0, 4]))
+    with pytest.raises(GeometryError, match="shape"):
+        eager[0].vertices_at(np.ones(3, bool))
+    with pytest.raises(ParameterError, match=r"transforms must have shape \(4, 4, 4\)"):
+        rest.skinned(np.eye(4)[None], rest.pose)
+    with pytest.raises(VideoError, match="same skeleton"):
+        rest.skinned(np.tile(np.eye(4), (4, 1, 1)), Pose(np.zeros(3), np.zeros((5, 3))))
+
+
+def test_lazy_frames_stay_lazy_when_moved_and_pickle_as_their_recipe(chain):
+    import pickle
+
+    rest, lazy, eager = _lazy_take(chain)
+    T = Rt_to_T(rotation_z(0.7), np.array([1.0, -2.0, 0.3]))
+    moved_lazy = Video3D(tuple(lazy), chain).transformed(T)
+    moved_eager = Video3D(tuple(eager), chain).transformed(T)
+    for f, g in zip(moved_lazy, moved_eager):
+        assert f.lazy and not g.lazy and f.faces is rest.faces
+        np.testing.assert_array_equal(f.vertices, g.vertices)
+        np.testing.assert_array_equal(f.vertices_at(np.array([2, 1])), g.vertices[[2, 1]])
+        assert f.pose.root_translation.tolist() == g.pose.root_translation.tolist()
+    # a lazy frame skinned again (surface generation's) is lazy; forced eager it is not
+    M = np.tile(Rt_to_T(rotation_z(0.2), np.zeros(3)), (4, 1, 1))
+    again = moved_lazy[1].skinned(M, rest.pose)
+    assert again.lazy and not moved_lazy[1].skinned(M, rest.pose, lazy=False).lazy
+    np.testing.assert_array_equal(again.vertices, moved_eager[1].skinned(M, rest.pose).vertices)
+    back = pickle.loads(pickle.dumps(again))
+    assert back.lazy
+    np.testing.assert_array_equal(back.vertices, again.vertices)
+    np.testing.assert_array_equal(back.faces, again.faces)
+    Mc = M.copy()
+    rest.skinned(Mc, rest.pose, lazy=True)
+    assert Mc.flags.writeable  # the caller's transforms are copied, not frozen under them

@@ -60,7 +60,7 @@ from mhvlib.editing.track import (
 )
 from mhvlib.errors import ParameterError, VideoError
 from mhvlib.ik import frame_points
-from mhvlib.meshing import closest_point, submesh
+from mhvlib.meshing import closest_point
 from mhvlib.mhv import MHV
 from mhvlib.skeleton import Pose
 from mhvlib.transforms import T_apply_inverse
@@ -448,8 +448,7 @@ def _onto_kept(kept: End, gens: SurfaceSources, point: np.ndarray, disc: int) ->
 def _on_interest(end: End, frame, point: np.ndarray) -> np.ndarray:
     """``point`` snapped onto the frame's interest volume surface, as contact points are
     (:func:`mhvlib.editing.track.contact_track`)."""
-    V, F = submesh(frame.vertices, frame.faces,
-                   end.part.interest.vertex_mask(frame, end.who.video.skeleton))
+    V, F = frame.submesh(end.part.interest.vertex_mask(frame, end.who.video.skeleton))
     if not len(F):
         return point
     return closest_point(V, F, point)[2]

@@ -239,11 +239,18 @@ class SurfaceSources:
         if self.points is None:
             return None
         f = self.sources[i]
-        if i not in self._point_weights:
-            nearest = int(np.argmin(row_sums((f.vertices - self.points[i]) ** 2)))
-            self._point_weights[i] = f.weights[nearest:nearest + 1]
+        self._note_point(i, None)
         M = relative_transforms(self.skeleton, f.pose, pose)
         return skin(self.points[i][None], self._point_weights[i], M)[0]
+
+    def _note_point(self, i: int, vertices: np.ndarray | None) -> None:
+        """Keep the weights of source ``i``'s vertex nearest its point (once; ``vertices``:
+        the source's, when the caller has them, which a lazy frame would make again)."""
+        if self.points is not None and i not in self._point_weights:
+            f = self.sources[i]
+            V = f.vertices if vertices is None else vertices
+            nearest = int(np.argmin(row_sums((V - self.points[i]) ** 2)))
+            self._point_weights[i] = f.weights[nearest:nearest + 1]
 
     def deform(self, pose: Pose, first: int | None = None, only: bool = False) -> SurfaceFrame:
         """The mesh for ``pose`` from the nearest acceptable source (``first`` tried first).
@@ -257,18 +264,24 @@ class SurfaceSources:
             order.insert(0, int(first))
             if only:
                 order = order[:1]
-        tried: list[tuple[float, float, int, np.ndarray]] = []
+        tried: list[tuple[float, float, int, np.ndarray, np.ndarray]] = []
+        M: dict[int, np.ndarray] = {}
         for i in order:
             f = self.sources[i]
-            V = skin(f.vertices, f.weights, relative_transforms(self.skeleton, f.pose, pose))
+            M[i] = relative_transforms(self.skeleton, f.pose, pose)
+            Vs = f.vertices  # read once: a lazy source makes them on every read
+            V = skin(Vs, f.weights, M[i])
             skin_edges = self._region_edges(i)
             rel, total = length_distortion(skin_edges.skin_lengths,
                                            edge_lengths(V, skin_edges.skin))
-            tried.append((rel, total, i, V))
+            tried.append((rel, total, i, V, Vs))
             if rel <= self.threshold:
                 break
         ok = tried[-1][0] <= self.threshold
-        rel, total, i, V = tried[-1] if ok else min(tried, key=lambda t: t[0])
+        rel, total, i, V, Vs = tried[-1] if ok else min(tried, key=lambda t: t[0])
+        self._note_point(i, Vs)
+        rejected = tuple(t[2] for t in tried if t[2] != i)
+        del tried, Vs  # the sources' vertices are not kept
         f = self.sources[i]
         F, W = f.faces, f.weights
         src = self._region_edges(i)
@@ -278,9 +291,11 @@ class SurfaceSources:
         if stretch > self.threshold:  # the fused parts came apart: no web between them
             V, F, W = cut_bridges(V, F, W, src.bridge_faces)
             cut = len(src.bridge_faces)
-        rejected = tuple(t[2] for t in tried if t[2] != i)
         vf = self.video_frames
-        made = f.moved(V, pose) if F is f.faces else Frame(V, F, W, pose)
+        if F is not f.faces:
+            made = Frame(V, F, W, pose)
+        else:  # a lazy source's frame stays lazy (the same skinning, made when read)
+            made = f.skinned(M[i], pose) if f.lazy else f.moved(V, pose)
         return SurfaceFrame(made, i, rel, total, rejected, not ok,
                             self.carried_point(i, pose), None if vf is None else vf[i],
                             None if vf is None else tuple(vf[r] for r in rejected),
