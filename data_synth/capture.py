@@ -26,9 +26,8 @@ from data_synth.motions import Motion
 from data_synth.performer import Performer
 from mhvlib.errors import ParameterError
 from mhvlib.skeleton import Pose
-from mhvlib.skinning import relative_transforms
 from mhvlib.transforms import Rt_to_T, rotation_z
-from mhvlib.video import Frame, Video3D, transform_pose
+from mhvlib.video import Frame, Video3D, skinned_video, transform_pose
 
 __all__ = ["MODES", "placement", "record"]
 
@@ -109,19 +108,18 @@ def record(
     poses = [transform_pose(sk, Pose(t, r), T) for t, r in zip(tr, rot)]
     spacing = performer.height / float(resolution)
     rng = np.random.default_rng(seed)
-    frames = []
+    name = performer.name if name is None else name
     if mode == "template":
         rest = transform_pose(sk, sk.rest_pose(), T)
         V0, F0 = mesh_body(performer.body, sk, rest, spacing)
         W0 = skin_weights(performer.body, sk, rest, V0)
         template = Frame(V0, F0, W0, rest)  # every frame shares its faces and weights
-        for p in poses:
-            frames.append(template.skinned(relative_transforms(sk, rest, p), p, lazy=True))
-    else:
-        for p in poses:
-            V, F = mesh_body(performer.body, sk, p, spacing, offset=rng.random(3))
-            W = skin_weights(performer.body, sk, p, V)
-            if noise > 0:
-                V = _wrinkles(V, F, noise, rng, wavelength=0.08 * performer.height)
-            frames.append(Frame(V, F, W, p))
-    return Video3D(tuple(frames), sk, fps, performer.name if name is None else name)
+        return skinned_video(template, poses, sk, fps, name)
+    frames = []
+    for p in poses:
+        V, F = mesh_body(performer.body, sk, p, spacing, offset=rng.random(3))
+        W = skin_weights(performer.body, sk, p, V)
+        if noise > 0:
+            V = _wrinkles(V, F, noise, rng, wavelength=0.08 * performer.height)
+        frames.append(Frame(V, F, W, p))
+    return Video3D(tuple(frames), sk, fps, name)

@@ -20,10 +20,11 @@ from mhvlib._checks import float_array, frozen, int_array, positive
 from mhvlib._kernels import kept_faces, row_argmax
 from mhvlib.errors import GeometryError, VideoError
 from mhvlib.skeleton import Pose, Skeleton
-from mhvlib.skinning import skin
+from mhvlib.skinning import relative_transforms, skin
 from mhvlib.transforms import R_to_r, r_to_R
 
-__all__ = ["Frame", "Video3D", "concatenate", "skinning_weights", "transform_pose"]
+__all__ = ["Frame", "Video3D", "concatenate", "skinned_video", "skinning_weights",
+           "transform_pose"]
 
 WEIGHT_TOLERANCE = 1e-6
 
@@ -468,3 +469,36 @@ def concatenate(videos: Iterable[Video3D], shared_boundary: bool = False,
             raise VideoError(f"video {k} runs at {v.fps} fps, video 0 at {first.fps} fps")
         frames.extend(v.frames[1:] if shared_boundary else v.frames)
     return first.with_frames(frames, name)
+
+
+def skinned_video(rest: Frame, poses: Sequence[Pose], skeleton: Skeleton, fps: float = 30.0,
+                  name: str = "video", lazy: bool = True) -> Video3D:
+    """A rigged mesh's take: the mesh ``rest`` (in its own ``rest.pose``, with its weights)
+    skinned to every pose (docs/method.md §5.4).
+
+    Parameters
+    ----------
+    rest : Frame
+        The mesh in the pose it was modelled (bound) in, e.g. the skeleton's rest pose.
+    poses : sequence of Pose, length F >= 1
+    skeleton : Skeleton
+    fps : float, default: 30
+    name : str, default: "video"
+    lazy : bool, default: True
+        Lazy frames (:meth:`Frame.skinned`): each holds its pose and skins the mesh when
+        its vertices are read, so memory grows with frames x joints, not frames x
+        vertices (a 100k-vertex, 300-frame take: a few MB instead of 0.7 GB).
+
+    Returns
+    -------
+    Video3D
+        F frames sharing ``rest``'s faces and weights.
+    """
+    if not isinstance(rest, Frame):
+        raise VideoError(f"rest must be a Frame, got {type(rest).__name__}")
+    if not isinstance(skeleton, Skeleton) or skeleton.n_joints != rest.pose.n_joints:
+        raise VideoError("skeleton must be the Skeleton of the rest frame's pose "
+                         f"({rest.pose.n_joints} joints)")
+    frames = tuple(rest.skinned(relative_transforms(skeleton, rest.pose, p), p, lazy=lazy)
+                   for p in poses)
+    return Video3D(frames, skeleton, fps, name)

@@ -6,7 +6,7 @@ from mhvlib.io.folder import FORMAT_VERSION, load_video, save_video
 from mhvlib.io.gltf import glb_bytes, write_glb
 from mhvlib.io.obj import read_obj
 from mhvlib.io.ply import read_ply, write_ply
-from mhvlib.io.sequence import bone_weights, read_mesh, read_mesh_sequence
+from mhvlib.io.sequence import bone_weights, read_mesh, read_mesh_sequence, read_rigged_mesh
 
 __all__ = [
     "FORMAT_VERSION",
@@ -20,6 +20,7 @@ __all__ = [
     "read_mesh_sequence",
     "read_obj",
     "read_ply",
+    "read_rigged_mesh",
     "save_video",
     "write_bvh",
     "write_bytes_atomic",

@@ -9,6 +9,8 @@ turns such a folder into a :class:`~mhvlib.video.Video3D`:
 * poses: a :class:`~mhvlib.io.bvh.BVHMotion` (its skeleton too), or an ``.npz``
   with ``root_translations (F, 3)`` and ``rotations (F, J, 3)`` plus a
   :class:`~mhvlib.skeleton.Skeleton`;
+* or one rigged mesh in its rest pose, skinned to every pose when a frame is read
+  (:func:`read_rigged_mesh`: a lazy video, see :meth:`mhvlib.video.Frame.skinned`);
 * skinning weights: ``<stem>.weights.npy`` ``(n, J)`` beside a frame when the
   capture has them, otherwise computed from the distance of each vertex to
   each bone of that frame's posed skeleton (:func:`bone_weights`), which is
@@ -26,9 +28,9 @@ import numpy as np
 from mhvlib.errors import FormatError, MHVError, ParameterError
 from mhvlib.io.bvh import BVHMotion
 from mhvlib.skeleton import Pose, Skeleton
-from mhvlib.video import Frame, Video3D
+from mhvlib.video import Frame, Video3D, skinned_video
 
-__all__ = ["bone_weights", "read_mesh", "read_mesh_sequence"]
+__all__ = ["bone_weights", "read_mesh", "read_mesh_sequence", "read_rigged_mesh"]
 
 EXTENSIONS = (".obj", ".ply")
 
@@ -59,6 +61,108 @@ def read_mesh(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
     if not len(F):
         raise FormatError(f"{path} has no triangles")
     return V, F
+
+
+def _poses(poses: BVHMotion | str | os.PathLike, skeleton: Skeleton | None,
+           fps: float | None) -> tuple[Skeleton, np.ndarray, np.ndarray, float]:
+    """The skeleton, ``(F, 3)`` root translations, ``(F, J, 3)`` rotations and frame rate of
+    a BVHMotion or of a poses ``.npz`` (with its ``skeleton``)."""
+    if isinstance(poses, BVHMotion):
+        return (poses.skeleton, poses.root_positions, poses.rotations,
+                poses.fps if fps is None else fps)
+    if skeleton is None:
+        raise ParameterError("poses from an .npz need the skeleton they belong to")
+    try:
+        with np.load(Path(poses), allow_pickle=False) as z:
+            t, r = np.asarray(z["root_translations"]), np.asarray(z["rotations"])
+    except FileNotFoundError:
+        raise FormatError(f"{poses} does not exist") from None
+    except (OSError, ValueError, KeyError, EOFError) as exc:
+        raise FormatError(f"{poses} is not a poses .npz with root_translations and "
+                          f"rotations ({type(exc).__name__}: {exc})") from None
+    return skeleton, t, r, 30.0 if fps is None else fps
+
+
+def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLike,
+                     skeleton: Skeleton | None = None, rest_pose: Pose | None = None,
+                     weights: np.ndarray | str | os.PathLike | None = None,
+                     fps: float | None = None, name: str | None = None) -> Video3D:
+    """A rigged mesh driven by motion capture, as a lazy :class:`~mhvlib.video.Video3D`.
+
+    The mesh is read once and skinned to every pose when a frame's vertices are read
+    (:func:`mhvlib.video.skinned_video`): a long take at film resolution costs its poses,
+    not frames x vertices x 24 bytes.
+
+    Parameters
+    ----------
+    mesh : path
+        One ``.obj`` or ``.ply``: the mesh in ``rest_pose``, in the skeleton's units and
+        axes (metres, z up: as :func:`~mhvlib.io.bvh.read_bvh` gives the skeleton).
+    poses : BVHMotion or path to .npz
+        One pose per frame, as for :func:`read_mesh_sequence`.
+    skeleton : Skeleton, optional
+        Required with an npz (a BVHMotion carries its own).
+    rest_pose : Pose, optional
+        The pose the mesh is bound in.  Default: the skeleton's rest pose (zero
+        rotations, the offsets' pose: a BVH's bind pose).
+    weights : (n, J) array or path to .npy, optional
+        Default: ``<stem>.weights.npy`` beside the mesh, else :func:`bone_weights` in the
+        rest pose.
+    fps : float, optional
+        Default: the BVH's, else 30.
+    name : str, optional
+        Default: the mesh file's stem.
+
+    Raises
+    ------
+    FormatError
+        The mesh, weights or poses cannot be read, or the mesh does not surround the
+        skeleton in the rest pose (other units or another up axis than the skeleton's:
+        say which with ``read_bvh(scale=, up=)`` or convert the mesh).
+    ParameterError
+        An npz is given without a skeleton.
+    """
+    path = Path(mesh)
+    V, F = read_mesh(path)
+    sk, t, r, rate = _poses(poses, skeleton, fps)
+    if len(t) == 0 or len(t) != len(r):
+        raise FormatError(f"the poses hold {len(t)} root translations and {len(r)} rotations; "
+                          "give one of each per frame, at least one")
+    rest = sk.rest_pose() if rest_pose is None else rest_pose
+    _check_surrounds(V, sk, rest, path)
+    if weights is None:
+        wpath = path.with_suffix(".weights.npy")
+        weights = wpath if wpath.is_file() else None
+    try:
+        if isinstance(weights, (str, os.PathLike)):
+            W = np.load(Path(weights), allow_pickle=False)
+        else:
+            W = bone_weights(sk, rest, V) if weights is None else weights
+        frame = Frame(V, F, W, rest)
+        return skinned_video(frame, [Pose(a, b) for a, b in zip(t, r)], sk, rate,
+                             path.stem if name is None else name)
+    except (OSError, ValueError) as exc:
+        raise FormatError(f"{path}: its weights cannot be read ({exc})") from None
+    except MHVError as exc:
+        raise FormatError(f"{path}: {exc}") from None
+
+
+def _check_surrounds(V: np.ndarray, skeleton: Skeleton, rest: Pose, path: Path) -> None:
+    """Refuse a mesh that does not surround its skeleton's joints in the rest pose (another
+    unit or up axis than the skeleton's would skin it around the wrong bones, silently)."""
+    P = skeleton.fk_pose(rest)[:, :3, 3]
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    size = max(float(np.max(hi - lo)), 1e-12)
+    joints = max(float(np.max(P.max(axis=0) - P.min(axis=0))), 1e-12)
+    pad = 0.1 * size
+    inside = np.all((P >= lo - pad) & (P <= hi + pad), axis=1).mean()
+    if not (0.5 <= size / joints <= 2.0) or inside < 0.9:
+        raise FormatError(
+            f"{path}: the mesh ({size:.3g} across, box {np.round(lo, 3).tolist()} .. "
+            f"{np.round(hi, 3).tolist()}) does not surround the skeleton's joints in the rest "
+            f"pose ({joints:.3g} across, {100 * inside:.0f} % of the joints in the mesh's box): "
+            "the mesh and the skeleton are in other units or axes. Give read_bvh the BVH's "
+            "scale= and up= to match the mesh, or convert the mesh to metres, z up")
 
 
 def bone_weights(skeleton: Skeleton, pose: Pose, vertices: np.ndarray, falloff: float = 0.02,
@@ -123,22 +227,7 @@ def read_mesh_sequence(folder: str | os.PathLike, poses: BVHMotion | str | os.Pa
     files = sorted(p for p in folder.iterdir() if p.suffix.lower() in EXTENSIONS)
     if not files:
         raise FormatError(f"{folder} holds no .obj or .ply frame")
-    if isinstance(poses, BVHMotion):
-        sk, t, r = poses.skeleton, poses.root_positions, poses.rotations
-        rate = poses.fps if fps is None else fps
-    else:
-        if skeleton is None:
-            raise ParameterError("poses from an .npz need the skeleton they belong to")
-        sk = skeleton
-        try:
-            with np.load(Path(poses), allow_pickle=False) as z:
-                t, r = np.asarray(z["root_translations"]), np.asarray(z["rotations"])
-        except FileNotFoundError:
-            raise FormatError(f"{poses} does not exist") from None
-        except (OSError, ValueError, KeyError, EOFError) as exc:
-            raise FormatError(f"{poses} is not a poses .npz with root_translations and "
-                              f"rotations ({type(exc).__name__}: {exc})") from None
-        rate = 30.0 if fps is None else fps
+    sk, t, r, rate = _poses(poses, skeleton, fps)
     if len(t) != len(files) or len(r) != len(files):
         raise FormatError(f"{folder} has {len(files)} frames but the poses {len(r)}; give one "
                           "pose per frame")
