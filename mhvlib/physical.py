@@ -215,15 +215,16 @@ def contact_area(a: Frame, b: Frame, within: float = 0.002,
     total = 0.0
     for p, q in ((a, b), (b, a)):
         query = cache(q)
-        near = query.near_box(p.vertices, within)
+        V = p.vertices  # read once (a lazy frame makes them)
+        near = query.near_box(V, within)
         if not near.any():
             continue
-        d, _, _ = query.squared_distance(p.vertices[near])
+        d, _, _ = query.squared_distance(V[near])
         close = np.zeros(p.n_vertices, dtype=bool)
         close[np.flatnonzero(near)[np.sqrt(d) <= within]] = True
         if close.any():  # the faces around the close vertices only, in their order: the same sums
             F = p.faces[faces_touching(p.faces, close)]
-            total += float(_vertex_areas(p.vertices, F)[close].sum())
+            total += float(_vertex_areas(V, F)[close].sum())
     return total
 
 

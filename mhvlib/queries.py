@@ -157,17 +157,19 @@ class MeshQuery:
         key = id(frame)
         hit = cache.get(key)
         if hit is None or hit[0] is not frame:
-            out = np.zeros(len(frame.vertices), dtype=bool)
-            near = self.near_box(frame.vertices, 0.0)
+            V = frame.vertices  # read once (a lazy frame makes them)
+            out = np.zeros(len(V), dtype=bool)
+            near = self.near_box(V, 0.0)
             if near.any() and self.closed:
-                near = self.apart(frame, near)
+                near = self.apart(frame, near, V)
             if near.any():
-                out[near] = self.inside(frame.vertices[near])
+                out[near] = self.inside(V[near])
             hit = (frame, out)
             cache[key] = hit
         return hit[1]
 
-    def apart(self, frame, near: np.ndarray) -> np.ndarray:
+    def apart(self, frame, near: np.ndarray, vertices: np.ndarray | None = None
+              ) -> np.ndarray:
         """Of a frame's vertices ``near`` (in this closed mesh's box, ``(n,) bool``), those
         whose side of the surface the winding number must still decide, ``(n,) bool``.
 
@@ -177,9 +179,11 @@ class MeshQuery:
         ``e_this`` of the crossed face's corners), so the winding number, an integer that
         changes only across the surface, is the same at every vertex of a connected part
         of the frame; a part with a vertex outside the box is outside, 0.  Only the parts
-        wholly in the box are left to test.  Otherwise, all of ``near``.
+        wholly in the box are left to test.  Otherwise, all of ``near``.  ``vertices``:
+        the frame's, when the caller has read them (a lazy frame makes them on each read).
         """
-        other = np.ascontiguousarray(frame.vertices, dtype=np.float64)
+        other = np.ascontiguousarray(frame.vertices if vertices is None else vertices,
+                                     dtype=np.float64)
         reach = (self.longest_edge + longest_edge(other, frame.faces)) * (1 + 1e-9)
         mine = self.vertices[in_box(self.vertices, *(b + s * reach for b, s in
                                                      zip(bounds(other[near]), (-1, 1))))]

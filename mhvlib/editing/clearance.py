@@ -76,6 +76,13 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     patch : (m, 3) int64
         The patch's faces (indices into ``frame.vertices``).
     """
+    return _points_inside(points, frame.vertices, frame.faces, reach)
+
+
+def _points_inside(points: np.ndarray, V: np.ndarray, F: np.ndarray, reach: float
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`points_inside` on a mesh's ``vertices (n, 3)`` and ``faces (m, 3)`` (a lazy
+    frame's vertices read once)."""
     import igl
     from scipy.spatial import cKDTree
 
@@ -84,20 +91,19 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     points = np.asarray(points, dtype=np.float64)
     inside = np.zeros(len(points), dtype=bool)
     if not len(points):
-        return inside, frame.faces[:0]
+        return inside, F[:0]
     lo, hi = bounds(points)
-    box = in_box(frame.vertices, lo - reach, hi + reach)
+    box = in_box(V, lo - reach, hi + reach)
     if not box.any():
-        return inside, frame.faces[:0]
-    d, _ = cKDTree(frame.vertices[box]).query(points, distance_upper_bound=reach)
+        return inside, F[:0]
+    d, _ = cKDTree(V[box]).query(points, distance_upper_bound=reach)
     near = np.flatnonzero(np.isfinite(d))
     if not len(near):
-        return inside, frame.faces[:0]
+        return inside, F[:0]
     lo, hi = bounds(points[near])
     lo, hi = lo - reach, hi + reach
-    patch = frame.faces[faces_touching(frame.faces, in_box(frame.vertices, lo, hi))]
-    w = (igl.fast_winding_number(frame.vertices, patch, points[near])
-         * orientation(frame.vertices, frame.faces))
+    patch = F[faces_touching(F, in_box(V, lo, hi))]
+    w = igl.fast_winding_number(V, patch, points[near]) * orientation(V, F)
     inside[near] = w > 0
     return inside, patch
 
@@ -185,22 +191,22 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
     from mhvlib._kernels import in_box
 
     def deepest_inside(k: int, q: Frame):  # end k's deepest movable vertex inside q
-        p = frames[k]
-        lo, hi = bounds(q.vertices)
+        P, Q = frames[k].vertices, q.vertices  # read once (a lazy frame makes them)
+        lo, hi = bounds(Q)
         lo, hi = lo - tolerance, hi + tolerance
-        cand = np.flatnonzero(np.asarray(movable[k]) & in_box(p.vertices, lo, hi))
+        cand = np.flatnonzero(np.asarray(movable[k]) & in_box(P, lo, hi))
         if not len(cand):
             return None
-        inside, faces = points_inside(p.vertices[cand], q, reach)
+        inside, faces = _points_inside(P[cand], Q, q.faces, reach)
         cand = cand[inside]
         if not len(cand):
             return None
-        d2, face, C = igl.point_mesh_squared_distance(p.vertices[cand], q.vertices, faces)
+        d2, face, C = igl.point_mesh_squared_distance(P[cand], Q, faces)
         i = int(np.argmax(d2))
         depth = float(np.sqrt(d2[i]))
         if depth <= tolerance:
             return None
-        out = C[i] - p.vertices[cand[i]]
+        out = C[i] - P[cand[i]]
         n = float(np.linalg.norm(out))
         return depth, out / n * (n + margin) if n > 1e-12 else np.zeros(3), faces[int(face[i])]
 

@@ -225,10 +225,11 @@ class SurfaceSources:
             e = e[moving[e[:, 0]] | moving[e[:, 1]]]
             eb = edges(f.faces[bridge]) if len(bridge) else np.zeros((0, 2), np.int64)
             if len(eb):  # a bridge's edges that are not also the skin's
-                n = len(f.vertices)
+                n = f.n_vertices
                 eb = eb[~np.isin(eb[:, 0] * n + eb[:, 1], e[:, 0] * n + e[:, 1])]
-            self._edges[i] = _SourceEdges(e, edge_lengths(f.vertices, e), bridge, eb,
-                                          edge_lengths(f.vertices, eb))
+            V = f.vertices  # read once (a lazy frame makes them)
+            self._edges[i] = _SourceEdges(e, edge_lengths(V, e), bridge, eb,
+                                          edge_lengths(V, eb))
             if self._shared is not None:  # kept with its arrays, so their ids stay theirs
                 self._shared[(id(f.faces), id(f.weights), self._region_key)] = (
                     f.faces, f.weights, self._edges[i])

@@ -213,7 +213,8 @@ class FrameRenderer:
         opacity = 0.45 if show_skeleton else 1.0
         for k, (v, i) in enumerate(zip(videos, idx)):
             f = v.frames[i]
-            mesh = _polydata(f.vertices, f.faces)
+            V = f.vertices  # read once (a lazy frame makes them)
+            mesh = _polydata(V, f.faces)
             if colour_by_bone:
                 mesh.point_data["rgb"] = bone_colours(f)
             else:
@@ -222,7 +223,7 @@ class FrameRenderer:
                 if highlight is not None and highlight[k] is not None:
                     colour[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
                 mesh.point_data["rgb"] = colour
-            add_shaded(pl, mesh, f.vertices, f.faces, scalars="rgb", rgb=True, opacity=opacity,
+            add_shaded(pl, mesh, V, f.faces, scalars="rgb", rgb=True, opacity=opacity,
                        render=False)
             if show_skeleton:
                 pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3 * s,
