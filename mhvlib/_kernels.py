@@ -20,7 +20,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["ball_dilation", "bridge_mask", "cell_corners", "chain_point_jacobian",
+__all__ = ["ball_nearest", "bridge_mask", "cell_corners", "chain_point_jacobian",
            "crossing_cells", "edge_lengths", "faces_near_point", "faces_touching", "fk_one",
            "ik_dls", "in_box", "kept_faces", "longest_edge_squared", "longest_sides",
            "min_segment_distance", "rotvec_matrix", "row_argmax", "signed_volume", "skin_csr",
@@ -620,12 +620,13 @@ def longest_sides(V, F):  # pragma: no cover - compiled
 
 
 @_jit
-def ball_dilation(centres, radius, shape):  # pragma: no cover - compiled
-    """``shape (3,)`` bool grid: every grid point within ``radius`` (Euclidean) of one of
-    ``centres (k, 3) float``, given in grid cells from the grid's first point (they may lie
-    outside the grid)."""
+def ball_nearest(centres, radius, shape):  # pragma: no cover - compiled
+    """``shape (3,)`` float64 grid: at every grid point within ``radius`` (Euclidean) of one
+    of ``centres (k, 3) float`` its squared distance to the nearest such centre, ``inf``
+    elsewhere; all in grid cells from the grid's first point (centres may lie outside the
+    grid).  ``<= radius**2`` is the ball dilation of the centres."""
     nx, ny, nz = shape[0], shape[1], shape[2]
-    out = np.zeros((nx, ny, nz), dtype=np.bool_)
+    out = np.full((nx, ny, nz), np.inf)
     r2 = radius * radius
     for s in range(centres.shape[0]):
         cx, cy, cz = centres[s, 0], centres[s, 1], centres[s, 2]
@@ -641,8 +642,9 @@ def ball_dilation(centres, radius, shape):  # pragma: no cover - compiled
                 h = math.sqrt(r2 - dxy2)  # the column of the ball at (x, y), one more
                 for z in range(max(math.ceil(cz - h) - 1, z0),  # each end: sqrt's rounding
                                min(math.floor(cz + h) + 1, z1) + 1):
-                    if dxy2 + (z - cz) ** 2 <= r2:
-                        out[x, y, z] = True
+                    d2 = dxy2 + (z - cz) ** 2
+                    if d2 <= r2 and d2 < out[x, y, z]:
+                        out[x, y, z] = d2
     return out
 
 

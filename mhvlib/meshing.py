@@ -31,10 +31,17 @@ class Grid:
         """Slices of the grid points within ``[lo, hi]`` and their positions ``(k, 3)``."""
         i0 = np.maximum(np.floor((lo - self.origin) / self.spacing).astype(int), 0)
         i1 = np.minimum(np.ceil((hi - self.origin) / self.spacing).astype(int) + 1, self.shape)
+        return tuple(slice(i0[d], i1[d]) for d in range(3)), self._points(i0, i1)
+
+    def points(self) -> np.ndarray:
+        """Every grid point's position, ``(prod(shape), 3)``, in ``S.ravel()``'s order (the
+        same numbers :meth:`block` gives for them)."""
+        return self._points(np.zeros(3, dtype=int), self.shape)
+
+    def _points(self, i0: np.ndarray, i1: np.ndarray) -> np.ndarray:
         axes = [self.origin[d] + self.spacing * np.arange(i0[d], i1[d]) for d in range(3)]
         X, Y, Z = np.meshgrid(*axes, indexing="ij")
-        return (tuple(slice(i0[d], i1[d]) for d in range(3)),
-                np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1))
+        return np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
 
     def combine(self, sl: tuple[slice, ...], values: np.ndarray, op) -> None:
         """``S[sl] = op(S[sl], values)`` with ``values`` from :meth:`block`'s points."""

@@ -607,7 +607,15 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
                    ) -> tuple[np.ndarray, np.ndarray]:
     """Marching cubes of ``min_k d_k = dilation`` over the sweep's grid, or only over its
     points within ``pad`` of ``points`` for ``near = (points, pad)`` (the same grid points:
-    the origin is a multiple of ``spacing``; the field elsewhere is left "outside")."""
+    the origin is a multiple of ``spacing``; the field elsewhere is left "outside").
+
+    The frames are added one by one, each only where the field so far is at least
+    ``δ - s`` (``s`` the spacing): marching cubes reads values only at the ends of cell
+    edges the level set ``δ`` crosses, and the field (1-Lipschitz) is within ``s`` of
+    ``δ`` there, so a point already below ``δ - s`` (inside an earlier frame, most of a
+    frame's inside and a trailing part of its band when the hand moves slowly) is never
+    read, and stays below ``δ`` whatever the later frames add: the mesh is the same to
+    the bit, at fewer distance and winding-number queries."""
     if not spacing > 0:
         raise ParameterError(f"spacing must be positive, got {spacing!r}")
     delta = spacing if dilation is None else float(dilation)
@@ -619,8 +627,10 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
     if near is not None:
         P, pad = near
         lo, hi = np.maximum(lo, P.min(axis=0) - pad), np.minimum(hi, P.max(axis=0) + pad)
-        tree = cKDTree(P)
     grid = Grid(lo, hi, spacing, far)
+    if near is not None:  # the grid points near the points, once (the frames' blocks overlap)
+        close = np.isfinite(cKDTree(P).query(grid.points(), distance_upper_bound=pad)[0]
+                            ).reshape(grid.S.shape)
     reach = _band_reach(spacing, dilation)
     for V, F in zip(mhv.volumes, mhv.volume_faces):
         if len(F) == 0:
@@ -629,13 +639,16 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
         if np.any(vlo - margin > hi) or np.any(vhi + margin < lo):
             continue
         sl, Q = grid.block(vlo - margin, vhi + margin)
-        only = None if near is None else np.isfinite(
-            tree.query(Q, distance_upper_bound=pad)[0])
-        if not len(Q) or (only is not None and not only.any()):
+        # a point the frames before put below δ - s stays below whatever this frame adds,
+        # and marching cubes never reads it (docstring): its distance is not needed
+        only = grid.S[sl].ravel() >= delta - spacing
+        if near is not None:
+            only &= close[sl].ravel()
+        if not len(Q) or not only.any():
             continue
         d = _narrow_band_distance(Q, tuple(s.stop - s.start for s in sl),
                                   grid.origin + spacing * np.array([s.start for s in sl]),
-                                  spacing, V, F, reach, far, only)
+                                  spacing, V, F, reach, far, only, delta)
         grid.combine(sl, d, np.minimum)
     Vm, Fm = contour(grid, level=delta, orient=near is None)
     if len(Fm) == 0 and near is None:
@@ -645,9 +658,14 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
 
 def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndarray,
                           spacing: float, V: np.ndarray, F: np.ndarray, reach: float,
-                          far: float, only: np.ndarray | None = None) -> np.ndarray:
+                          far: float, only: np.ndarray | None = None,
+                          level: float | None = None) -> np.ndarray:
     """Signed distance to ``(V, F)`` near the surface, ``±far`` elsewhere, at grid points ``Q``
     (of them, only the ``only`` ones, ``(len(Q),) bool``: the others are ``+far``).
+
+    With the ``level`` ``δ`` the envelope is contoured at, an inside point certainly
+    farther than ``s - δ`` from the surface gets ``-far`` without its distance: it is below
+    ``δ - s``, where marching cubes never reads the field (:func:`_envelope_mesh`).
 
     Only the points within ``reach`` cells (Euclidean, :func:`_band_reach`) of a surface
     sample (:func:`mhvlib.meshing.surface_samples`, at most
@@ -672,13 +690,14 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     """
     import igl
 
-    from mhvlib._kernels import ball_dilation
+    from mhvlib._kernels import ball_nearest
 
     # the band of every sample, also of those outside the block (a block cut by a box: the
     # points near its edge are in the band as they are in the whole grid)
     samples = surface_samples(V, F, _SAMPLE_STEP * spacing)
-    band = ball_dilation(np.ascontiguousarray((samples - origin) / spacing), float(reach),
-                         np.asarray(shape, dtype=np.int64)).ravel()
+    d2 = ball_nearest(np.ascontiguousarray((samples - origin) / spacing), float(reach),
+                      np.asarray(shape, dtype=np.int64)).ravel()
+    band = d2 <= reach * reach
     box = in_box(Q, *bounds(V))
     if only is not None:
         box &= only
@@ -687,6 +706,13 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     if box.any():
         inside[box] = igl.fast_winding_number(V, F, Q[box]) > 0.5
     d = np.where(inside, -far, far)
+    # an inside point farther than s - δ from the surface is below δ - s, never read by
+    # marching cubes (_envelope_mesh): -far is as good as its distance.  The nearest sample
+    # is within step/√3 of the nearest surface point, so its distance bounds the point's
+    # from below (in cells: sqrt(d2) - step/√3)
+    if level is not None:
+        deep = np.sqrt(d2) - _SAMPLE_STEP / np.sqrt(3.0) > 1.0 - level / spacing + 1e-9
+        band &= ~(inside & deep)
     if band.any():
         u = np.sqrt(igl.point_mesh_squared_distance(Q[band], V, F)[0])
         d[band] = np.clip(np.where(inside[band], -u, u), -far, far)

@@ -274,7 +274,7 @@ def test_submesh_keeps_the_faces_numpys_masks_keep_and_refuses_bad_masks():
         submesh(V, F + 1, mask)
 
 
-def test_longest_sides_and_the_ball_dilation_against_numpy_and_scipy():
+def test_longest_sides_and_the_nearest_centres_in_a_ball_against_numpy_and_scipy():
     rng = np.random.default_rng(8)
     V = rng.normal(size=(30, 3))
     F = rng.integers(0, 30, size=(50, 3))
@@ -286,13 +286,15 @@ def test_longest_sides_and_the_ball_dilation_against_numpy_and_scipy():
     grid = np.indices(tuple(shape)).reshape(3, -1).T
     for radius in (0.0, 1.0, 2.5, 4.02):
         d2 = ((grid[:, None, :] - centres[None]) ** 2).sum(axis=2).min(axis=1)
-        want = (d2 <= radius * radius).reshape(tuple(shape))
-        got = K.ball_dilation(centres, radius, shape)
-        np.testing.assert_array_equal(got, want)
-        assert got.any() or radius == 0.0
+        within = d2 <= radius * radius
+        want = np.where(within, d2, np.inf).reshape(tuple(shape))
+        got = K.ball_nearest(centres, radius, shape)
+        np.testing.assert_allclose(got, want, rtol=1e-14, atol=0)  # inf where out of reach
+        np.testing.assert_array_equal(got <= radius * radius, within.reshape(tuple(shape)))
+        assert within.any() or radius == 0.0
     on_points = np.array([[3.0, 4.0, 5.0]])  # a centre on a grid point: itself at radius 0
-    assert K.ball_dilation(on_points, 0.0, shape).sum() == 1
-    assert not K.ball_dilation(centres[:0], 3.0, shape).any()
+    assert (K.ball_nearest(on_points, 0.0, shape) == 0).sum() == 1
+    assert np.isinf(K.ball_nearest(centres[:0], 3.0, shape)).all()
 
 
 def test_faces_near_a_point_are_those_whose_box_comes_that_near():
