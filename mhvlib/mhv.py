@@ -615,7 +615,9 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
     ``δ`` there, so a point already below ``δ - s`` (inside an earlier frame, most of a
     frame's inside and a trailing part of its band when the hand moves slowly) is never
     read, and stays below ``δ`` whatever the later frames add: the mesh is the same to
-    the bit, at fewer distance and winding-number queries."""
+    the bit, at fewer distance and winding-number queries.  Near points, the field is
+    ``+far`` beyond ``pad`` and jumps there, so the points next to those keep every
+    frame's value (``rim``)."""
     if not spacing > 0:
         raise ParameterError(f"spacing must be positive, got {spacing!r}")
     delta = spacing if dilation is None else float(dilation)
@@ -628,9 +630,15 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
         P, pad = near
         lo, hi = np.maximum(lo, P.min(axis=0) - pad), np.minimum(hi, P.max(axis=0) + pad)
     grid = Grid(lo, hi, spacing, far)
+    rim = None
     if near is not None:  # the grid points near the points, once (the frames' blocks overlap)
+        from scipy.ndimage import binary_erosion, generate_binary_structure
+
         close = np.isfinite(cKDTree(P).query(grid.points(), distance_upper_bound=pad)[0]
                             ).reshape(grid.S.shape)
+        # the points next to one left outside: the field jumps to +far across that edge, so
+        # marching cubes reads them whatever their value, and they keep every frame's
+        rim = close & ~binary_erosion(close, generate_binary_structure(3, 1), border_value=1)
     reach = _band_reach(spacing, dilation)
     for V, F in zip(mhv.volumes, mhv.volume_faces):
         if len(F) == 0:
@@ -642,13 +650,15 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
         # a point the frames before put below δ - s stays below whatever this frame adds,
         # and marching cubes never reads it (docstring): its distance is not needed
         only = grid.S[sl].ravel() >= delta - spacing
+        read = None
         if near is not None:
-            only &= close[sl].ravel()
+            read = rim[sl].ravel()
+            only = (only | read) & close[sl].ravel()
         if not len(Q) or not only.any():
             continue
         d = _narrow_band_distance(Q, tuple(s.stop - s.start for s in sl),
                                   grid.origin + spacing * np.array([s.start for s in sl]),
-                                  spacing, V, F, reach, far, only, delta)
+                                  spacing, V, F, reach, far, only, delta, read)
         grid.combine(sl, d, np.minimum)
     Vm, Fm = contour(grid, level=delta, orient=near is None)
     if len(Fm) == 0 and near is None:
@@ -659,13 +669,15 @@ def _envelope_mesh(mhv: MHV, spacing: float, dilation: float | None,
 def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndarray,
                           spacing: float, V: np.ndarray, F: np.ndarray, reach: float,
                           far: float, only: np.ndarray | None = None,
-                          level: float | None = None) -> np.ndarray:
+                          level: float | None = None, read: np.ndarray | None = None
+                          ) -> np.ndarray:
     """Signed distance to ``(V, F)`` near the surface, ``±far`` elsewhere, at grid points ``Q``
     (of them, only the ``only`` ones, ``(len(Q),) bool``: the others are ``+far``).
 
     With the ``level`` ``δ`` the envelope is contoured at, an inside point certainly
     farther than ``s - δ`` from the surface gets ``-far`` without its distance: it is below
-    ``δ - s``, where marching cubes never reads the field (:func:`_envelope_mesh`).
+    ``δ - s``, where marching cubes never reads the field (:func:`_envelope_mesh`), unless
+    it is among the points ``read`` (``(len(Q),) bool``: next to a point left outside).
 
     Only the points within ``reach`` cells (Euclidean, :func:`_band_reach`) of a surface
     sample (:func:`mhvlib.meshing.surface_samples`, at most
@@ -712,6 +724,8 @@ def _narrow_band_distance(Q: np.ndarray, shape: tuple[int, ...], origin: np.ndar
     # from below (in cells: sqrt(d2) - step/√3)
     if level is not None:
         deep = np.sqrt(d2) - _SAMPLE_STEP / np.sqrt(3.0) > 1.0 - level / spacing + 1e-9
+        if read is not None:
+            deep &= ~read
         band &= ~(inside & deep)
     if band.any():
         u = np.sqrt(igl.point_mesh_squared_distance(Q[band], V, F)[0])

@@ -232,24 +232,55 @@ def test_a_side_contact_is_sought_on_the_hand_when_the_interest_names_it():
                                contact_points(whole, "+").points, atol=1e-12)
 
 
-def _exact_envelope_mesh(mhv, spacing):
+def _exact_envelope_mesh(mhv, spacing, near=None):
     """The envelope's marching cubes on the exact field everywhere: every grid point's
-    distance to every frame's volume (signed by its winding number), no narrow band."""
+    distance to every frame's volume (signed by its winding number), no narrow band, no
+    point left out; with ``near = (points, pad)`` only the grid points within ``pad`` of
+    the points, the others outside, as ``envelope_near`` documents."""
     import igl
+    from scipy.spatial import cKDTree
 
     from mhvlib._arrays import bounds
     from mhvlib.meshing import Grid, contour
 
     margin = 4 * spacing
     lo, hi = bounds(np.concatenate(mhv.volumes))
-    grid = Grid(lo - margin, hi + margin, spacing, 4 * margin)
+    lo, hi = lo - margin, hi + margin
+    if near is not None:
+        P, pad = near
+        lo, hi = np.maximum(lo, P.min(axis=0) - pad), np.minimum(hi, P.max(axis=0) + pad)
+    grid = Grid(lo, hi, spacing, 4 * margin)
     for V, F in zip(mhv.volumes, mhv.volume_faces):
         vlo, vhi = bounds(V)
         sl, Q = grid.block(vlo - margin, vhi + margin)
         u = np.sqrt(igl.point_mesh_squared_distance(Q, V, F)[0])
         d = np.where(igl.fast_winding_number(V, F, Q) > 0.5, -u, u)
+        if near is not None:
+            d = np.where(np.isfinite(cKDTree(P).query(Q, distance_upper_bound=pad)[0]), d,
+                         4 * margin)
         grid.combine(sl, np.clip(d, -4 * margin, 4 * margin), np.minimum)
-    return contour(grid, level=spacing)
+    return contour(grid, level=spacing, orient=near is None)
+
+
+def test_the_envelope_of_a_slow_sweep_is_the_exact_fields_whole_and_near_points():
+    """Eight frames 1 cm apart (each mostly inside the one before: the points the earlier
+    frames settle below δ - s are skipped) and the envelope near a few points: both the
+    exact field's mesh, vertex for vertex."""
+    from mhvlib.mhv import _envelope_mesh
+
+    m = build_mhv(moving_hand(line([0.0, 0, 1.0], [0.06, 0.03, 1.03], 8), body=False),
+                  INTEREST)
+    V, F = _envelope_mesh(m, 0.006, None)
+    V0, F0 = _exact_envelope_mesh(m, 0.006)
+    assert len(F) > 1000
+    np.testing.assert_array_equal(V, V0)
+    np.testing.assert_array_equal(F, F0)
+    P = np.array([[0.1, 0.0, 1.0], [0.16, 0.03, 1.03]])
+    V, F = _envelope_mesh(m, 0.006, None, near=(P, 0.03))
+    V0, F0 = _exact_envelope_mesh(m, 0.006, near=(P, 0.03))
+    assert len(F) > 200
+    np.testing.assert_array_equal(V, V0)
+    np.testing.assert_array_equal(F, F0)
 
 
 @pytest.mark.parametrize("subdivisions", [0, 2])
