@@ -16,8 +16,6 @@ into ``DIR/<experiment>/``:
   ``edited.gif`` and ``edited.mp4``;
 * ``edited.glb``: the edited pair as an animated glTF binary (Blender, web viewers).
 
-``all`` runs the experiments side by side, one process each (``--jobs``; the same outputs).
-
 ``mhv reproduce cmu-handshake|cmu-high-five --out DIR [--separately]`` does
 the same on real motion capture (data/cmu, dressed with a procedural body):
 as captured, or with B first moved, turned and time-warped (issue 6).
@@ -44,7 +42,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 import warnings
@@ -201,25 +198,6 @@ def _reproduce_one(key: str, out: Path, overwrite: bool, resolution: float | Non
     return report
 
 
-def _reproduce_key(key: str, out: Path, overwrite: bool, resolution: float | None, seed: int,
-                   gif: bool, separately: bool) -> bool:
-    """Reproduce one experiment or scene; whether its verdict is good (a worker's job)."""
-    if key in GROUP_SCENES:
-        return bool(reproduce_group(key, out, overwrite, resolution, seed, gif,
-                                    separately)["passed"])
-    return bool(_reproduce_one(key, out, overwrite, resolution, seed, gif,
-                               separately)["verdict"]["passed"])
-
-
-def _jobs(jobs: int | None, n: int) -> int:
-    """Worker processes for ``n`` experiments: ``jobs``, or one a core up to ``n``."""
-    if jobs is None:
-        return max(1, min(n, os.cpu_count() or 1))
-    if jobs < 1:
-        raise ParameterError(f"--jobs must be at least 1, got {jobs}")
-    return min(jobs, n)
-
-
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     keys = list(EXPERIMENTS) if args.experiment == "all" else [args.experiment]
     out = Path(args.out)
@@ -227,38 +205,17 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         folder = out / (f"{key}-separately" if args.separately else key)
         if folder.exists() and not args.overwrite:
             raise MHVError(f"{folder} exists; pass --overwrite to replace it")
-    job = (out, args.overwrite, args.resolution, args.seed, not args.no_gif, args.separately)
-    workers = _jobs(args.jobs, len(keys))
-    if workers == 1:
-        good = all([_reproduce_key(key, *job) for key in keys])
-    else:  # independent experiments, each deterministic: the same outputs, side by side
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        _progress(f"running {len(keys)} experiments in {workers} processes (--jobs 1: one "
-                  "after the other)")
-        threads = str(max(1, (os.cpu_count() or 1) // workers))
-        saved = {k: os.environ.get(k) for k in _THREAD_VARIABLES}
-        os.environ.update(dict.fromkeys(_THREAD_VARIABLES, threads))  # the workers inherit it
-        try:
-            with ProcessPoolExecutor(workers,
-                                     mp_context=multiprocessing.get_context("spawn")) as ex:
-                futures = [ex.submit(_reproduce_key, key, *job) for key in keys]
-                good = all([f.result() for f in futures])
-        finally:
-            for k, v in saved.items():
-                if v is None:
-                    os.environ.pop(k, None)
-                else:
-                    os.environ[k] = v
+    good = True
+    for key in keys:
+        if key in GROUP_SCENES:
+            report = reproduce_group(key, out, args.overwrite, args.resolution, args.seed,
+                                     not args.no_gif, args.separately)
+            good &= bool(report["passed"])
+            continue
+        report = _reproduce_one(key, out, args.overwrite, args.resolution, args.seed,
+                                not args.no_gif, args.separately)
+        good &= bool(report["verdict"]["passed"])
     return 1 if args.strict and not good else 0
-
-
-_THREAD_VARIABLES = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
-                     "MKL_NUM_THREADS", "LP_NUM_THREADS")
-"""Thread pools of numba, BLAS and Mesa's llvmpipe renderer: the cores shared among the
-worker processes rather than every worker starting one thread a core (oversubscribed, the
-workers took longer side by side than one after the other)."""
 
 
 def _ints(text: str | None, what: str) -> list[int] | None:
@@ -578,9 +535,6 @@ def _parser() -> argparse.ArgumentParser:
                    help="exit with status 1 when the verdict is not good")
     r.add_argument("--separately", action="store_true",
                    help="real takes: move, turn and time-warp B first (issue 6, experiment 2)")
-    r.add_argument("--jobs", type=int, default=None,
-                   help="processes for 'all' (default: one a core, up to one an experiment; "
-                        "the outputs are the same)")
     r.set_defaults(func=_cmd_reproduce)
     e = sub.add_parser("edit", help="edit two takes into contact (docs/method.md §5)")
     _take_arguments(e)

@@ -37,26 +37,6 @@ def test_reproduce_writes_videos_figures_and_report(tmp_path, capsys):
     assert len(err) == 1 and "--overwrite" in err[0]
 
 
-def _numbers(report: dict) -> dict:
-    """A report without its run times (which differ run to run)."""
-    return {k: v for k, v in report.items() if k != "runtime_s"}
-
-
-def test_reproduce_all_side_by_side_writes_what_one_after_the_other_does(tmp_path, capsys):
-    """``--jobs 2`` runs the two experiments in processes of their own: the same reports."""
-    args = ["reproduce", "all", "--resolution", "45", "--no-gif"]
-    assert main([*args, "--out", str(tmp_path / "two"), "--jobs", "2"]) == 0
-    assert "in 2 processes" in capsys.readouterr().err
-    assert main([*args, "--out", str(tmp_path / "one"), "--jobs", "1"]) == 0
-    for key in ("handshake", "high-five"):
-        two, one = (json.loads((tmp_path / d / key / "report.json").read_text())
-                    for d in ("two", "one"))
-        assert _numbers(two) == _numbers(one)
-        assert two["after"]["max_contact_gap_mm"] <= 5.0
-    assert main([*args, "--out", str(tmp_path / "bad"), "--jobs", "0"]) == 2
-    assert "--jobs must be at least 1" in capsys.readouterr().err
-
-
 def test_edit_two_saved_videos(tmp_path, capsys, high_five_low):
     from mhvlib.io import load_video, save_video
 
