@@ -20,8 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["ball_nearest", "bridge_mask", "cell_corners", "chain_point_jacobian",
-           "crossing_cells", "edge_lengths", "faces_near_point", "faces_touching", "fk_one",
+__all__ = ["ball_nearest", "bridge_mask", "cell_corners", "chain_point_jacobian", "crossing_cells",
+           "edge_lengths", "faces_meeting_box", "faces_near_point", "faces_touching", "fk_one",
            "ik_dls", "in_box", "kept_faces", "longest_edge_squared", "longest_sides",
            "min_segment_distance", "rotvec_matrix", "row_argmax", "signed_volume", "skin_csr",
            "skin_dense"]
@@ -645,6 +645,27 @@ def ball_nearest(centres, radius, shape):  # pragma: no cover - compiled
                     d2 = dxy2 + (z - cz) ** 2
                     if d2 <= r2 and d2 < out[x, y, z]:
                         out[x, y, z] = d2
+    return out
+
+
+@_jit
+def faces_meeting_box(V, F, lo, hi):  # pragma: no cover - compiled
+    """``(m,) bool``: the faces of ``F (m, 3) int`` whose bounding box meets the box
+    ``[lo, hi]`` (vertex outcodes: a face whose three corners are beyond one side of the
+    box on one axis does not), every face with a point in the box however large."""
+    n, m = V.shape[0], F.shape[0]
+    codes = np.empty(n, dtype=np.uint8)
+    for i in range(n):
+        c = 0
+        for k in range(3):
+            if V[i, k] > hi[k]:
+                c |= 1 << k
+            elif V[i, k] < lo[k]:
+                c |= 8 << k
+        codes[i] = c
+    out = np.empty(m, dtype=np.bool_)
+    for f in range(m):
+        out[f] = (codes[F[f, 0]] & codes[F[f, 1]] & codes[F[f, 2]]) == 0
     return out
 
 

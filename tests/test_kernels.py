@@ -309,3 +309,17 @@ def test_faces_near_a_point_are_those_whose_box_comes_that_near():
         np.testing.assert_array_equal(K.faces_near_point(V, F, p, r), want)
     inside = T.mean(axis=1)[0]  # a face's centroid is in its box: near at any radius
     assert K.faces_near_point(V, F, inside, 0.0)[0]
+
+
+def test_faces_meeting_a_box_are_those_whose_bounding_box_meets_it():
+    rng = np.random.default_rng(10)
+    V = rng.normal(size=(60, 3))
+    F = rng.integers(0, 60, size=(120, 3))
+    lo, hi = np.array([-0.3, -0.5, -0.2]), np.array([0.4, 0.2, 0.6])
+    flo, fhi = V[F].min(axis=1), V[F].max(axis=1)
+    want = np.all((flo <= hi) & (fhi >= lo), axis=1)
+    got = K.faces_meeting_box(V, F, lo, hi)
+    np.testing.assert_array_equal(got, want)
+    assert 0 < want.sum() < len(F)
+    inside = K.in_box(V, lo, hi)  # a face with a corner in the box always meets it
+    assert got[K.faces_touching(F, inside)].all()

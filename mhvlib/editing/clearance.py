@@ -59,9 +59,13 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     """Which points are inside a closed mesh, judged on its surface patch near them.
 
     The patch is the mesh's faces with a vertex within ``reach`` of the points' bounding
-    box; a point within ``reach`` of a mesh vertex is inside where the patch's winding
-    number is positive (it jumps by one across the surface); a point farther away counts
-    as outside.
+    box, and the faces with a side longer than ``reach`` that meet that box (a coarse
+    mesh's large triangles, which have no vertex near most of their points); a point
+    within ``reach`` of a mesh vertex, or of a point of such a large face (sampled at most
+    ``reach / 2`` apart), is inside where the patch's winding number is positive (it
+    jumps by one across the surface); a point farther away counts as outside (a deeper
+    penetration is not resolved by clearance; the report measures it).  On a mesh of
+    faces no larger than ``reach`` (a captured body) the samples are its vertices.
 
     Parameters
     ----------
@@ -86,23 +90,35 @@ def _points_inside(points: np.ndarray, V: np.ndarray, F: np.ndarray, reach: floa
     import igl
     from scipy.spatial import cKDTree
 
-    from mhvlib._kernels import faces_touching, in_box
+    from mhvlib._kernels import faces_meeting_box, faces_touching, in_box, longest_sides
+    from mhvlib.meshing import surface_samples
 
     points = np.asarray(points, dtype=np.float64)
     inside = np.zeros(len(points), dtype=bool)
     if not len(points):
         return inside, F[:0]
     lo, hi = bounds(points)
-    box = in_box(V, lo - reach, hi + reach)
-    if not box.any():
+    lo, hi = lo - reach, hi + reach
+    # faces larger than reach (a coarse mesh): their inner points are near no vertex, so
+    # they are sampled, and they join the patch where they meet its box
+    large = longest_sides(V, F) > reach
+    if large.any():
+        meet = large & faces_meeting_box(V, F, lo, hi)
+        S = np.concatenate([V[in_box(V, lo, hi)], surface_samples(V, F[meet], reach / 2)])
+    else:
+        S = V[in_box(V, lo, hi)]
+    if not len(S):
         return inside, F[:0]
-    d, _ = cKDTree(V[box]).query(points, distance_upper_bound=reach)
+    d, _ = cKDTree(S).query(points, distance_upper_bound=reach)
     near = np.flatnonzero(np.isfinite(d))
     if not len(near):
         return inside, F[:0]
     lo, hi = bounds(points[near])
     lo, hi = lo - reach, hi + reach
-    patch = F[faces_touching(F, in_box(V, lo, hi))]
+    keep = faces_touching(F, in_box(V, lo, hi))
+    if large.any():
+        keep |= large & faces_meeting_box(V, F, lo, hi)
+    patch = F[keep]
     w = igl.fast_winding_number(V, patch, points[near]) * orientation(V, F)
     inside[near] = w > 0
     return inside, patch

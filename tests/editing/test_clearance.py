@@ -323,3 +323,29 @@ def test_a_move_that_stands_out_from_its_segments_is_walked():
     small[3, 0] = 0.9 * WALK_M
     assert not walked(small)[0].any()
     assert walked(np.zeros((0, 3)))[0].shape == (0,)
+
+
+def test_a_coarse_bodys_large_faces_are_in_the_patch():
+    """A 40 cm box of 12 triangles: a point 3 cm under the middle of its top face is near no
+    vertex (20 cm off) but inside, 3 cm above it outside, as the whole mesh's winding number
+    says.  Before, the patch held only faces with a vertex near: all read outside.  Its
+    centre, 20 cm from every face, is deeper than ``reach`` and counts as outside (module
+    doc), on the box subdivided too (faces under ``reach``: the vertices-only rule)."""
+    import igl
+
+    from data_synth.toy import box
+    from mhvlib.editing.clearance import points_inside
+    from mhvlib.skeleton import Pose
+    from mhvlib.video import Frame
+
+    for sub in (0, 3):
+        V, F = box([0.0, 0, 0], size=(0.4, 0.4, 0.4), subdivisions=sub)
+        frame = Frame(V, F, np.ones((len(V), 1)), Pose(np.zeros(3), np.zeros((1, 3))))
+        pts = np.array([[0.01, 0.02, 0.17], [0.01, 0.02, 0.23], [0.0, 0.0, 0.0],
+                        [0.18, -0.1, 0.0]])
+        inside, patch = points_inside(pts, frame)
+        whole = igl.fast_winding_number(V, F, pts) > 0.5
+        assert whole.tolist() == [True, False, True, True]
+        np.testing.assert_array_equal(inside[[0, 1, 3]], whole[[0, 1, 3]])
+        assert not inside[2]  # deeper than reach: left to the report
+        assert len(patch) < len(F) or sub == 0
