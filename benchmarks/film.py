@@ -25,6 +25,16 @@ import time
 
 
 def _peak_mb() -> float:
+    """This process's peak resident memory, MB: Linux's ``VmHWM`` (of this program alone;
+    ``ru_maxrss`` also counts the parent's pages at the fork that started it, 1.5 GB under
+    ``python -m benchmarks``), else ``ru_maxrss``."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
