@@ -228,6 +228,12 @@ def contact_area(a: Frame, b: Frame, within: float = 0.002,
     return total
 
 
+ON_SURFACE = 0.002
+"""Metres from a mesh within which :func:`surface_normal` first searches only the triangles
+near the point (a contact point lies on its surface): a tree of a few dozen triangles
+instead of a hand's 2k."""
+
+
 def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: float = 0.015,
                    reach: float = 0.05) -> np.ndarray:
     """Outward unit normal of a closed mesh around ``point``, ``(3,)``.
@@ -235,13 +241,15 @@ def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: floa
     The area-weighted mean of the normals of the triangles with a corner within
     ``radius`` of the point's nearest surface point (the nearest triangle alone if
     none): one facet of a coarse mesh would tilt the normal by its own angle.  Only
-    the triangles whose bounding box comes within ``radius + reach`` of ``point`` are
-    searched (a compiled pass; a contact point lies on its surface, and a whole body's
-    search tree costs more than the answer), and all of them when the nearest of those
-    is farther than ``reach``.  A triangle with a point that near is always among them,
-    however large; choosing them by their corners, as before, left out a coarse mesh's
-    large triangle under the point when another part's corners were near, and took that
-    part's normal (a box's top face, 5 cm under a small box, read as facing down).
+    the triangles whose bounding box comes within ``radius + r`` of ``point`` are
+    searched (a compiled pass; a whole body's search tree costs more than the answer),
+    first with ``r =`` :data:`ON_SURFACE` (a contact point lies on its surface), then
+    ``r = reach``, each enough when the nearest of them is within ``r`` (a triangle with
+    a corner within ``radius`` of the nearest point is then among them, however large),
+    and all of them otherwise.  Choosing them by their corners, as before, left out a
+    coarse mesh's large triangle under the point when another part's corners were near,
+    and took that part's normal (a box's top face, 5 cm under a small box, read as
+    facing down).
     """
     import igl
 
@@ -250,11 +258,16 @@ def surface_normal(V: np.ndarray, F: np.ndarray, point: np.ndarray, radius: floa
     point = np.asarray(point, dtype=np.float64)
     V = np.ascontiguousarray(V, dtype=np.float64)
     F = np.ascontiguousarray(F, dtype=np.int64)
-    near_faces = faces_near_point(V, F, point, float(radius + reach))
-    sel = F[near_faces] if near_faces.any() else F
-    d2, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
-    if sel is not F and float(d2[0]) > reach ** 2:  # the triangles near c may be elsewhere
-        sel = F
+    sel = F
+    for r in (ON_SURFACE, reach):  # a point on the surface first: a few triangles' tree
+        near_faces = faces_near_point(V, F, point, float(radius + r))
+        if not near_faces.any():
+            continue
+        d2, i, c = igl.point_mesh_squared_distance(point[None], V, F[near_faces])
+        if float(d2[0]) <= r ** 2:  # every triangle with a corner within radius of c is in
+            sel = F[near_faces]
+            break
+    if sel is F:  # farther than reach from the triangles near it: the whole mesh
         _, i, c = igl.point_mesh_squared_distance(point[None], V, sel)
     T = V[sel]
     n = np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0])  # length: twice the area
