@@ -246,6 +246,12 @@ class _LazyFrame(Frame):
     """A :class:`Frame` whose vertices are its recipe's result, made each time they are read
     (read-only, like every frame's): its faces, weights and pose are held as any frame's."""
 
+    def __new__(cls, *args: object, **kwargs: object) -> Frame:
+        """Called with a frame's fields (``dataclasses.replace``): a held frame of them."""
+        if args or kwargs:
+            return Frame(*args, **kwargs)
+        return object.__new__(cls)
+
     @property
     def vertices(self) -> np.ndarray:  # type: ignore[override]
         return frozen(self.__dict__["_recipe"]())

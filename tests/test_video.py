@@ -193,6 +193,13 @@ def test_lazy_frames_stay_lazy_when_moved_and_pickle_as_their_recipe(chain):
     again = moved_lazy[1].skinned(M, rest.pose)
     assert again.lazy and not moved_lazy[1].skinned(M, rest.pose, lazy=False).lazy
     np.testing.assert_array_equal(again.vertices, moved_eager[1].skinned(M, rest.pose).vertices)
+    import copy
+    import dataclasses
+
+    other = dataclasses.replace(again, pose=moved_lazy[0].pose)  # a frame of those fields
+    assert not other.lazy and other.pose is moved_lazy[0].pose
+    np.testing.assert_array_equal(other.vertices, again.vertices)
+    assert copy.deepcopy(again).lazy
     back = pickle.loads(pickle.dumps(again))
     assert back.lazy
     np.testing.assert_array_equal(back.vertices, again.vertices)
