@@ -617,7 +617,7 @@ def write_bvh(path: str | os.PathLike, skeleton: Skeleton, root_positions: np.nd
     if up not in ("y", "z"):
         raise ParameterError(f"up must be 'y' or 'z', got {up!r}")
     t = np.asarray(root_positions, dtype=np.float64)
-    r = np.asarray(rotations, dtype=np.float64)
+    r = np.array(rotations, dtype=np.float64)  # a copy: scipy's Rotation refuses read-only
     J = skeleton.n_joints
     if t.ndim != 2 or t.shape[1] != 3 or r.shape != (len(t), J, 3):
         raise ParameterError(f"root_positions (F, 3) and rotations (F, {J}, 3) expected, got "

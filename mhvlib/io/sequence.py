@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from mhvlib.errors import FormatError, MHVError, ParameterError
-from mhvlib.io.bvh import BVHMotion
+from mhvlib.io.bvh import _Y_TO_Z, BVHMotion
 from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.video import Frame, Video3D, skinned_video
 
@@ -84,9 +84,10 @@ def _poses(poses: BVHMotion | str | os.PathLike, skeleton: Skeleton | None,
 
 
 def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLike,
-                     skeleton: Skeleton | None = None, rest_pose: Pose | None = None,
+                     skeleton: Skeleton | None = None, rest_pose: Pose | str | None = None,
                      weights: np.ndarray | str | os.PathLike | None = None,
-                     fps: float | None = None, name: str | None = None) -> Video3D:
+                     fps: float | None = None, name: str | None = None,
+                     mesh_units: str = "skeleton") -> Video3D:
     """A rigged mesh driven by motion capture, as a lazy :class:`~mhvlib.video.Video3D`.
 
     The mesh is read once and skinned to every pose when a frame's vertices are read
@@ -96,15 +97,17 @@ def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLi
     Parameters
     ----------
     mesh : path
-        One ``.obj`` or ``.ply``: the mesh in ``rest_pose``, in the skeleton's units and
-        axes (metres, z up: as :func:`~mhvlib.io.bvh.read_bvh` gives the skeleton).
+        One ``.obj`` or ``.ply``: the mesh in ``rest_pose``.
     poses : BVHMotion or path to .npz
         One pose per frame, as for :func:`read_mesh_sequence`.
     skeleton : Skeleton, optional
         Required with an npz (a BVHMotion carries its own).
-    rest_pose : Pose, optional
+    rest_pose : Pose or "first", optional
         The pose the mesh is bound in.  Default: the skeleton's rest pose (zero
-        rotations, the offsets' pose: a BVH's bind pose).
+        rotations and translation, the offsets' pose).  ``"first"``: zero rotations at
+        the first frame's root translation (a BVH whose root offset is zero carries the
+        hips' height in its root channels, and :func:`~mhvlib.io.bvh.read_bvh` keeps it
+        there, so its rest pose stands the hips on the floor).
     weights : (n, J) array or path to .npy, optional
         Default: ``<stem>.weights.npy`` beside the mesh, else :func:`bone_weights` in the
         rest pose.
@@ -112,23 +115,44 @@ def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLi
         Default: the BVH's, else 30.
     name : str, optional
         Default: the mesh file's stem.
+    mesh_units : {"skeleton", "bvh"}, default: "skeleton"
+        ``"skeleton"``: the mesh is in the skeleton's units and axes (metres, z up, as
+        :func:`~mhvlib.io.bvh.read_bvh` gives the skeleton).  ``"bvh"``: it is in the BVH
+        file's (exported with it): the BVHMotion's scale and up axis are applied to it too.
 
     Raises
     ------
     FormatError
         The mesh, weights or poses cannot be read, or the mesh does not surround the
-        skeleton in the rest pose (other units or another up axis than the skeleton's:
-        say which with ``read_bvh(scale=, up=)`` or convert the mesh).
+        skeleton in the rest pose (other units or another up axis than the skeleton's).
+    ParameterError
+        An unknown ``mesh_units``, or ``"bvh"`` without a BVHMotion.
     ParameterError
         An npz is given without a skeleton.
     """
+    if mesh_units not in ("skeleton", "bvh"):
+        raise ParameterError(f"mesh_units must be 'skeleton' or 'bvh', got {mesh_units!r}")
+    if mesh_units == "bvh" and not isinstance(poses, BVHMotion):
+        raise ParameterError("mesh_units='bvh' needs the poses as a BVHMotion (read_bvh): "
+                             "its scale and up axis are the mesh's too")
     path = Path(mesh)
     V, F = read_mesh(path)
+    if mesh_units == "bvh":  # as read_bvh turned the skeleton: metres, then y up to z up
+        V = V * poses.scale
+        if poses.up == "y":
+            V = V @ _Y_TO_Z.T
     sk, t, r, rate = _poses(poses, skeleton, fps)
     if len(t) == 0 or len(t) != len(r):
         raise FormatError(f"the poses hold {len(t)} root translations and {len(r)} rotations; "
                           "give one of each per frame, at least one")
-    rest = sk.rest_pose() if rest_pose is None else rest_pose
+    if rest_pose is None:
+        rest = sk.rest_pose()
+    elif isinstance(rest_pose, str):
+        if rest_pose != "first":
+            raise ParameterError(f"rest_pose must be a Pose, 'first' or None, got {rest_pose!r}")
+        rest = Pose(np.asarray(t[0], dtype=np.float64), np.zeros((sk.n_joints, 3)))
+    else:
+        rest = rest_pose
     _check_surrounds(V, sk, rest, path)
     if weights is None:
         wpath = path.with_suffix(".weights.npy")
@@ -161,8 +185,11 @@ def _check_surrounds(V: np.ndarray, skeleton: Skeleton, rest: Pose, path: Path) 
             f"{path}: the mesh ({size:.3g} across, box {np.round(lo, 3).tolist()} .. "
             f"{np.round(hi, 3).tolist()}) does not surround the skeleton's joints in the rest "
             f"pose ({joints:.3g} across, {100 * inside:.0f} % of the joints in the mesh's box): "
-            "the mesh and the skeleton are in other units or axes. Give read_bvh the BVH's "
-            "scale= and up= to match the mesh, or convert the mesh to metres, z up")
+            "the mesh and the skeleton are in other units or axes, or the mesh is bound in "
+            "another pose. A mesh exported with the BVH: mesh_units='bvh' (read_bvh's scale= "
+            "and up= then apply to it too), otherwise convert the mesh to metres, z up; a "
+            "BVH with the hips' height in its root channels: rest_pose='first'; or give the "
+            "bind pose as a Pose")
 
 
 def bone_weights(skeleton: Skeleton, pose: Pose, vertices: np.ndarray, falloff: float = 0.02,

@@ -70,3 +70,36 @@ def test_a_mesh_in_other_units_or_axes_is_refused(rig, tmp_path):
                          weights=tmp_path / "short.npy")
     with pytest.raises(FormatError, match="does not exist"):
         read_rigged_mesh(d / "body.ply", tmp_path / "none.npz", skeleton=sk)
+
+
+def test_a_mesh_exported_with_its_bvh_takes_the_bvhs_unit_and_up_axis(rig, tmp_path):
+    """A BVH and its mesh written in centimetres, y up (as many exporters do): read with
+    ``mesh_units="bvh"`` the mesh gets read_bvh's conversion and lands on its skeleton."""
+    from mhvlib.io import read_bvh, write_bvh
+    from mhvlib.io.bvh import _Y_TO_Z
+
+    sk, V, F, W, m, d = rig
+    write_bvh(tmp_path / "take.bvh", sk, m.root_translations, m.rotations, 30.0, scale=0.01,
+              up="y")
+    write_ply(tmp_path / "body.ply", (V @ _Y_TO_Z) / 0.01, F)  # the file's frame: cm, y up
+    np.save(tmp_path / "body.weights.npy", W)
+    motion = read_bvh(tmp_path / "take.bvh", scale=0.01, up="y", floor="file")
+    with pytest.raises(FormatError, match="rest_pose='first'"):  # the hips at z = 0
+        read_rigged_mesh(tmp_path / "body.ply", motion, mesh_units="bvh")
+    v = read_rigged_mesh(tmp_path / "body.ply", motion, mesh_units="bvh", rest_pose="first")
+    from mhvlib.skeleton import Pose
+
+    for k in (0, m.n_frames - 1):  # the take as skinned in the original frame: the same body
+        want = skin_between(sk, V, W, sk.rest_pose(), Pose(m.root_translations[k],
+                                                           m.rotations[k]))
+        np.testing.assert_allclose(v.frames[k].submesh(np.ones(len(V), bool))[0], want,
+                                   atol=1e-6)
+    with pytest.raises(FormatError, match="mesh_units='bvh'"):  # read as if in metres
+        read_rigged_mesh(tmp_path / "body.ply", motion, rest_pose="first")
+    with pytest.raises(ParameterError, match="rest_pose must be"):
+        read_rigged_mesh(tmp_path / "body.ply", motion, rest_pose="tpose")
+    with pytest.raises(ParameterError, match="needs the poses as a BVHMotion"):
+        read_rigged_mesh(tmp_path / "body.ply", d / "poses.npz", skeleton=sk,
+                         mesh_units="bvh")
+    with pytest.raises(ParameterError, match="mesh_units must be"):
+        read_rigged_mesh(tmp_path / "body.ply", motion, mesh_units="cm")
