@@ -23,8 +23,8 @@ from mhvlib.skeleton import Pose, Skeleton
 from mhvlib.skinning import relative_transforms, skin
 from mhvlib.transforms import R_to_r, r_to_R
 
-__all__ = ["Frame", "Video3D", "concatenate", "skinned_video", "skinning_weights",
-           "transform_pose"]
+__all__ = ["Frame", "Video3D", "concatenate", "from_recipe", "skinned_video",
+           "skinning_weights", "transform_pose"]
 
 WEIGHT_TOLERANCE = 1e-6
 
@@ -207,6 +207,12 @@ class Frame:
         (:meth:`skinned` with ``lazy=True``, and the frames made from such a frame)."""
         return False
 
+    def recipe(self) -> tuple[Frame, tuple[tuple[str, np.ndarray], ...]] | None:
+        """How a lazy frame's vertices are made: the held frame they start from and the steps
+        applied to it in order, ``("skin", (J, 4, 4) transforms)`` or ``("rigid", (4, 4) T)``
+        (:func:`from_recipe` makes the frame again, to the bit).  None for a held frame."""
+        return None
+
     def like(self, vertices: np.ndarray, faces: np.ndarray, weights: object, pose: Pose
              ) -> Frame:
         """A frame of ``(vertices, faces, weights, pose)`` that shares this frame's faces and
@@ -265,6 +271,36 @@ class _LazyFrame(Frame):
 
     def __reduce__(self) -> tuple:  # pickled as its recipe, not its vertices
         return (_derived, (self.__dict__["_source"], self.__dict__["_recipe"], self.pose))
+
+    def recipe(self) -> tuple[Frame, tuple[tuple[str, np.ndarray], ...]]:
+        steps: list[tuple[str, np.ndarray]] = []
+        f: Frame = self
+        while f.lazy:
+            r = f.__dict__["_recipe"]
+            steps.append(("skin", r.transforms) if isinstance(r, _Skinned) else ("rigid", r.T))
+            f = f.__dict__["_source"]
+        return f, tuple(reversed(steps))
+
+
+def from_recipe(base: Frame, steps: Sequence[tuple[str, np.ndarray]], pose: Pose) -> Frame:
+    """The lazy frame of :meth:`Frame.recipe`: ``base`` (a frame) with the ``steps`` applied
+    in order, and ``pose``; its vertices are the same bits as those of the frame the recipe
+    was read from.  No steps: ``base`` with ``pose``, held."""
+    if not isinstance(base, Frame):
+        raise VideoError(f"a recipe starts from a Frame, got {type(base).__name__}")
+    if not isinstance(pose, Pose) or pose.n_joints != base.pose.n_joints:
+        raise VideoError("a recipe's frame needs a Pose of the base's skeleton")
+    f = base
+    for k, (kind, A) in enumerate(steps):
+        if kind == "skin":
+            M = frozen(float_array(A, (base.pose.n_joints, 4, 4), f"step {k}", copy=True))
+            f = _derived(f, _Skinned(f, M), pose)
+        elif kind == "rigid":
+            f = _derived(f, _Rigid(f, frozen(float_array(A, (4, 4), f"step {k}", copy=True))),
+                         pose)
+        else:
+            raise VideoError(f"recipe step {k} is {kind!r}; steps are 'skin' or 'rigid'")
+    return f if steps else base.moved(base.vertices, pose)
 
 
 def _derived(source: Frame, recipe: object, pose: Pose) -> Frame:

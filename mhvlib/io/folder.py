@@ -7,13 +7,16 @@
       arrays.npz     skeleton offsets and limits, root translations, rotations
       weights.npz    sparse skinning weights, per frame its CSR arrays:
                      w000000_data, w000000_indices, w000000_indptr, ...
-      frames/000000.ply, 000001.ply, ...   one binary PLY mesh per frame
+      frames/000000.ply, 000001.ply, ...   one binary PLY mesh per held frame
+      bases/000000.ply, ...                the meshes lazy frames are made from
 
 Every array is stored bit for bit (weights float64, their indices int64), so a
-round trip is exact.  Format version 2 (this one) stores the weights sparse:
-a vertex has a few influences, and version 1's dense ``(n_i, J)`` arrays
-(``w000000`` …), which this module still reads, grew with vertices x joints.
-The folder is written atomically (see :mod:`mhvlib.io.atomic`).
+round trip is exact.  Format version 3 (this one) stores a lazy frame
+(:meth:`mhvlib.video.Frame.skinned`, a rigged take and its edit) as its recipe: the
+mesh it is made from, once for all the frames made from it, and its steps' transforms,
+a few kB a frame instead of its positions; it loads lazy again.  Version 2 stored
+every frame's positions, version 1 dense ``(n_i, J)`` weights (``w000000`` …); this
+module reads both.  The folder is written atomically (see :mod:`mhvlib.io.atomic`).
 """
 
 from __future__ import annotations
@@ -31,14 +34,14 @@ from mhvlib.errors import FormatError, GeometryError, MHVError
 from mhvlib.io.atomic import atomic_folder
 from mhvlib.io.ply import read_ply, write_ply
 from mhvlib.skeleton import Pose, Skeleton
-from mhvlib.video import Frame, Video3D
+from mhvlib.video import Frame, Video3D, from_recipe
 
 __all__ = ["FORMAT_NAME", "FORMAT_VERSION", "load_video", "save_video"]
 
 FORMAT_NAME = "mhvlib-video"
-FORMAT_VERSION = 2
-READS = (1, 2)
-"""Format versions :func:`load_video` reads (1: dense weights)."""
+FORMAT_VERSION = 3
+READS = (1, 2, 3)
+"""Format versions :func:`load_video` reads (1: dense weights; 2: every frame held)."""
 
 
 def _frame_name(i: int) -> str:
@@ -64,6 +67,20 @@ def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = Fals
     if not isinstance(video, Video3D):
         raise FormatError(f"save_video needs a Video3D, got {type(video).__name__}")
     sk = video.skeleton
+    entries: list[str | dict] = []
+    steps: dict[str, np.ndarray] = {}
+    bases: dict[int, tuple[int, Frame]] = {}  # id -> (index, the base, kept so its id stays)
+    for i, f in enumerate(video.frames):
+        recipe = f.recipe()
+        if recipe is None:
+            entries.append(f"frames/{_frame_name(i)}.ply")
+            continue
+        base, chain = recipe
+        b = bases.setdefault(id(base), (len(bases), base))[0]
+        entries.append({"base": b, "steps": [kind for kind, _ in chain]})
+        for k, (_, A) in enumerate(chain):
+            steps[f"s{_frame_name(i)}_{k}"] = A
+    base_frames = [bf for _, bf in sorted(bases.values(), key=lambda x: x[0])]
     meta = {
         "format": FORMAT_NAME,
         "format_version": FORMAT_VERSION,
@@ -73,23 +90,36 @@ def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = Fals
         "name": video.name,
         "n_frames": len(video),
         "skeleton": {"names": list(sk.names), "parents": sk.parents.tolist()},
-        "frames": [f"frames/{_frame_name(i)}.ply" for i in range(len(video))],
+        "frames": entries,
+        "bases": [f"bases/{_frame_name(b)}.ply" for b in range(len(base_frames))],
     }
     with atomic_folder(folder, overwrite=overwrite) as tmp:
         (tmp / "frames").mkdir()
-        for i, f in enumerate(video.frames):
-            write_ply(tmp / "frames" / f"{_frame_name(i)}.ply", f.vertices, f.faces)
-        np.savez(tmp / "arrays.npz", offsets=sk.offsets, lower=sk.lower, upper=sk.upper,
-                 root_translations=video.root_translations, rotations=video.rotations)
         w = {}
         for i, f in enumerate(video.frames):
-            k = f"w{_frame_name(i)}"
-            w[f"{k}_data"] = f.weights.data
-            w[f"{k}_indices"] = f.weights.indices.astype(np.int64)
-            w[f"{k}_indptr"] = f.weights.indptr.astype(np.int64)
+            if isinstance(entries[i], str):
+                write_ply(tmp / entries[i], f.vertices, f.faces)
+                w.update(_csr_arrays(f"w{_frame_name(i)}", f.weights))
+        if base_frames:
+            (tmp / "bases").mkdir()
+        for b, bf in enumerate(base_frames):
+            write_ply(tmp / meta["bases"][b], bf.vertices, bf.faces)
+            w.update(_csr_arrays(f"b{_frame_name(b)}", bf.weights))
+        if base_frames:
+            steps["base_root_translations"] = np.array([bf.pose.root_translation
+                                                        for bf in base_frames])
+            steps["base_rotations"] = np.array([bf.pose.rotations for bf in base_frames])
+        np.savez(tmp / "arrays.npz", offsets=sk.offsets, lower=sk.lower, upper=sk.upper,
+                 root_translations=video.root_translations, rotations=video.rotations,
+                 **steps)
         np.savez(tmp / "weights.npz", **w)
         (tmp / "video.json").write_text(json.dumps(meta, indent=1), encoding="utf-8")
     return Path(folder)
+
+
+def _csr_arrays(key: str, W: sp.csr_array) -> dict[str, np.ndarray]:
+    return {f"{key}_data": W.data, f"{key}_indices": W.indices.astype(np.int64),
+            f"{key}_indptr": W.indptr.astype(np.int64)}
 
 
 def _load_npz(path: Path) -> dict[str, np.ndarray]:
@@ -160,8 +190,13 @@ def load_video(folder: str | os.PathLike) -> Video3D:
         if len(t) != n_frames or len(r) != n_frames:
             raise FormatError(f"{folder / 'arrays.npz'} holds {len(t)} poses for "
                               f"{n_frames} frames")
+        base_frames = _bases(folder, meta, arrays, weights, skeleton) if version >= 3 else []
         frames = []
         for i, rel in enumerate(frame_files):
+            if isinstance(rel, dict):
+                frames.append(_lazy_frame(folder, meta_path, i, rel, base_frames, arrays,
+                                          Pose(t[i], r[i])))
+                continue
             key = f"w{_frame_name(i)}"
             parts = [key] if version == 1 else [f"{key}_{p}" for p in ("data", "indices", "indptr")]
             if any(p not in weights for p in parts):
@@ -183,3 +218,48 @@ def load_video(folder: str | os.PathLike) -> Video3D:
         raise
     except MHVError as exc:
         raise FormatError(f"{folder}: {exc}") from None
+
+
+def _bases(folder: Path, meta: dict, arrays: dict, weights: dict, skeleton: Skeleton
+           ) -> list[Frame]:
+    """The meshes a version-3 folder's lazy frames are made from."""
+    files = meta.get("bases", [])
+    if not isinstance(files, list):
+        raise FormatError(f"{folder / 'video.json'}: 'bases' must be a list of files")
+    if files and ("base_root_translations" not in arrays or "base_rotations" not in arrays
+                  or len(arrays["base_root_translations"]) != len(files)
+                  or len(arrays["base_rotations"]) != len(files)):
+        raise FormatError(f"{folder / 'arrays.npz'} lacks the poses of the {len(files)} bases")
+    out: list[Frame] = []
+    for b, rel in enumerate(files):
+        if not isinstance(rel, str) or Path(rel).is_absolute() or ".." in Path(rel).parts:
+            raise FormatError(f"{folder / 'video.json'}: base {b} path {rel!r} is not inside "
+                              "the folder")
+        key = f"b{_frame_name(b)}"
+        if any(f"{key}_{p}" not in weights for p in ("data", "indices", "indptr")):
+            raise FormatError(f"{folder / 'weights.npz'} lacks the weights of base {b}")
+        V, F = read_ply(folder / rel)
+        try:
+            W = _csr(weights, key, len(V), len(skeleton.names))
+            pose = Pose(arrays["base_root_translations"][b], arrays["base_rotations"][b])
+            out.append(Frame(V, F, W, pose))
+        except MHVError as exc:
+            raise FormatError(f"base {b} ({folder / rel}): {exc}") from None
+    return out
+
+
+def _lazy_frame(folder: Path, meta_path: Path, i: int, entry: dict, bases: list[Frame],
+                arrays: dict, pose: Pose) -> Frame:
+    """Frame ``i`` of a version-3 folder, stored as its recipe: its base and steps."""
+    b, kinds = entry.get("base"), entry.get("steps")
+    if not isinstance(b, int) or not 0 <= b < len(bases) or not isinstance(kinds, list):
+        raise FormatError(f"{meta_path}: frame {i} names base {b!r} of {len(bases)} and steps "
+                          f"{kinds!r}; a lazy frame needs a base index and a list of steps")
+    keys = [f"s{_frame_name(i)}_{k}" for k in range(len(kinds))]
+    missing = [k for k in keys if k not in arrays]
+    if missing:
+        raise FormatError(f"{folder / 'arrays.npz'} lacks the steps of frame {i}: {missing}")
+    try:
+        return from_recipe(bases[b], [(kind, arrays[k]) for kind, k in zip(kinds, keys)], pose)
+    except MHVError as exc:
+        raise FormatError(f"frame {i} ({meta_path}): {exc}") from None

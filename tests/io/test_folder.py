@@ -159,3 +159,61 @@ def test_frame_path_escaping_the_folder_is_rejected(saved, tmp_path):
 def test_ply_bytes_are_little_endian_doubles():
     data = ply_bytes(np.eye(3), np.array([[0, 1, 2]]))
     assert b"binary_little_endian" in data and b"property double x" in data
+
+
+def test_a_lazy_take_and_its_edit_are_stored_as_recipes_and_load_lazy(tmp_path):
+    """Version 3: a rigged take's lazy frames (and an edit's, made from them by rigid moves
+    and skinning) are saved as their base mesh, once, and their steps' transforms; they load
+    lazy, the same to the bit, and a version-2 folder (every frame held) still reads."""
+    from conftest import LOW_RES
+
+    from data_synth import scenarios
+    from mhvlib.editing import edit_pair
+
+    s = scenarios.handshake(mode="template", resolution=LOW_RES)
+    r = edit_pair(*s.videos, s.commands, s.disc_counts, *s.interests)
+    for k, v in enumerate((s.a, r.edited[1])):
+        assert all(f.lazy for f in v.frames)
+        save_video(v, tmp_path / f"lazy{k}")
+        meta = json.loads((tmp_path / f"lazy{k}" / "video.json").read_text())
+        assert meta["format_version"] == 3 and len(meta["bases"]) == 1
+        assert not list((tmp_path / f"lazy{k}" / "frames").iterdir())  # no positions held
+        back = load_video(tmp_path / f"lazy{k}")
+        _assert_same_video(v, back)
+        assert all(f.lazy and f.faces is back.frames[0].faces for f in back.frames)
+        assert [len(f.recipe()[1]) for f in back.frames] == [len(f.recipe()[1])
+                                                             for f in v.frames]
+    assert max(len(f.recipe()[1]) for f in r.edited[1].frames) >= 2  # moved, then skinned
+    held = tmp_path / "held"
+    save_video(s.a.with_frames([f.moved(f.vertices, f.pose) for f in s.a.frames]), held)
+    meta = json.loads((held / "video.json").read_text())
+    assert meta["bases"] == [] and all(isinstance(e, str) for e in meta["frames"])
+    meta["format_version"] = 2
+    (held / "video.json").write_text(json.dumps(meta))
+    _assert_same_video(s.a, load_video(held))
+
+
+def test_a_damaged_recipe_is_refused_naming_the_frame(tmp_path):
+    from conftest import LOW_RES
+
+    from data_synth import scenarios
+
+    v = scenarios.high_five(mode="template", resolution=LOW_RES).a
+    save_video(v, tmp_path / "v")
+    meta = json.loads((tmp_path / "v" / "video.json").read_text())
+    for change, message in ((lambda m: m["frames"][2].update(base=5), "frame 2 names base 5"),
+                            (lambda m: m["frames"][3].update(steps=["skin", "twist"]),
+                             "lacks the steps of frame 3"),
+                            (lambda m: m.update(bases="bases/x.ply"), "'bases' must be a list")):
+        bad = json.loads(json.dumps(meta))
+        change(bad)
+        (tmp_path / "v" / "video.json").write_text(json.dumps(bad))
+        with pytest.raises(FormatError, match=message):
+            load_video(tmp_path / "v")
+    with np.load(tmp_path / "v" / "arrays.npz") as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["s000001_0"] = np.eye(3)
+    np.savez(tmp_path / "v" / "arrays.npz", **arrays)
+    (tmp_path / "v" / "video.json").write_text(json.dumps(meta))
+    with pytest.raises(FormatError, match="frame 1"):
+        load_video(tmp_path / "v")
