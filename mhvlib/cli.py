@@ -265,8 +265,13 @@ def _frame_range(text: str | None, n: int, flag: str) -> tuple[int, int]:
     return a, b
 
 
+DRESSINGS = {"captured": "captured-like", "rigged": "template"}
+"""``--dress``: a BVH take's body meshed on its own every frame (as real 3D video), or one
+mesh skinned to every frame (lazy frames: a long take in little memory)."""
+
+
 def _load_take(path: str, fps: float | None, frames: str | None, flag: str,
-               resolution: float, seed: int):
+               resolution: float, seed: int, dressing: str = "captured"):
     """A Video3D from a video folder or a BVH file (dressed), cut to its frame range."""
     from mhvlib.io import load_video
 
@@ -297,8 +302,9 @@ def _load_take(path: str, fps: float | None, frames: str | None, flag: str,
     if abs(rate - m.fps) > 1e-9:
         root, rot = resample_poses(root, rot, m.fps, resample_times(b - a, m.fps, rate))
     _progress(f"[{p.name}] dressing {len(root)} frames at {rate:g} fps (resolution "
-              f"{resolution:g})")
-    return dress(m.skeleton, root, rot, rate, seed=seed, resolution=resolution, name=p.stem)
+              f"{resolution:g}, {dressing})")
+    return dress(m.skeleton, root, rot, rate, DRESSINGS[dressing], seed=seed,
+                 resolution=resolution, name=p.stem)
 
 
 def _interest(video, bones: str | None, palm_bone: str | None, palm_normal: str | None):
@@ -336,7 +342,7 @@ def _takes(args: argparse.Namespace) -> list:
 
     any_bvh = any(Path(x).suffix.lower() == ".bvh" for x in (args.a, args.b))
     fps = args.fps if args.fps is not None else (30.0 if any_bvh else None)
-    videos = [_load_take(path, fps, rng, flag, args.resolution, args.seed + k)
+    videos = [_load_take(path, fps, rng, flag, args.resolution, args.seed + k, args.dress)
               for k, (path, rng, flag) in enumerate(((args.a, args.range_a, "--range-a"),
                                                      (args.b, args.range_b, "--range-b")))]
     # two folders at two rates: B follows A
@@ -450,7 +456,8 @@ def _cmd_import(args: argparse.Namespace) -> int:
         raise MHVError(f"{out} exists; pass --overwrite to replace it")
     if Path(args.take).suffix.lower() != ".bvh":
         raise ParameterError(f"{args.take}: mhv import reads BVH takes (a .bvh file)")
-    video = _load_take(args.take, args.fps, args.frames, "--frames", args.resolution, args.seed)
+    video = _load_take(args.take, args.fps, args.frames, "--frames", args.resolution, args.seed,
+                       args.dress)
     save_video(video, out, overwrite=args.overwrite)  # atomic
     counts = video.vertex_counts()
     _progress(f"[import] {len(video)} frames at {video.fps:g} fps, {counts.min()}-{counts.max()} "
@@ -481,6 +488,14 @@ def _cmd_info(args: argparse.Namespace) -> int:
     return 0
 
 
+def _dress_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--dress", choices=tuple(DRESSINGS), default="captured",
+                   help="a BVH take's body: meshed on its own every frame, as real 3D video "
+                        "(captured, the default), or one mesh skinned to every frame, whose "
+                        "frames are made when read (rigged: a long take in little memory, "
+                        "saved as recipes)")
+
+
 def _take_arguments(e: argparse.ArgumentParser, resolution: float = 60.0) -> None:
     """The arguments that say which takes, which frames and which hands (edit and plan)."""
     e.add_argument("a", help="take A (moved by position editing): a video folder or a .bvh file")
@@ -494,6 +509,7 @@ def _take_arguments(e: argparse.ArgumentParser, resolution: float = 60.0) -> Non
                    help=f"cells per stature of the body dressed on a BVH take (default: "
                         f"{resolution:g})")
     e.add_argument("--seed", type=int, default=0, help="random seed of the dressing (default: 0)")
+    _dress_argument(e)
     e.add_argument("--interest", default=None,
                    help="interest bones of both takes, e.g. r_elbow,r_wrist (default: each "
                         "take's right forearm and hand, found by name)")
@@ -586,6 +602,7 @@ def _parser() -> argparse.ArgumentParser:
     m.add_argument("--resolution", type=float, default=60.0,
                    help="cells per stature of the dressed body (default: 60)")
     m.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    _dress_argument(m)
     m.set_defaults(func=_cmd_import)
     i = sub.add_parser("info", help="summarise a saved video folder or a BVH take")
     i.add_argument("folder", help="a video folder or a .bvh file")

@@ -187,6 +187,12 @@ def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
     assert main(["import", paths[1], "--out", str(tmp_path / "vb30"), "--fps", "30",
                  "--resolution", "35"]) == 0
     assert len(load_video(tmp_path / "vb30")) == 37  # 12 steps of 1/10 s at 30 fps, + 1
+    assert main(["import", paths[1], "--out", str(tmp_path / "vr"), "--frames", "2:11",
+                 "--resolution", "35", "--dress", "rigged"]) == 0  # one mesh, lazy frames
+    vr = load_video(tmp_path / "vr")
+    assert len(vr) == 9 and all(f.lazy and f.faces is vr.frames[0].faces for f in vr.frames)
+    assert not list((tmp_path / "vr" / "frames").iterdir())  # saved as recipes
+    np.testing.assert_allclose(vr.rotations, vb.rotations, atol=1e-12)
     assert main(["import", paths[1], "--out", str(tmp_path / "bad"), "--frames", "9:3"]) == 2
     assert "--frames '9:3' is not a range" in capsys.readouterr().err
     args = ["edit", paths[0], paths[1], "--commands", "C+,+", "--disc-counts", "8", "--fps",
@@ -195,6 +201,11 @@ def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
     assert main(args) == 0
     report = json.loads((tmp_path / "edit" / "report.json").read_text())
     assert report["total_frames"] == 8 and report["after"]["max_contact_gap_mm"] <= 10.0
+    assert main([*args[:-3], str(tmp_path / "edit_rigged"), "--no-gif", "--skip-posture",
+                 "--dress", "rigged"]) == 0
+    rigged = json.loads((tmp_path / "edit_rigged" / "report.json").read_text())
+    assert rigged["total_frames"] == 8 and rigged["after"]["max_contact_gap_mm"] <= 10.0
+    assert all(f.lazy for f in load_video(tmp_path / "edit_rigged" / "edited_a").frames)
     capsys.readouterr()
     # errors name the command's flags, not the library's parameters
     assert main(args[:4] + ["C+,+;C0,0", "--disc-counts", "8,5"] + args[7:-4]
