@@ -483,8 +483,12 @@ def _cmd_info(args: argparse.Namespace) -> int:
         return 0
     v = load_video(path)
     counts = v.vertex_counts()
+    lazy = sum(f.lazy for f in v.frames)
+    bases = len({id(f.recipe()[0]) for f in v.frames if f.lazy})
     print(f"{v.name}: {len(v)} frames at {v.fps:g} fps ({v.duration:.2f} s), "
-          f"{v.skeleton.n_joints} joints, {counts.min()}-{counts.max()} vertices per frame")
+          f"{v.skeleton.n_joints} joints, {counts.min()}-{counts.max()} vertices per frame"
+          + (f"; {lazy} of them skinned from {bases} mesh{'es' if bases > 1 else ''} when read "
+             "(a rigged take)" if lazy else ""))
     return 0
 
 

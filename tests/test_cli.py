@@ -192,6 +192,9 @@ def test_bvh_takes_import_inform_and_edit(tmp_path, capsys, high_five_low):
     vr = load_video(tmp_path / "vr")
     assert len(vr) == 9 and all(f.lazy and f.faces is vr.frames[0].faces for f in vr.frames)
     assert not list((tmp_path / "vr" / "frames").iterdir())  # saved as recipes
+    capsys.readouterr()
+    assert main(["info", str(tmp_path / "vr")]) == 0
+    assert "9 of them skinned from 1 mesh when read" in capsys.readouterr().out
     np.testing.assert_allclose(vr.rotations, vb.rotations, atol=1e-12)
     assert main(["import", paths[1], "--out", str(tmp_path / "bad"), "--frames", "9:3"]) == 2
     assert "--frames '9:3' is not a range" in capsys.readouterr().err
