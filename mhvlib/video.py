@@ -166,7 +166,7 @@ class Frame:
     def rigidly_moved(self, T: np.ndarray, pose: Pose) -> Frame:
         """This frame moved by the rigid transform ``T (4, 4)`` with the new ``pose``: its
         faces and weights shared; lazy when this frame is (see :meth:`skinned`)."""
-        T = frozen(float_array(T, (4, 4), "T", copy=True))
+        T = frozen(_rigid(T))
         if self.lazy:
             if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
                 raise VideoError("a moved frame needs a Pose of the same skeleton")
@@ -348,6 +348,15 @@ class _Rigid:
         return self.source.vertices_at(index) @ R.T + t
 
 
+def _rigid(T: np.ndarray) -> np.ndarray:
+    """``T`` as a checked ``(4, 4)`` float64 copy; :class:`VideoError` unless it is rigid."""
+    T = float_array(T, (4, 4), "T", copy=True)
+    R = T[:3, :3]
+    if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
+        raise VideoError("T must be a rigid transform (orthonormal rotation, det +1)")
+    return T
+
+
 def _same_weights(weights: object, W: sp.csr_array) -> bool:
     """Whether ``weights`` (dense or sparse) hold exactly the stored weights ``W``."""
     if sp.issparse(weights):
@@ -477,10 +486,7 @@ class Video3D:
 
     def transformed(self, T: np.ndarray) -> Video3D:
         """The whole video moved by one rigid transform ``T (4, 4)``: meshes and poses."""
-        T = float_array(T, (4, 4), "T")
-        R = T[:3, :3]
-        if not np.allclose(R @ R.T, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
-            raise VideoError("T must be a rigid transform (orthonormal rotation, det +1)")
+        T = _rigid(T)
         frames = [f.rigidly_moved(T, transform_pose(self.skeleton, f.pose, T))
                   for f in self.frames]
         return self.with_frames(frames)

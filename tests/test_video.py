@@ -204,6 +204,8 @@ def test_lazy_frames_stay_lazy_when_moved_and_pickle_as_their_recipe(chain):
     assert back.lazy
     np.testing.assert_array_equal(back.vertices, again.vertices)
     np.testing.assert_array_equal(back.faces, again.faces)
+    with pytest.raises(VideoError, match="rigid"):
+        again.rigidly_moved(np.diag([2.0, 1, 1, 1]), rest.pose)
     Mc = M.copy()
     rest.skinned(Mc, rest.pose, lazy=True)
     assert Mc.flags.writeable  # the caller's transforms are copied, not frozen under them
