@@ -16,6 +16,7 @@ whose closest surface is the arm's).
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from functools import cached_property
 
 import numpy as np
@@ -24,7 +25,7 @@ from scipy.spatial import cKDTree
 from mhvlib._arrays import bounds
 from mhvlib._checks import float_array, int_array
 from mhvlib._kernels import faces_touching, in_box, signed_volume
-from mhvlib.errors import GeometryError
+from mhvlib.errors import GeometryError, ParameterError
 from mhvlib.meshing import is_closed, longest_edge, vertex_components
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
@@ -201,14 +202,30 @@ class MeshQuery:
 
 
 class QueryCache:
-    """One :class:`MeshQuery` per frame object, for measures that meet a frame many times."""
+    """One :class:`MeshQuery` per frame object, for measures that meet a frame many times.
 
-    def __init__(self) -> None:
-        self._queries: dict[int, tuple[object, MeshQuery]] = {}
+    At most ``capacity`` frames' queries are kept, the least recently met dropped first
+    (a body's search trees are a few MB: a report of 1100 frames at 120 fps kept 4 GB);
+    a query made again answers the same.  The default holds a paper experiment's every
+    frame (the handshake's report meets 72), so its frames are searched once.
+    """
+
+    def __init__(self, capacity: int = 128) -> None:
+        if int(capacity) < 1:
+            raise ParameterError(f"capacity must be at least 1 frame, got {capacity}")
+        self.capacity = int(capacity)
+        self._queries: OrderedDict[int, tuple[object, MeshQuery]] = OrderedDict()
+
+    def __len__(self) -> int:
+        return len(self._queries)
 
     def __call__(self, frame) -> MeshQuery:
-        hit = self._queries.get(id(frame))
+        key = id(frame)
+        hit = self._queries.get(key)
         if hit is None or hit[0] is not frame:  # keep the frame: its id stays its own
             hit = (frame, MeshQuery.of(frame))
-            self._queries[id(frame)] = hit
+            self._queries[key] = hit
+            while len(self._queries) > self.capacity:
+                self._queries.popitem(last=False)
+        self._queries.move_to_end(key)
         return hit[1]

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from mhvlib.errors import GeometryError
+from mhvlib.errors import GeometryError, ParameterError
 from mhvlib.queries import MeshQuery, QueryCache
 from mhvlib.skeleton import Pose
 from mhvlib.video import Frame
@@ -45,6 +45,24 @@ def test_two_boxes_overlapping_by_a_centimetre_and_the_cache():
     assert cache(b) is cache(b) and cache(b).vertices_inside(a) is inside  # kept, not redone
     d, _, _ = cache(b).squared_distance(a.vertices[inside])
     np.testing.assert_allclose(np.sqrt(d), 0.01, atol=1e-12)
+
+
+def test_the_cache_keeps_the_frames_met_last_and_answers_the_same_again():
+    frames = [_frame(trimesh.creation.box((0.2, 0.2, 0.2)).apply_translation([0.05 * k, 0, 0]))
+              for k in range(4)]
+    cache = QueryCache(capacity=2)
+    q0 = cache(frames[0])
+    first = q0.vertices_inside(frames[1]).copy()
+    cache(frames[1])
+    assert cache(frames[0]) is q0  # met again: now the most recent
+    cache(frames[2])  # frames[1], the least recent, is dropped
+    assert len(cache) == 2 and cache(frames[0]) is q0
+    cache(frames[3])  # drops frames[2]
+    cache(frames[1])  # made again, drops frames[0]
+    assert len(cache) == 2 and cache(frames[0]) is not q0
+    np.testing.assert_array_equal(cache(frames[0]).vertices_inside(frames[1]), first)
+    with pytest.raises(ParameterError, match="at least 1"):
+        QueryCache(capacity=0)
 
 
 def test_a_mesh_without_faces_is_refused():
