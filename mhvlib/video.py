@@ -130,8 +130,7 @@ class Frame:
         if not np.isfinite(V).all():
             raise GeometryError("moved vertices must be finite; the transform or the skinning "
                                 "gave NaN or infinity")
-        if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
-            raise VideoError("a moved frame needs a Pose of the same skeleton")
+        self._check_pose(pose, "a moved frame")
         out = object.__new__(Frame)
         object.__setattr__(out, "vertices", frozen(V))
         object.__setattr__(out, "faces", self.faces)
@@ -157,21 +156,26 @@ class Frame:
             lazy when this frame is (frames derived from a lazy frame stay lazy).
         """
         M = float_array(transforms, (self.pose.n_joints, 4, 4), "transforms", copy=True)
-        if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
-            raise VideoError("a skinned frame needs a Pose of the same skeleton")
+        self._check_pose(pose, "a skinned frame")
         if lazy or (lazy is None and self.lazy):
             return _derived(self, _Skinned(self, frozen(M)), pose)
         return self.moved(skin(self.vertices, self.weights, M), pose)
 
-    def rigidly_moved(self, T: np.ndarray, pose: Pose) -> Frame:
+    def rigidly_moved(self, T: np.ndarray, pose: Pose, lazy: bool | None = None) -> Frame:
         """This frame moved by the rigid transform ``T (4, 4)`` with the new ``pose``: its
-        faces and weights shared; lazy when this frame is (see :meth:`skinned`)."""
-        T = frozen(_rigid(T))
-        if self.lazy:
-            if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
-                raise VideoError("a moved frame needs a Pose of the same skeleton")
+        faces and weights shared; ``lazy`` as for :meth:`skinned`."""
+        return self._moved_by(frozen(_rigid(T)), pose, lazy)
+
+    def _moved_by(self, T: np.ndarray, pose: Pose, lazy: bool | None) -> Frame:
+        """:meth:`rigidly_moved` by a ``T`` already checked rigid (a video's, once)."""
+        if lazy or (lazy is None and self.lazy):
+            self._check_pose(pose, "a moved frame")
             return _derived(self, _Rigid(self, T), pose)
         return self.moved(_Rigid(self, T)(), pose)
+
+    def _check_pose(self, pose: Pose, what: str) -> None:
+        if not isinstance(pose, Pose) or pose.n_joints != self.pose.n_joints:
+            raise VideoError(f"{what} needs a Pose of the same skeleton")
 
     def vertices_at(self, index: np.ndarray) -> np.ndarray:
         """The vertices ``index`` (int array or ``(n,)`` bool mask) selects, ``(k, 3)``: a lazy
@@ -288,16 +292,13 @@ def from_recipe(base: Frame, steps: Sequence[tuple[str, np.ndarray]], pose: Pose
     was read from.  No steps: ``base`` with ``pose``, held."""
     if not isinstance(base, Frame):
         raise VideoError(f"a recipe starts from a Frame, got {type(base).__name__}")
-    if not isinstance(pose, Pose) or pose.n_joints != base.pose.n_joints:
-        raise VideoError("a recipe's frame needs a Pose of the base's skeleton")
+    base._check_pose(pose, "a recipe's frame")
     f = base
     for k, (kind, A) in enumerate(steps):
         if kind == "skin":
-            M = frozen(float_array(A, (base.pose.n_joints, 4, 4), f"step {k}", copy=True))
-            f = _derived(f, _Skinned(f, M), pose)
+            f = f.skinned(A, pose, lazy=True)
         elif kind == "rigid":
-            f = _derived(f, _Rigid(f, frozen(float_array(A, (4, 4), f"step {k}", copy=True))),
-                         pose)
+            f = f.rigidly_moved(A, pose, lazy=True)
         else:
             raise VideoError(f"recipe step {k} is {kind!r}; steps are 'skin' or 'rigid'")
     return f if steps else base.moved(base.vertices, pose)
@@ -486,8 +487,8 @@ class Video3D:
 
     def transformed(self, T: np.ndarray) -> Video3D:
         """The whole video moved by one rigid transform ``T (4, 4)``: meshes and poses."""
-        T = _rigid(T)
-        frames = [f.rigidly_moved(T, transform_pose(self.skeleton, f.pose, T))
+        T = frozen(_rigid(T))  # checked once for every frame
+        frames = [f._moved_by(T, transform_pose(self.skeleton, f.pose, T), None)
                   for f in self.frames]
         return self.with_frames(frames)
 

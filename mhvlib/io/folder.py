@@ -68,7 +68,7 @@ def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = Fals
         raise FormatError(f"save_video needs a Video3D, got {type(video).__name__}")
     sk = video.skeleton
     entries: list[str | dict] = []
-    steps: dict[str, np.ndarray] = {}
+    recipes: dict[str, np.ndarray] = {}  # the steps' arrays, and the bases' poses
     bases: dict[int, tuple[int, Frame]] = {}  # id -> (index, the base, kept so its id stays)
     for i, f in enumerate(video.frames):
         recipe = f.recipe()
@@ -79,8 +79,8 @@ def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = Fals
         b = bases.setdefault(id(base), (len(bases), base))[0]
         entries.append({"base": b, "steps": [kind for kind, _ in chain]})
         for k, (_, A) in enumerate(chain):
-            steps[f"s{_frame_name(i)}_{k}"] = A
-    base_frames = [bf for _, bf in sorted(bases.values(), key=lambda x: x[0])]
+            recipes[f"s{_frame_name(i)}_{k}"] = A
+    base_frames = [bf for _, bf in bases.values()]  # in the order of their indices
     meta = {
         "format": FORMAT_NAME,
         "format_version": FORMAT_VERSION,
@@ -102,19 +102,24 @@ def save_video(video: Video3D, folder: str | os.PathLike, overwrite: bool = Fals
                 w.update(_csr_arrays(f"w{_frame_name(i)}", f.weights))
         if base_frames:
             (tmp / "bases").mkdir()
-        for b, bf in enumerate(base_frames):
-            write_ply(tmp / meta["bases"][b], bf.vertices, bf.faces)
-            w.update(_csr_arrays(f"b{_frame_name(b)}", bf.weights))
-        if base_frames:
-            steps["base_root_translations"] = np.array([bf.pose.root_translation
-                                                        for bf in base_frames])
-            steps["base_rotations"] = np.array([bf.pose.rotations for bf in base_frames])
+            for b, bf in enumerate(base_frames):
+                write_ply(tmp / meta["bases"][b], bf.vertices, bf.faces)
+                w.update(_csr_arrays(f"b{_frame_name(b)}", bf.weights))
+            recipes["base_root_translations"] = np.array([bf.pose.root_translation
+                                                          for bf in base_frames])
+            recipes["base_rotations"] = np.array([bf.pose.rotations for bf in base_frames])
         np.savez(tmp / "arrays.npz", offsets=sk.offsets, lower=sk.lower, upper=sk.upper,
                  root_translations=video.root_translations, rotations=video.rotations,
-                 **steps)
+                 **recipes)
         np.savez(tmp / "weights.npz", **w)
         (tmp / "video.json").write_text(json.dumps(meta, indent=1), encoding="utf-8")
     return Path(folder)
+
+
+def _inside_folder(rel: object, meta_path: Path, what: str) -> None:
+    """Refuse a listed file that is not a relative path inside the folder."""
+    if not isinstance(rel, str) or Path(rel).is_absolute() or ".." in Path(rel).parts:
+        raise FormatError(f"{meta_path}: {what} path {rel!r} is not inside the folder")
 
 
 def _csr_arrays(key: str, W: sp.csr_array) -> dict[str, np.ndarray]:
@@ -201,8 +206,7 @@ def load_video(folder: str | os.PathLike) -> Video3D:
             parts = [key] if version == 1 else [f"{key}_{p}" for p in ("data", "indices", "indptr")]
             if any(p not in weights for p in parts):
                 raise FormatError(f"{folder / 'weights.npz'} lacks the weights of frame {i}")
-            if not isinstance(rel, str) or Path(rel).is_absolute() or ".." in Path(rel).parts:
-                raise FormatError(f"{meta_path}: frame {i} path {rel!r} is not inside the folder")
+            _inside_folder(rel, meta_path, f"frame {i}")
             V, F = read_ply(folder / rel)
             try:
                 W = weights[key] if version == 1 else _csr(weights, key, len(V),
@@ -232,9 +236,7 @@ def _bases(folder: Path, meta: dict, arrays: dict, weights: dict, skeleton: Skel
         raise FormatError(f"{folder / 'arrays.npz'} lacks the poses of the {len(files)} bases")
     out: list[Frame] = []
     for b, rel in enumerate(files):
-        if not isinstance(rel, str) or Path(rel).is_absolute() or ".." in Path(rel).parts:
-            raise FormatError(f"{folder / 'video.json'}: base {b} path {rel!r} is not inside "
-                              "the folder")
+        _inside_folder(rel, folder / "video.json", f"base {b}")
         key = f"b{_frame_name(b)}"
         if any(f"{key}_{p}" not in weights for p in ("data", "indices", "indptr")):
             raise FormatError(f"{folder / 'weights.npz'} lacks the weights of base {b}")

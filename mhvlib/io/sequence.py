@@ -126,9 +126,8 @@ def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLi
         The mesh, weights or poses cannot be read, or the mesh does not surround the
         skeleton in the rest pose (other units or another up axis than the skeleton's).
     ParameterError
-        An unknown ``mesh_units``, or ``"bvh"`` without a BVHMotion.
-    ParameterError
-        An npz is given without a skeleton.
+        An unknown ``mesh_units`` or ``rest_pose``, ``"bvh"`` without a BVHMotion, or an
+        npz without a skeleton.
     """
     if mesh_units not in ("skeleton", "bvh"):
         raise ParameterError(f"mesh_units must be 'skeleton' or 'bvh', got {mesh_units!r}")
@@ -154,14 +153,13 @@ def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLi
     else:
         rest = rest_pose
     _check_surrounds(V, sk, rest, path)
-    if weights is None:
-        wpath = path.with_suffix(".weights.npy")
-        weights = wpath if wpath.is_file() else None
     try:
-        if isinstance(weights, (str, os.PathLike)):
+        if weights is None:
+            W = _weights_beside(path, sk, rest, V)
+        elif isinstance(weights, (str, os.PathLike)):
             W = np.load(Path(weights), allow_pickle=False)
         else:
-            W = bone_weights(sk, rest, V) if weights is None else weights
+            W = weights
         frame = Frame(V, F, W, rest)
         return skinned_video(frame, [Pose(a, b) for a, b in zip(t, r)], sk, rate,
                              path.stem if name is None else name)
@@ -169,6 +167,13 @@ def read_rigged_mesh(mesh: str | os.PathLike, poses: BVHMotion | str | os.PathLi
         raise FormatError(f"{path}: its weights cannot be read ({exc})") from None
     except MHVError as exc:
         raise FormatError(f"{path}: {exc}") from None
+
+
+def _weights_beside(path: Path, skeleton: Skeleton, pose: Pose, V: np.ndarray) -> np.ndarray:
+    """The ``<stem>.weights.npy`` beside a mesh file, else :func:`bone_weights` in ``pose``."""
+    wpath = path.with_suffix(".weights.npy")
+    return np.load(wpath, allow_pickle=False) if wpath.is_file() else bone_weights(
+        skeleton, pose, V)
 
 
 def _check_surrounds(V: np.ndarray, skeleton: Skeleton, rest: Pose, path: Path) -> None:
@@ -263,9 +268,7 @@ def read_mesh_sequence(folder: str | os.PathLike, poses: BVHMotion | str | os.Pa
         V, F = read_mesh(path)
         try:
             pose = Pose(t[i], r[i])
-            wpath = path.with_suffix(".weights.npy")
-            W = np.load(wpath, allow_pickle=False) if wpath.is_file() else bone_weights(
-                sk, pose, V)
+            W = _weights_beside(path, sk, pose, V)
             frames.append(frames[-1].like(V, F, W, pose) if frames else Frame(V, F, W, pose))
         except (OSError, ValueError) as exc:
             raise FormatError(f"{path}: its weights cannot be read ({exc})") from None
