@@ -20,11 +20,11 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["ball_nearest", "bridge_mask", "cell_corners", "chain_point_jacobian", "crossing_cells",
-           "edge_lengths", "faces_meeting_box", "faces_near_point", "faces_touching", "fk_one",
-           "ik_dls", "in_box", "kept_faces", "longest_edge_squared", "longest_sides",
-           "min_segment_distance", "rotvec_matrix", "row_argmax", "signed_volume", "skin_csr",
-           "skin_dense"]
+__all__ = ["ball_nearest", "bridge_mask", "cell_corners", "chain_point_jacobian", "column_bins",
+           "crossing_cells", "edge_lengths", "faces_meeting_box", "faces_near_point",
+           "faces_touching", "fk_one", "ik_dls", "in_box", "kept_faces", "longest_edge_squared",
+           "longest_sides", "min_segment_distance", "ray_winding", "rotvec_matrix", "row_argmax",
+           "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -702,4 +702,107 @@ def faces_near_point(V, F, point, radius):  # pragma: no cover - compiled
             elif point[k] > hi:
                 d2 += (point[k] - hi) ** 2
         out[f] = d2 <= r2
+    return out
+
+
+@_jit
+def column_bins(V, F, lo, cell, nx, ny):  # pragma: no cover - compiled
+    """The faces of ``F (m, 3) int`` over each cell of an ``nx`` x ``ny`` grid of square
+    ``cell`` columns from ``lo (2,)`` in the xy-plane: ``start (nx * ny + 1,) int64`` and
+    ``faces (k,) int64``, the faces whose xy bounding box meets cell ``c`` being
+    ``faces[start[c]:start[c + 1]]`` (cell ``c = i * ny + j``), each in increasing order."""
+    m = F.shape[0]
+    span = np.empty((m, 4), dtype=np.int64)
+    count = np.zeros(nx * ny + 1, dtype=np.int64)
+    for f in range(m):
+        x0 = min(V[F[f, 0], 0], V[F[f, 1], 0], V[F[f, 2], 0])
+        x1 = max(V[F[f, 0], 0], V[F[f, 1], 0], V[F[f, 2], 0])
+        y0 = min(V[F[f, 0], 1], V[F[f, 1], 1], V[F[f, 2], 1])
+        y1 = max(V[F[f, 0], 1], V[F[f, 1], 1], V[F[f, 2], 1])
+        i0 = min(max(int((x0 - lo[0]) / cell), 0), nx - 1)
+        i1 = min(max(int((x1 - lo[0]) / cell), 0), nx - 1)
+        j0 = min(max(int((y0 - lo[1]) / cell), 0), ny - 1)
+        j1 = min(max(int((y1 - lo[1]) / cell), 0), ny - 1)
+        span[f, 0], span[f, 1], span[f, 2], span[f, 3] = i0, i1, j0, j1
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                count[i * ny + j + 1] += 1
+    for c in range(nx * ny):
+        count[c + 1] += count[c]
+    faces = np.empty(count[nx * ny], dtype=np.int64)
+    fill = count[:-1].copy()
+    for f in range(m):
+        for i in range(span[f, 0], span[f, 1] + 1):
+            for j in range(span[f, 2], span[f, 3] + 1):
+                faces[fill[i * ny + j]] = f
+                fill[i * ny + j] += 1
+    return count, faces
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _edge_side(V, u, v, qx, qy):  # pragma: no cover - compiled
+    """Which side of the edge ``u -> v`` (projected on the xy-plane) the point ``(qx, qy)``
+    is: ``(sign, value)``, +1 left.  Computed with the edge's two vertices in one order
+    (the lower index first) whichever way a face runs along it, so the two faces sharing
+    the edge get exactly opposite answers; a point exactly on the line is moved by
+    ``(ε, ε²)`` (simulation of simplicity); 0 only for an edge seen end on."""
+    flip = u > v
+    if flip:
+        u, v = v, u
+    ux, uy = V[u, 0], V[u, 1]
+    dx, dy = V[v, 0] - ux, V[v, 1] - uy
+    o = dx * (qy - uy) - dy * (qx - ux)
+    if o > 0.0:
+        s = 1
+    elif o < 0.0:
+        s = -1
+    elif dy != 0.0:  # d/dε of the orientation at q + (ε, ε²): -dy, then dx
+        s = 1 if dy < 0.0 else -1
+    elif dx != 0.0:
+        s = 1 if dx > 0.0 else -1
+    else:
+        s = 0
+    if flip:
+        return -s, -o
+    return s, o
+
+
+@_jit
+def ray_winding(V, F, start, faces, lo, cell, nx, ny, P):  # pragma: no cover - compiled
+    """The winding number of a closed, consistently oriented triangle mesh around every
+    point of ``P (k, 3)``, ``(k,) int64``: the signed count of its faces that the ray from
+    the point up the z axis crosses (+1 where a face's normal points up), over the faces of
+    the point's column (:func:`column_bins`).  Exact, whatever the mesh's
+    self-intersections, for points off the surface: each edge's side test is made the
+    same way for both of its faces (:func:`_edge_side`), so a ray through an edge or a
+    vertex is counted once."""
+    out = np.zeros(P.shape[0], dtype=np.int64)
+    for p in range(P.shape[0]):
+        qx, qy, qz = P[p, 0], P[p, 1], P[p, 2]
+        fi = (qx - lo[0]) / cell
+        fj = (qy - lo[1]) / cell
+        if not (fi >= 0.0 and fj >= 0.0 and fi < nx and fj < ny):
+            continue  # outside every face's xy box (NaN too)
+        c = int(fi) * ny + int(fj)
+        w = 0
+        for k in range(start[c], start[c + 1]):
+            f = faces[k]
+            a, b, d = F[f, 0], F[f, 1], F[f, 2]
+            s0, o0 = _edge_side(V, a, b, qx, qy)
+            if s0 == 0:
+                continue
+            s1, o1 = _edge_side(V, b, d, qx, qy)
+            if s1 != s0:
+                continue
+            s2, o2 = _edge_side(V, d, a, qx, qy)
+            if s2 != s0:
+                continue
+            total = o0 + o1 + o2  # barycentric weights: the side values opposite each corner
+            if total != 0.0:
+                z = (o1 * V[a, 2] + o2 * V[b, 2] + o0 * V[d, 2]) / total
+            else:
+                z = (V[a, 2] + V[b, 2] + V[d, 2]) / 3.0
+            if z > qz:
+                w += s0
+        out[p] = w
     return out

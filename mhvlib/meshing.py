@@ -7,8 +7,9 @@ import numpy as np
 from mhvlib._checks import index_range
 from mhvlib.errors import GeometryError
 
-__all__ = ["Grid", "closest_point", "contour", "is_closed", "longest_edge", "submesh",
-           "surface_samples", "vertex_components", "weld"]
+__all__ = ["Grid", "closed_and_oriented", "closest_point", "contour", "is_closed",
+           "is_oriented_closed", "longest_edge", "submesh", "surface_samples", "vertex_components",
+           "weld"]
 
 
 class Grid:
@@ -141,13 +142,40 @@ def is_closed(faces: np.ndarray) -> bool:
     >>> is_closed(tetrahedron), is_closed(tetrahedron[:3])
     (True, False)
     """
+    return closed_and_oriented(faces)[0]
+
+
+def closed_and_oriented(faces: np.ndarray) -> tuple[bool, bool]:
+    """:func:`is_closed` and :func:`is_oriented_closed` of a mesh at once, ``(bool, bool)``:
+    every edge a side of exactly two faces, and those two running along it in opposite
+    directions (one sort of the directed edges, by edge then direction)."""
     F = np.asarray(faces, dtype=np.int64)
     if not len(F):
-        return False
+        return False, False
     a, b = F.ravel(), F[:, [1, 2, 0]].ravel()
-    key = np.sort(np.minimum(a, b) * (int(F.max()) + 1) + np.maximum(a, b))
-    runs = np.diff(np.flatnonzero(np.concatenate([[True], key[1:] != key[:-1], [True]])))
-    return bool((runs == 2).all())
+    key = np.sort((np.minimum(a, b) * (int(F.max()) + 1) + np.maximum(a, b)) * 2 + (a > b))
+    edge = key >> 1
+    runs = np.diff(np.flatnonzero(np.concatenate([[True], edge[1:] != edge[:-1], [True]])))
+    closed = bool((runs == 2).all())
+    return closed, closed and bool((key[1:] != key[:-1]).all())
+
+
+def is_oriented_closed(faces: np.ndarray) -> bool:
+    """Whether a triangle mesh is closed (:func:`is_closed`) and consistently oriented: the
+    two faces of every edge run along it in opposite directions.
+
+    The winding number of such a surface, however it intersects itself, is the signed
+    number of its faces that any ray from the point crosses
+    (:meth:`mhvlib.queries.MeshQuery.winding_numbers`).
+
+    Examples
+    --------
+    >>> tetrahedron = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+    >>> one_flipped = np.array([[0, 1, 2], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+    >>> is_oriented_closed(tetrahedron), is_oriented_closed(one_flipped)
+    (True, False)
+    """
+    return closed_and_oriented(faces)[1]
 
 
 def vertex_components(faces: np.ndarray, n_vertices: int) -> np.ndarray:

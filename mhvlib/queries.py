@@ -7,11 +7,13 @@ several output frames.  ``igl.signed_distance`` builds libigl's AABB tree (about
 here the tree and the winding-number hierarchy are built once per mesh and kept
 (:class:`MeshQuery`).
 
-Inside or outside is libigl's **fast winding number** (positive inside a
-closed surface, robust to the self-intersections that skinning makes where
-an arm passes into a torso); the angle-weighted pseudonormal, exact on clean
-closed meshes, was tried and disagreed with it there (a point inside the torso
-whose closest surface is the arm's).
+Inside or outside is the **winding number** (positive inside a closed surface,
+robust to the self-intersections that skinning makes where an arm passes into a
+torso): counted exactly along a ray for a closed, consistently oriented mesh,
+libigl's fast winding number for any other (:meth:`MeshQuery.winding_numbers`);
+the angle-weighted pseudonormal, exact on clean closed meshes, was tried and
+disagreed with it there (a point inside the torso whose closest surface is the
+arm's).
 """
 
 from __future__ import annotations
@@ -24,9 +26,9 @@ from scipy.spatial import cKDTree
 
 from mhvlib._arrays import bounds
 from mhvlib._checks import float_array, int_array
-from mhvlib._kernels import faces_touching, in_box, signed_volume
+from mhvlib._kernels import column_bins, faces_touching, in_box, ray_winding, signed_volume
 from mhvlib.errors import GeometryError, ParameterError
-from mhvlib.meshing import is_closed, longest_edge, vertex_components
+from mhvlib.meshing import closed_and_oriented, longest_edge, vertex_components
 
 __all__ = ["MeshQuery", "QueryCache", "orientation"]
 
@@ -120,28 +122,75 @@ class MeshQuery:
         return d2, sel[i], c
 
     @cached_property
+    def _twins(self) -> tuple[bool, bool]:
+        return closed_and_oriented(self.faces)
+
+    @property
     def closed(self) -> bool:
         """Every edge a side of exactly two faces (:func:`mhvlib.meshing.is_closed`)."""
-        return is_closed(self.faces)
+        return self._twins[0]
+
+    @property
+    def oriented_closed(self) -> bool:
+        """Closed and consistently oriented (:func:`mhvlib.meshing.is_oriented_closed`): its
+        winding numbers are then counted along rays (:meth:`winding_numbers`)."""
+        return self._twins[1]
 
     @cached_property
     def winding(self):
         """libigl's fast-winding-number hierarchy of the mesh (``igl.FastWindingNumberBVH``),
-        built on first use and kept: about 30 ms for a 20k-vertex body, then well under a
-        millisecond per few hundred points (the same numbers as ``igl.fast_winding_number``,
-        which builds it on every call)."""
+        built on first use and kept (about 30 ms for a 20k-vertex body), for a mesh that
+        is not closed (:meth:`winding_numbers`)."""
         import igl
 
         h = igl.FastWindingNumberBVH()
         h.init(self.vertices, self.faces)
         return h
 
+    @cached_property
+    def columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, int]:
+        """The faces over each cell of a square grid on the xy-plane of the mesh's box
+        (:func:`mhvlib._kernels.column_bins`), about four faces' boxes a cell:
+        ``(start, faces, lo, cell, nx, ny)``."""
+        lo, hi = (b[:2] for b in self.box)
+        extent = np.maximum(hi - lo, 1e-9)
+        cell = float(np.sqrt(4.0 * extent[0] * extent[1] / len(self.faces)))
+        cell = max(cell, float(extent.max()) / 4096)  # a mesh seen edge on: a few thousand
+        nx, ny = (int(e / cell) + 1 for e in extent)
+        start, faces = column_bins(self.vertices, self.faces, lo, cell, nx, ny)
+        return start, faces, lo, cell, nx, ny
+
+    def winding_numbers(self, points: np.ndarray) -> np.ndarray:
+        """The winding number of the surface around every point, ``(k,) float64`` (positive
+        inside an outward-facing closed surface).
+
+        A closed, consistently oriented mesh (every captured or generated body) has an
+        integer winding number, whatever its self-intersections: the signed number of its
+        faces crossed by the ray from the point up the z axis, counted exactly over the
+        faces of the point's column (:meth:`columns`, :func:`mhvlib._kernels.ray_winding`;
+        a ray through an edge or a vertex is counted once): about a millisecond to bin a
+        20k-vertex body and a microsecond a point, where libigl's fast-winding-number
+        hierarchy took 30 ms to build.  Any other mesh: libigl's fast winding number
+        (:attr:`winding`), which degrades gracefully across holes.  The two agree to the
+        rounding of the fast winding number away from the surface
+        (``tests/test_queries.py``); a point on the surface is either side.
+        """
+        P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
+        if not len(P):
+            return np.zeros(0)
+        if self.oriented_closed:
+            start, faces, lo, cell, nx, ny = self.columns
+            return ray_winding(self.vertices, self.faces, start, faces, lo, cell, nx, ny,
+                               P).astype(np.float64)
+        return np.asarray(self.winding.winding_number(P), dtype=np.float64)
+
     def inside(self, points: np.ndarray) -> np.ndarray:
-        """``(k,) bool``: the points the surface winds around (winding number above 1/2)."""
+        """``(k,) bool``: the points the surface winds around (winding number above 1/2,
+        :meth:`winding_numbers`)."""
         P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
         if not len(P):
             return np.zeros(0, dtype=bool)
-        return self.winding.winding_number(P) * self.orientation > 0.5
+        return self.winding_numbers(P) * self.orientation > 0.5
 
     def vertices_inside(self, frame) -> np.ndarray:
         """``(n,) bool``: which of another frame's vertices are inside this mesh (kept).

@@ -323,3 +323,47 @@ def test_faces_meeting_a_box_are_those_whose_bounding_box_meets_it():
     assert 0 < want.sum() < len(F)
     inside = K.in_box(V, lo, hi)  # a face with a corner in the box always meets it
     assert got[K.faces_touching(F, inside)].all()
+
+
+def test_column_bins_hold_every_face_whose_xy_box_meets_the_cell():
+    """Against a plain loop: each cell's list is the faces whose projected box meets it, in
+    increasing order; a face beyond the grid's edge is held by the edge cells."""
+    rng = np.random.default_rng(4)
+    V = rng.random((60, 3))
+    F = rng.integers(0, 60, (80, 3))
+    lo, cell, nx, ny = np.array([0.1, 0.05]), 0.2, 4, 5
+    start, faces = K.column_bins(V, F, lo, cell, nx, ny)
+    assert start[0] == 0 and start[-1] == len(faces)
+    for i in range(nx):
+        for j in range(ny):
+            got = faces[start[i * ny + j]:start[i * ny + j + 1]]
+            xlo, xhi = V[F, 0].min(1), V[F, 0].max(1)
+            ylo, yhi = V[F, 1].min(1), V[F, 1].max(1)
+            ci0 = np.clip(((xlo - lo[0]) / cell).astype(int), 0, nx - 1)
+            ci1 = np.clip(((xhi - lo[0]) / cell).astype(int), 0, nx - 1)
+            cj0 = np.clip(((ylo - lo[1]) / cell).astype(int), 0, ny - 1)
+            cj1 = np.clip(((yhi - lo[1]) / cell).astype(int), 0, ny - 1)
+            want = np.flatnonzero((ci0 <= i) & (i <= ci1) & (cj0 <= j) & (j <= cj1))
+            np.testing.assert_array_equal(got, want)
+
+
+def test_ray_winding_counts_a_cube_through_its_own_vertices_and_edges():
+    """The unit cube (12 triangles, outward): 1 inside, 0 outside, 0 beside its columns, for
+    points straight under its vertices, its edges' midpoints and its diagonals' midpoints
+    (rays through a vertex or an edge: counted once), and -1 with every face reversed."""
+    V = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
+    F = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                  [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    assert K.signed_volume(V, F) > 0
+    start, faces = K.column_bins(V, F, np.zeros(2), 0.5, 2, 2)
+    xy = np.array([[x, y] for x in (0.0, 0.5, 1.0) for y in (0.0, 0.5, 1.0)]
+                  + [[0.25, 0.25], [0.3, 0.7], [2.0, 0.5], [-0.1, 0.5]])
+    for z, want_inside in ((0.5, 1), (-0.5, 0), (1.5, 0)):
+        P = np.column_stack([xy, np.full(len(xy), z)])
+        w = K.ray_winding(V, F, start, faces, np.zeros(2), 0.5, 2, 2, P)
+        # on the box's side walls (x or y at 0 or 1) a point is on the surface: either side
+        interior = (xy > 0).all(1) & (xy < 1).all(1)
+        assert (w[interior] == want_inside).all()
+        assert (w[~interior & ((xy < 0) | (xy > 1)).any(1)] == 0).all()
+        w_rev = K.ray_winding(V, F[:, ::-1].copy(), start, faces, np.zeros(2), 0.5, 2, 2, P)
+        np.testing.assert_array_equal(w_rev, -w)

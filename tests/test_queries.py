@@ -140,7 +140,7 @@ def test_bodies_apart_are_answered_without_the_winding_numbers():
                                  (touching, None, True)):
         q = MeshQuery.of(big)
         got = q.vertices_inside(other)
-        assert ("winding" in q.__dict__) is built
+        assert ("columns" in q.__dict__) is built  # the faces binned for the rays
         every = MeshQuery.of(big).inside(other.vertices)
         np.testing.assert_array_equal(got, every)
         if inside is not None:
@@ -171,3 +171,41 @@ def test_mesh_topology_helpers():
     labels = vertex_components(F, 2 * len(box.vertices) + 1)
     assert len(set(labels[:8])) == 1 and len(set(labels[8:16])) == 1
     assert len(set(labels.tolist())) == 3  # the two boxes and the unused vertex
+
+
+def test_winding_numbers_of_a_closed_mesh_are_counted_exactly_along_rays():
+    """Two spheres overlapping as one closed self-intersecting mesh: 2 in the overlap, 1 in
+    one sphere, 0 outside, as libigl's fast winding number rounds to, at random points and
+    at points straight above and below every vertex and edge midpoint (rays through them)
+    off the surface (a point on it is either side); a mesh with a face reversed, not
+    oriented, is asked libigl's fast winding number."""
+    import igl
+    from scipy.spatial.transform import Rotation
+
+    a = trimesh.creation.icosphere(subdivisions=3, radius=0.1)
+    b = trimesh.creation.icosphere(subdivisions=3, radius=0.08).apply_translation((0.1, 0.02, 0))
+    tilt = Rotation.from_rotvec([0.3, -0.2, 0.1]).as_matrix()  # no face exactly vertical
+    V = np.concatenate([a.vertices, b.vertices]) @ tilt.T
+    F = np.concatenate([a.faces, b.faces + len(a.vertices)])
+    q = MeshQuery(V, F)
+    assert q.oriented_closed
+    rng = np.random.default_rng(1)
+    lo, hi = q.box
+    E = F[:, :2]
+    P = np.concatenate([lo - 0.02 + rng.random((4000, 3)) * (hi - lo + 0.04),
+                        V + [0, 0, 0.004], V - [0, 0, 0.004],
+                        0.5 * (V[E[:, 0]] + V[E[:, 1]]) + [0, 0, 0.003]])
+    P = P[np.sqrt(q.squared_distance(P)[0]) > 1e-4]
+    assert len(P) > 8000
+    w = q.winding_numbers(P)
+    fwn = igl.fast_winding_number(V, F, P)
+    np.testing.assert_array_equal(w, np.round(fwn))
+    assert set(np.unique(w)) == {0.0, 1.0, 2.0}
+    np.testing.assert_array_equal(q.inside(P), fwn > 0.5)
+    assert "winding" not in q.__dict__  # libigl's hierarchy not built
+    flipped = F.copy()
+    flipped[0] = flipped[0, ::-1]
+    q2 = MeshQuery(V, flipped)
+    assert q2.closed and not q2.oriented_closed
+    q2.winding_numbers(P[:10])
+    assert "winding" in q2.__dict__ and "columns" not in q2.__dict__
