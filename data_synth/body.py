@@ -18,14 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from data_synth._kernels import BOX, CAPSULE, ELLIPSOID, primitive_distance, vertex_weights
 from data_synth.anthropometry import ARM_ABDUCTION, WINTER, rest_joint_positions
-from mhvlib._arrays import row_norms
 from mhvlib.meshing import Grid, contour
 from mhvlib.skeleton import Pose, Skeleton
 
 __all__ = ["Body", "Primitive", "make_body", "mesh_body", "primitive_distances", "skin_weights"]
-
-CAPSULE, ELLIPSOID, BOX = 0, 1, 2
 
 
 @dataclass(frozen=True)
@@ -125,26 +123,16 @@ def make_body(skeleton: Skeleton, height: float) -> Body:
                 palm_normal=palm_normal)
 
 
-def _sdf_local(prim: Primitive, q: np.ndarray) -> np.ndarray:
-    """Signed distance of points ``q (n, 3)`` given in the primitive's joint frame."""
-    a = np.asarray(prim.a)
-    if prim.kind == CAPSULE:
-        b = np.asarray(prim.b)
-        ba = b - a
-        qa = q - a
-        h = np.clip(qa @ ba / max(ba @ ba, 1e-18), 0.0, 1.0)
-        return row_norms(qa - h[:, None] * ba) - prim.radius
-    if prim.kind == ELLIPSOID:
-        r = np.asarray(prim.b)
-        p = q - a
-        k0 = row_norms(p / r)
-        k1 = np.maximum(row_norms(p / (r * r)), 1e-12)
-        return k0 * (k0 - 1.0) / k1
-    R = np.asarray(prim.rotation)
-    p = np.abs((q - a) @ R) - np.asarray(prim.b)
-    outside = row_norms(np.maximum(p, 0.0))
-    inside = np.minimum(np.maximum(np.maximum(p[:, 0], p[:, 1]), p[:, 2]), 0.0)
-    return outside + inside - prim.radius
+def _packed(body: Body) -> tuple[np.ndarray, ...]:
+    """The primitives as arrays for the compiled loops: ``kinds (P,)``, ``a, b (P, 3)``,
+    ``radii (P,)``, ``rotations (P, 3, 3)``, ``joints (P,)``."""
+    prims = body.primitives
+    return (np.array([q.kind for q in prims], dtype=np.int64),
+            np.array([q.a for q in prims], dtype=np.float64),
+            np.array([q.b for q in prims], dtype=np.float64),
+            np.array([q.radius for q in prims], dtype=np.float64),
+            np.array([q.rotation for q in prims], dtype=np.float64),
+            np.array([q.joint for q in prims], dtype=np.int64))
 
 
 def _bounds_local(prim: Primitive) -> tuple[np.ndarray, np.ndarray]:
@@ -169,10 +157,12 @@ def primitive_distances(
     D : (n, P) float64
     """
     T = skeleton.fk_pose(pose)
-    out = np.empty((len(points), len(body.primitives)))
-    for k, prim in enumerate(body.primitives):
-        G = T[prim.joint]
-        out[:, k] = _sdf_local(prim, (points - G[:3, 3]) @ G[:3, :3])
+    P = np.ascontiguousarray(points, dtype=np.float64)
+    kinds, A, B, radii, Rs, joints = _packed(body)
+    out = np.empty((len(P), len(kinds)))
+    for k in range(len(kinds)):
+        out[:, k] = primitive_distance(kinds[k], A[k], B[k], radii[k], Rs[k], T[joints[k]], P,
+                                       np.inf)
     return out
 
 
@@ -217,10 +207,11 @@ def mesh_body(
     hi = np.max([b[1] for b in boxes], axis=0) + margin
     far = 4.0 * margin
     grid = Grid(lo, hi, spacing, far, offset)
-    for prim, (blo, bhi) in zip(body.primitives, boxes):
+    kinds, A, B, radii, Rs, joints = _packed(body)
+    for k, (blo, bhi) in enumerate(boxes):
         sl, pts = grid.block(blo - margin, bhi + margin)
-        G = T[prim.joint]
-        d = np.minimum(_sdf_local(prim, (pts - G[:3, 3]) @ G[:3, :3]), far)
+        d = primitive_distance(kinds[k], A[k], B[k], radii[k], Rs[k], T[joints[k]],
+                               np.ascontiguousarray(pts), far)
         grid.combine(sl, d, lambda a, b: _smin(a, b, body.blend))
     return contour(grid)
 
@@ -237,14 +228,7 @@ def skin_weights(body: Body, skeleton: Skeleton, pose: Pose, vertices: np.ndarra
     -------
     W : (n, J) float64, rows summing to 1
     """
-    D = primitive_distances(body, skeleton, pose, vertices)
-    J = skeleton.n_joints
-    per_joint = np.full((len(vertices), J), np.inf)
-    for k, prim in enumerate(body.primitives):
-        per_joint[:, prim.joint] = np.minimum(per_joint[:, prim.joint], D[:, k])
-    dmin = per_joint.min(axis=1, keepdims=True)
-    W = np.exp(-(per_joint - dmin) / body.weight_falloff)
-    if max_influences < J:
-        cut = np.partition(W, J - max_influences, axis=1)[:, J - max_influences][:, None]
-        W = np.where(W >= cut, W, 0.0)
-    return W / W.sum(axis=1, keepdims=True)
+    kinds, A, B, radii, Rs, joints = _packed(body)
+    return vertex_weights(kinds, A, B, radii, Rs, joints, skeleton.fk_pose(pose),
+                          np.ascontiguousarray(vertices, dtype=np.float64), skeleton.n_joints,
+                          float(body.weight_falloff), int(max_influences))

@@ -1,0 +1,70 @@
+"""The procedural body's compiled loops (data_synth/_kernels.py) against the numpy
+expressions they replaced, on every kind of primitive of a performer, posed."""
+
+import numpy as np
+import pytest
+
+from data_synth import make_performer
+from data_synth._kernels import BOX, CAPSULE, ELLIPSOID
+from data_synth.body import primitive_distances, skin_weights
+
+
+def _numpy_sdf(prim, q):
+    """The signed distance of points ``q (n, 3)`` in the primitive's joint frame, as numpy
+    computed it before the compiled loop."""
+    a = np.asarray(prim.a)
+    if prim.kind == CAPSULE:
+        ba = np.asarray(prim.b) - a
+        qa = q - a
+        h = np.clip(qa @ ba / max(ba @ ba, 1e-18), 0.0, 1.0)
+        return np.linalg.norm(qa - h[:, None] * ba, axis=1) - prim.radius
+    if prim.kind == ELLIPSOID:
+        r = np.asarray(prim.b)
+        p = q - a
+        k0 = np.linalg.norm(p / r, axis=1)
+        k1 = np.maximum(np.linalg.norm(p / (r * r), axis=1), 1e-12)
+        return k0 * (k0 - 1.0) / k1
+    p = np.abs((q - a) @ np.asarray(prim.rotation)) - np.asarray(prim.b)
+    outside = np.linalg.norm(np.maximum(p, 0.0), axis=1)
+    return outside + np.minimum(p.max(axis=1), 0.0) - prim.radius
+
+
+@pytest.fixture(scope="module")
+def posed():
+    perf = make_performer(1.7)
+    sk = perf.skeleton
+    rng = np.random.default_rng(3)
+    pose = sk.rest_pose()
+    pose = type(pose)(pose.root_translation, rng.normal(0, 0.3, pose.rotations.shape))
+    points = rng.normal(0, 0.4, (3000, 3)) + [0.0, 0.0, 1.0]
+    return perf, pose, points
+
+
+def test_primitive_distances_equal_numpys_to_rounding(posed):
+    perf, pose, points = posed
+    assert {p.kind for p in perf.body.primitives} == {CAPSULE, ELLIPSOID, BOX}
+    T = perf.skeleton.fk_pose(pose)
+    want = np.column_stack([_numpy_sdf(p, (points - T[p.joint][:3, 3]) @ T[p.joint][:3, :3])
+                            for p in perf.body.primitives])
+    got = primitive_distances(perf.body, perf.skeleton, pose, points)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-14)
+
+
+def test_skin_weights_are_the_largest_four_of_the_exponential_falloff(posed):
+    perf, pose, points = posed
+    body, sk = perf.body, perf.skeleton
+    D = primitive_distances(body, sk, pose, points)
+    per_joint = np.full((len(points), sk.n_joints), np.inf)
+    for k, prim in enumerate(body.primitives):
+        per_joint[:, prim.joint] = np.minimum(per_joint[:, prim.joint], D[:, k])
+    W = np.exp(-(per_joint - per_joint.min(axis=1, keepdims=True)) / body.weight_falloff)
+    for m in (1, 4, sk.n_joints):
+        got = skin_weights(body, sk, pose, points, max_influences=m)
+        want = W.copy()
+        if m < sk.n_joints:
+            cut = np.partition(want, sk.n_joints - m, axis=1)[:, sk.n_joints - m][:, None]
+            want = np.where(want >= cut, want, 0.0)
+        want /= want.sum(axis=1, keepdims=True)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-14)
+        assert ((got > 0).sum(axis=1) <= m).all()  # no ties among real distances
+        np.testing.assert_allclose(got.sum(axis=1), 1.0, rtol=0, atol=1e-12)
