@@ -20,8 +20,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["ball_nearest", "bridge_mask", "cell_corners", "chain_point_jacobian", "column_bins",
-           "crossing_cells", "edge_lengths", "faces_meeting_box", "faces_near_point",
+__all__ = ["ball_nearest", "box_mean", "bridge_mask", "cell_corners", "chain_point_jacobian",
+           "column_bins", "crossing_cells", "edge_lengths", "faces_meeting_box", "faces_near_point",
            "faces_touching", "fk_one", "ik_dls", "in_box", "kept_faces", "longest_edge_squared",
            "longest_sides", "min_segment_distance", "ray_winding", "rotvec_matrix", "row_argmax",
            "signed_volume", "skin_csr", "skin_dense"]
@@ -805,4 +805,22 @@ def ray_winding(V, F, start, faces, lo, cell, nx, ny, P):  # pragma: no cover - 
             if z > qz:
                 w += s0
         out[p] = w
+    return out
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def box_mean(image, f):  # pragma: no cover - compiled
+    """The mean of every ``f`` x ``f`` block of ``image (h, w, c) uint8``, rounded half up
+    in integers, ``(h // f, w // f, c) uint8``."""
+    h, w, c = image.shape[0] // f, image.shape[1] // f, image.shape[2]
+    out = np.empty((h, w, c), dtype=np.uint8)
+    n = f * f
+    for y in numba.prange(h):
+        for x in range(w):
+            for k in range(c):
+                total = 0
+                for i in range(f):
+                    for j in range(f):
+                        total += np.int64(image[y * f + i, x * f + j, k])
+                out[y, x, k] = (total + n // 2) // n
     return out

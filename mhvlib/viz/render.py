@@ -46,14 +46,18 @@ def add_shaded(pl, mesh, V: np.ndarray, F: np.ndarray, **kwargs):
     ``igl.per_vertex_normals`` of ``(V, F)`` (the faces' own orientation) instead of VTK's
     normals filter, which pyvista runs on every mesh it adds: a body's picture 117 -> 85 ms,
     the same to a mean of 0.02 of 255 per pixel.  Returns the actor."""
+    _set_normals(mesh, V, F)
+    actor = pl.add_mesh(mesh, smooth_shading=False, **kwargs)
+    actor.prop.interpolation = "gouraud"  # interpolates the given normals
+    return actor
+
+
+def _set_normals(mesh, V: np.ndarray, F: np.ndarray) -> None:
     import igl
 
     mesh.point_data["Normals"] = igl.per_vertex_normals(
         np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64))
     mesh.point_data.active_normals_name = "Normals"
-    actor = pl.add_mesh(mesh, smooth_shading=False, **kwargs)
-    actor.prop.interpolation = "gouraud"  # interpolates the given normals
-    return actor
 
 
 def place_camera(pl, lo: np.ndarray, hi: np.ndarray, view: Sequence[float]) -> None:
@@ -123,17 +127,16 @@ TITLE_SIZE = 7
 def downsample(image: np.ndarray, factor: int) -> np.ndarray:
     """The mean of every ``factor`` x ``factor`` block of an ``(h, w, c) uint8`` image, rounded
     to the nearest integer, ``(h // factor, w // factor, c) uint8``."""
+    from mhvlib._kernels import box_mean
+
     f = int(factor)
     if f == 1:
         return np.asarray(image)
-    h, w = image.shape[0] // f, image.shape[1] // f
-    kind = np.uint16 if f <= 16 else np.uint32  # f² · 255 fits
-    a = np.asarray(image)[:h * f, :w * f].astype(kind)
-    total = np.zeros((h, w) + a.shape[2:], dtype=kind)
-    for i in range(f):  # strided slices: a reduction over the block axes costs 7x more
-        for j in range(f):
-            total += a[i::f, j::f]
-    return ((total + (f * f) // 2) // (f * f)).astype(np.uint8)
+    a = np.asarray(image)
+    if a.dtype != np.uint8 or a.ndim != 3:
+        raise ParameterError(f"downsample needs an (h, w, c) uint8 image, got {a.dtype} "
+                             f"{a.shape}")
+    return box_mean(np.ascontiguousarray(a), f)  # a compiled pass: 6 ms -> well under 1
 
 
 class FrameRenderer:
@@ -183,6 +186,38 @@ class FrameRenderer:
         if self._pl is not None:
             self._pl.close()
             self._pl = None
+            self._bodies, self._extras, self._floor = [], [], (None, None)
+
+    def _show_body(self, k: int, V: np.ndarray, F: np.ndarray, rgb: np.ndarray,
+                   opacity: float) -> None:
+        """Body ``k`` of the picture: its actor kept from the last picture with the new mesh
+        handed to its mapper (pyvista's ``add_mesh`` builds a mapper, an actor and their
+        properties: about 5 ms a body), or added the first time."""
+        mesh = _polydata(V, F)
+        mesh.point_data["rgb"] = rgb
+        if k < len(self._bodies):
+            actor = self._bodies[k]
+            _set_normals(mesh, V, F)
+            actor.mapper.dataset = mesh
+            actor.prop.opacity = opacity
+            actor.visibility = True
+        else:
+            self._bodies.append(add_shaded(self._pl, mesh, V, F, scalars="rgb", rgb=True,
+                                           opacity=opacity, render=False))
+
+    def _show_floor(self, b: np.ndarray) -> None:
+        """A floor for scale under the box ``b (2, 3)``, kept while the box is the same (a
+        strip or an animation keeps one camera)."""
+        key = tuple(np.asarray(b, dtype=np.float64).ravel().tolist())
+        if self._floor[0] == key:
+            return
+        pv = _pv()
+        if self._floor[1] is not None:
+            self._pl.remove_actor(self._floor[1], render=False)
+        centre = b.mean(0)
+        floor = pv.Plane(center=(centre[0], centre[1], 0.0), direction=(0, 0, 1),
+                         i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
+        self._floor = (key, self._pl.add_mesh(floor, color="#e8e8e8", render=False))
 
     def render(
         self,
@@ -207,47 +242,46 @@ class FrameRenderer:
             self._pl = pv.Plotter(off_screen=True, window_size=self._window_size(), theme=theme)
             self._pl.set_background("white")
             self._rendered = False
+            self._bodies, self._extras, self._floor = [], [], (None, None)
         pl, s = self._pl, self.supersample
-        pl.clear_actors()
+        for actor in self._extras:  # last picture's skeletons, marks and caption
+            pl.remove_actor(actor, render=False)
+        self._extras = []
         idx = [min(int(i), len(v) - 1) for v, i in zip(videos, indices)]
         opacity = 0.45 if show_skeleton else 1.0
         for k, (v, i) in enumerate(zip(videos, idx)):
             f = v.frames[i]
             V = f.vertices  # read once (a lazy frame makes them)
-            mesh = _polydata(V, f.faces)
             if colour_by_bone:
-                mesh.point_data["rgb"] = bone_colours(f)
+                rgb = bone_colours(f)
             else:
-                colour = np.tile(np.array(pv.Color(PERFORMER_COLOURS[k % 4]).int_rgb, np.uint8),
-                                 (f.n_vertices, 1))
+                rgb = np.tile(np.array(pv.Color(PERFORMER_COLOURS[k % 4]).int_rgb, np.uint8),
+                              (f.n_vertices, 1))
                 if highlight is not None and highlight[k] is not None:
-                    colour[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
-                mesh.point_data["rgb"] = colour
-            add_shaded(pl, mesh, V, f.faces, scalars="rgb", rgb=True, opacity=opacity,
-                       render=False)
+                    rgb[np.asarray(highlight[k], bool)] = pv.Color(HIGHLIGHT).int_rgb
+            self._show_body(k, V, f.faces, rgb, opacity)
             if show_skeleton:
-                pl.add_mesh(skeleton_lines(v, i), color="black", line_width=3 * s,
-                            render=False)
-                pl.add_mesh(pv.PolyData(v.joint_positions()[i]), color="black",
-                            point_size=8 * s, render_points_as_spheres=True, style="points",
-                            render=False)
+                self._extras.append(pl.add_mesh(skeleton_lines(v, i), color="black",
+                                                line_width=3 * s, render=False))
+                self._extras.append(pl.add_mesh(
+                    pv.PolyData(v.joint_positions()[i]), color="black", point_size=8 * s,
+                    render_points_as_spheres=True, style="points", render=False))
+        for actor in self._bodies[len(videos):]:  # slots of a picture with more bodies
+            actor.visibility = False
         if marks is not None and len(marks):
-            pl.add_mesh(pv.PolyData(np.asarray(marks, dtype=np.float64).reshape(-1, 3)),
-                        color="red", point_size=9 * s, render_points_as_spheres=True,
-                        style="points", render=False)
+            self._extras.append(pl.add_mesh(
+                pv.PolyData(np.asarray(marks, dtype=np.float64).reshape(-1, 3)), color="red",
+                point_size=9 * s, render_points_as_spheres=True, style="points", render=False))
         b = _bounds(videos, [[i] for i in idx]) if bounds is None else np.asarray(bounds)
         place_camera(pl, b[0], b[1], view)
-        centre = b.mean(0)
-        # a floor for scale
-        floor = pv.Plane(center=(centre[0], centre[1], 0.0), direction=(0, 0, 1),
-                         i_size=(b[1, 0] - b[0, 0]) + 1.0, j_size=(b[1, 1] - b[0, 1]) + 1.0)
-        pl.add_mesh(floor, color="#e8e8e8", render=False)
+        self._show_floor(b)
         if title:
             # a text actor, its size in pixels whatever the window's (a corner annotation
             # scales with the window: its text would grow in a supersampled one)
             height = self._window_size()[1]
-            pl.add_text(title, font_size=TITLE_SIZE * s, color="black", render=False,
-                        position=(4 * s, height - (4 + 2 * TITLE_SIZE) * s))
+            self._extras.append(pl.add_text(title, font_size=TITLE_SIZE * s, color="black",
+                                            render=False,
+                                            position=(4 * s, height - (4 + 2 * TITLE_SIZE) * s)))
         if self._rendered:  # a window's first screenshot renders it, later ones do not
             pl.render()
         self._rendered = True

@@ -228,6 +228,24 @@ def test_a_kept_window_renders_each_picture_anew_and_as_a_new_window_would(hands
     assert np.abs(alone.astype(int) - later).mean() < 0.5
 
 
+def test_a_kept_windows_bodies_skeletons_and_marks_do_not_outlive_their_picture(handshake_low):
+    """The window keeps each body's actor and hands it the next mesh: after pictures of two
+    bodies with skeletons and marks, a picture of one body alone is a new window's (the
+    second body hidden, the skeleton and the marks gone), and two bodies again are too."""
+    from mhvlib.viz import FrameRenderer
+
+    a, b = handshake_low.a, handshake_low.b
+    with FrameRenderer((120, 100)) as window:
+        window.render([a, b], [3, 3], show_skeleton=True, marks=a.frames[3].vertices[:5])
+        one = window.render([a], [5], title="one")
+        two = window.render([a, b], [7, 7], title="two")
+        assert len(window._bodies) == 2
+    for got, videos, idx, title in ((one, [a], [5], "one"), (two, [a, b], [7, 7], "two")):
+        alone = render_frames(videos, idx, size=(120, 100), title=title)
+        assert np.abs(alone.astype(int) - got).mean() < 0.05
+        assert (np.abs(alone.astype(int) - got).max(axis=2) > 0).mean() < 0.002
+
+
 def test_strips_and_pictures_drawn_in_one_kept_window_of_changing_size(handshake_low):
     """A caller's window (``window=``, as mhv reproduce passes one) is resized for each use,
     left open, and draws what new windows draw."""
