@@ -769,14 +769,16 @@ def _edge_side(V, u, v, qx, qy):  # pragma: no cover - compiled
 
 @_jit
 def ray_winding(V, F, start, faces, lo, cell, nx, ny, P):  # pragma: no cover - compiled
-    """The winding number of a closed, consistently oriented triangle mesh around every
-    point of ``P (k, 3)``, ``(k,) int64``: the signed count of its faces that the ray from
-    the point up the z axis crosses (+1 where a face's normal points up), over the faces of
-    the point's column (:func:`column_bins`).  Exact, whatever the mesh's
-    self-intersections, for points off the surface: each edge's side test is made the
-    same way for both of its faces (:func:`_edge_side`), so a ray through an edge or a
-    vertex is counted once."""
-    out = np.zeros(P.shape[0], dtype=np.int64)
+    """The signed counts of the faces of a triangle mesh that the rays from every point of
+    ``P (k, 3)`` up and down the z axis cross, ``(k,) int64`` each: ``up`` (+1 for a face
+    whose normal points up) and ``down`` (+1 for a face whose normal points down), over the
+    faces of the point's column (:func:`column_bins`).  For a closed, consistently oriented
+    mesh both are its winding number around the point, exactly, whatever its
+    self-intersections, for points off the surface: each edge's side test is made the same
+    way for both of its faces (:func:`_edge_side`), so a ray through an edge or a vertex is
+    counted once.  Where they differ, the mesh has a hole on one of the two rays."""
+    up = np.zeros(P.shape[0], dtype=np.int64)
+    down = np.zeros(P.shape[0], dtype=np.int64)
     for p in range(P.shape[0]):
         qx, qy, qz = P[p, 0], P[p, 1], P[p, 2]
         fi = (qx - lo[0]) / cell
@@ -784,7 +786,8 @@ def ray_winding(V, F, start, faces, lo, cell, nx, ny, P):  # pragma: no cover - 
         if not (fi >= 0.0 and fj >= 0.0 and fi < nx and fj < ny):
             continue  # outside every face's xy box (NaN too)
         c = int(fi) * ny + int(fj)
-        w = 0
+        w_up = 0
+        w_down = 0
         for k in range(start[c], start[c + 1]):
             f = faces[k]
             a, b, d = F[f, 0], F[f, 1], F[f, 2]
@@ -803,9 +806,12 @@ def ray_winding(V, F, start, faces, lo, cell, nx, ny, P):  # pragma: no cover - 
             else:
                 z = (V[a, 2] + V[b, 2] + V[d, 2]) / 3.0
             if z > qz:
-                w += s0
-        out[p] = w
-    return out
+                w_up += s0
+            elif z < qz:
+                w_down -= s0
+        up[p] = w_up
+        down[p] = w_down
+    return up, down
 
 
 @numba.njit(cache=True, nogil=True, parallel=True)

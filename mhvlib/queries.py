@@ -26,11 +26,56 @@ from scipy.spatial import cKDTree
 
 from mhvlib._arrays import bounds
 from mhvlib._checks import float_array, int_array
-from mhvlib._kernels import column_bins, faces_touching, in_box, ray_winding, signed_volume
+from mhvlib._kernels import (
+    column_bins,
+    faces_meeting_box,
+    faces_touching,
+    in_box,
+    ray_winding,
+    signed_volume,
+)
 from mhvlib.errors import GeometryError, ParameterError
 from mhvlib.meshing import closed_and_oriented, longest_edge, vertex_components
 
-__all__ = ["MeshQuery", "QueryCache", "orientation"]
+__all__ = ["MeshQuery", "QueryCache", "column_grid", "orientation", "ray_winding_numbers"]
+
+
+def column_grid(vertices: np.ndarray, faces: np.ndarray, lo: np.ndarray, hi: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, int]:
+    """The faces over each cell of a square grid on the xy box ``[lo, hi]`` (``(2,)`` each),
+    about four faces' boxes a cell (:func:`mhvlib._kernels.column_bins`): ``(start, faces,
+    lo, cell, nx, ny)``, the arguments of :func:`mhvlib._kernels.ray_winding` after the
+    mesh, for points in that box.  Only the faces whose xy box meets it are binned."""
+    V = np.ascontiguousarray(vertices, dtype=np.float64)
+    F = np.ascontiguousarray(faces, dtype=np.int64)
+    lo = np.asarray(lo, dtype=np.float64)
+    extent = np.maximum(np.asarray(hi, dtype=np.float64) - lo, 1e-9)
+    inf = np.array([np.inf])
+    over = np.flatnonzero(faces_meeting_box(V, F, np.concatenate([lo, -inf]),
+                                            np.concatenate([lo + extent, inf])))
+    cell = float(np.sqrt(4.0 * extent[0] * extent[1] / max(len(over), 1)))
+    cell = max(cell, float(extent.max()) / 4096)  # a mesh seen edge on: a few thousand
+    nx, ny = (int(e / cell) + 1 for e in extent)
+    start, binned = column_bins(V, F[over], lo, cell, nx, ny)
+    return start, over[binned], lo, cell, nx, ny
+
+
+def ray_winding_numbers(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """The signed counts of a mesh's faces crossed by the rays up and down the z axis from
+    every point, ``(k,) int64`` each (:func:`mhvlib._kernels.ray_winding`): both the
+    winding number, exactly, for a closed, consistently oriented mesh; where they differ,
+    the mesh has a hole on one of the two rays.  Only the faces over the points' xy box
+    are read (a compiled pass picks them; for one set of points, cheaper than a search
+    tree of the whole mesh)."""
+    P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
+    if not len(P):
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    V = np.ascontiguousarray(vertices, dtype=np.float64)
+    F = np.ascontiguousarray(faces, dtype=np.int64)
+    lo, hi = bounds(P[:, :2])
+    start, binned, lo, cell, nx, ny = column_grid(V, F, lo, hi)
+    return ray_winding(V, F, start, binned, lo, cell, nx, ny, P)
 
 
 def orientation(vertices: np.ndarray, faces: np.ndarray) -> float:
@@ -149,16 +194,10 @@ class MeshQuery:
 
     @cached_property
     def columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, int, int]:
-        """The faces over each cell of a square grid on the xy-plane of the mesh's box
-        (:func:`mhvlib._kernels.column_bins`), about four faces' boxes a cell:
-        ``(start, faces, lo, cell, nx, ny)``."""
-        lo, hi = (b[:2] for b in self.box)
-        extent = np.maximum(hi - lo, 1e-9)
-        cell = float(np.sqrt(4.0 * extent[0] * extent[1] / len(self.faces)))
-        cell = max(cell, float(extent.max()) / 4096)  # a mesh seen edge on: a few thousand
-        nx, ny = (int(e / cell) + 1 for e in extent)
-        start, faces = column_bins(self.vertices, self.faces, lo, cell, nx, ny)
-        return start, faces, lo, cell, nx, ny
+        """The mesh's faces binned in columns over its xy box (:func:`column_bins`), built on
+        first use and kept: ``(start, faces, lo, cell, nx, ny)``."""
+        lo, hi = self.box
+        return column_grid(self.vertices, self.faces, lo[:2], hi[:2])
 
     def winding_numbers(self, points: np.ndarray) -> np.ndarray:
         """The winding number of the surface around every point, ``(k,) float64`` (positive
@@ -181,7 +220,7 @@ class MeshQuery:
         if self.oriented_closed:
             start, faces, lo, cell, nx, ny = self.columns
             return ray_winding(self.vertices, self.faces, start, faces, lo, cell, nx, ny,
-                               P).astype(np.float64)
+                               P)[0].astype(np.float64)
         return np.asarray(self.winding.winding_number(P), dtype=np.float64)
 
     def inside(self, points: np.ndarray) -> np.ndarray:

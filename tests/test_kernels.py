@@ -348,9 +348,11 @@ def test_column_bins_hold_every_face_whose_xy_box_meets_the_cell():
 
 
 def test_ray_winding_counts_a_cube_through_its_own_vertices_and_edges():
-    """The unit cube (12 triangles, outward): 1 inside, 0 outside, 0 beside its columns, for
-    points straight under its vertices, its edges' midpoints and its diagonals' midpoints
-    (rays through a vertex or an edge: counted once), and -1 with every face reversed."""
+    """The unit cube (12 triangles, outward): 1 inside, 0 outside, 0 beside its columns,
+    counted up and down, for points straight under and over its vertices, its edges'
+    midpoints and its diagonals' midpoints (rays through a vertex or an edge: counted
+    once), and -1 with every face reversed; with its top removed (a hole over the
+    points), the ray up misses and the ray down still counts."""
     V = np.array([[x, y, z] for x in (0.0, 1.0) for y in (0.0, 1.0) for z in (0.0, 1.0)])
     F = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
                   [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
@@ -358,12 +360,20 @@ def test_ray_winding_counts_a_cube_through_its_own_vertices_and_edges():
     start, faces = K.column_bins(V, F, np.zeros(2), 0.5, 2, 2)
     xy = np.array([[x, y] for x in (0.0, 0.5, 1.0) for y in (0.0, 0.5, 1.0)]
                   + [[0.25, 0.25], [0.3, 0.7], [2.0, 0.5], [-0.1, 0.5]])
-    for z, want_inside in ((0.5, 1), (-0.5, 0), (1.5, 0)):
+    # on the box's side walls (x or y at 0 or 1) a point is on the surface: either side
+    interior = (xy > 0).all(1) & (xy < 1).all(1)
+    beside = ((xy < 0) | (xy > 1)).any(1)
+    for z, want in ((0.5, 1), (-0.5, 0), (1.5, 0)):
         P = np.column_stack([xy, np.full(len(xy), z)])
-        w = K.ray_winding(V, F, start, faces, np.zeros(2), 0.5, 2, 2, P)
-        # on the box's side walls (x or y at 0 or 1) a point is on the surface: either side
-        interior = (xy > 0).all(1) & (xy < 1).all(1)
-        assert (w[interior] == want_inside).all()
-        assert (w[~interior & ((xy < 0) | (xy > 1)).any(1)] == 0).all()
-        w_rev = K.ray_winding(V, F[:, ::-1].copy(), start, faces, np.zeros(2), 0.5, 2, 2, P)
-        np.testing.assert_array_equal(w_rev, -w)
+        up, down = K.ray_winding(V, F, start, faces, np.zeros(2), 0.5, 2, 2, P)
+        for w in (up, down):
+            assert (w[interior] == want).all() and (w[beside] == 0).all()
+        rev = K.ray_winding(V, F[:, ::-1].copy(), start, faces, np.zeros(2), 0.5, 2, 2, P)
+        np.testing.assert_array_equal(rev[0], -up)
+        np.testing.assert_array_equal(rev[1], -down)
+    top = np.flatnonzero((V[F, 2] == 1.0).all(axis=1))  # the two faces at z = 1
+    open_box = np.delete(F, top, axis=0)
+    start, faces = K.column_bins(V, open_box, np.zeros(2), 0.5, 2, 2)
+    P = np.column_stack([xy, np.full(len(xy), 0.5)])
+    up, down = K.ray_winding(V, open_box, start, faces, np.zeros(2), 0.5, 2, 2, P)
+    assert (up[interior] == 0).all() and (down[interior] == 1).all()

@@ -5,12 +5,12 @@ hands (a fingertip past the other palm), or a hand and the partner's body (a
 low shake in front of a thigh), may still pass into the other mesh.  After
 surface generation, every output frame is checked (:func:`pushes`): the
 vertices of each performer that IK can move (the ``l_main`` chain and
-everything below it) are tested against the other's mesh near them by
-libigl on the patch of the partner's surface within ``reach`` of them: inside
-where the patch's winding number is positive (it jumps by one across a closed
-surface, so near the patch its sign is the whole mesh's: checked against the
-whole mesh's in the tests), how deep and which way out by the patch's closest
-point.  A patch is small, so this costs a few milliseconds a frame.  The
+everything below it) within ``reach`` of the other's mesh are tested against it:
+inside where the whole mesh's winding number, counted exactly along rays up and
+down from the vertex (:func:`mhvlib.queries.ray_winding_numbers`), is positive
+(where the two rays disagree the mesh has a hole and the winding number of its
+patch within ``reach`` decides), how deep and which way out by the patch's
+closest point.  This costs a few milliseconds a frame.  The
 deepest one inside says how far, and which way, the contact target must move
 for that vertex to leave:
 
@@ -46,7 +46,7 @@ import numpy as np
 
 from mhvlib._arrays import bounds
 from mhvlib.errors import ParameterError
-from mhvlib.queries import orientation
+from mhvlib.queries import orientation, ray_winding_numbers
 from mhvlib.skeleton import Skeleton
 from mhvlib.video import Frame
 
@@ -56,16 +56,22 @@ __all__ = ["NORMAL_ANGLE_DEG", "WALK_M", "Push", "clear_frames", "closest_approa
 
 def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
                   ) -> tuple[np.ndarray, np.ndarray]:
-    """Which points are inside a closed mesh, judged on its surface patch near them.
+    """Which points are inside a closed mesh, and the mesh's surface patch near them.
 
     The patch is the mesh's faces with a vertex within ``reach`` of the points' bounding
     box, and the faces with a side longer than ``reach`` that meet that box (a coarse
-    mesh's large triangles, which have no vertex near most of their points); a point
+    mesh's large triangles, which have no vertex near most of their points).  A point
     within ``reach`` of a mesh vertex, or of a point of such a large face (sampled at most
-    ``reach / 2`` apart), is inside where the patch's winding number is positive (it
-    jumps by one across the surface); a point farther away counts as outside (a deeper
-    penetration is not resolved by clearance; the report measures it).  On a mesh of
-    faces no larger than ``reach`` (a captured body) the samples are its vertices.
+    ``reach / 2`` apart), is inside where the mesh's winding number is positive: the
+    signed count of its faces crossed by the ray up the z axis, when the ray down counts
+    the same (always, on a closed, consistently oriented mesh: exact, whatever its
+    self-intersections, :func:`mhvlib.queries.ray_winding_numbers`), else the patch's
+    winding number (libigl's fast winding number: a mesh with a hole on one of the rays).
+    A point farther away counts as outside (a deeper penetration is not resolved by
+    clearance; the report measures it).  On a mesh of faces no larger than ``reach`` (a
+    captured body) the samples are its vertices.  The patch's winding number decided
+    every point before (about 2 ms a call, 4x the rays): the same answers off the
+    surface; a point on it is either side.
 
     Parameters
     ----------
@@ -119,8 +125,15 @@ def _points_inside(points: np.ndarray, V: np.ndarray, F: np.ndarray, reach: floa
     if large.any():
         keep |= large & faces_meeting_box(V, F, lo, hi)
     patch = F[keep]
-    w = igl.fast_winding_number(V, patch, points[near]) * orientation(V, F)
-    inside[near] = w > 0
+    P = points[near]
+    # the rays up and down count the whole mesh's winding number exactly when it is closed
+    # (and agree); where they differ a ray passes a hole: the patch's winding number decides
+    up, down = ray_winding_numbers(V, F, P)
+    w = up.astype(np.float64)
+    holed = up != down
+    if holed.any():
+        w[holed] = igl.fast_winding_number(V, patch, P[holed])
+    inside[near] = w * orientation(V, F) > 0
     return inside, patch
 
 

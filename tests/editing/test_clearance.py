@@ -147,7 +147,9 @@ def test_fingers_caught_either_side_separate_along_the_normal():
                                        normal=np.array([0.0, 0.0, 1.0]))
     assert depth <= 1e-3 and penetration(out[0][0].frame, out[1][0].frame)[0] <= 1e-3
     lift = targets[1] - targets[0]
-    assert 0.008 <= lift[2] <= 0.0115  # up out of the plate, just clear of its top
+    # up out of the plate, clear of its top to the tolerance: the 8 mm overlap less 1 mm
+    # (which round takes it depends on the plate's vertices lying on the fingers' sides)
+    assert 0.007 - 1e-9 <= lift[2] <= 0.0115
     _, _, stuck = clear_frames(made, [np.zeros(3), np.zeros(3)],
                                lambda k, f: (_all(f), _all(f)), redo, iterations=12)
     assert stuck > 1e-3  # along each way out, the fingers only swap sides
