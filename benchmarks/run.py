@@ -23,7 +23,7 @@ import platform
 import resource
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +41,23 @@ def median_time(f: Callable[[], object], repeat: int = 5, warmup: int = 1) -> fl
         f()
         times.append(time.perf_counter() - t)
     return float(np.median(times))
+
+
+def alternated_medians(fs: Sequence[Callable[[], object]], repeat: int = 5, warmup: int = 1
+                       ) -> list[float]:
+    """Median wall times of each of ``fs``, run in turn ``repeat`` times (after ``warmup``
+    rounds), seconds: a ratio between two of them is of runs minutes apart at most, where
+    this shared machine's speed drifts by a third within an hour."""
+    for _ in range(warmup):
+        for f in fs:
+            f()
+    times: list[list[float]] = [[] for _ in fs]
+    for _ in range(repeat):
+        for f, t in zip(fs, times):
+            t0 = time.perf_counter()
+            f()
+            t.append(time.perf_counter() - t0)
+    return [float(np.median(t)) for t in times]
 
 
 def row(name: str, seconds: float, ratio: float | None = None, target: str = "",
@@ -75,8 +92,8 @@ def bench_skinning(n: int, repeat: int) -> None:
     nbytes = V.nbytes + W.data.nbytes + W.indices.nbytes
     src = np.ones(nbytes // 8)
     dst = np.empty_like(src)
-    floor = median_time(lambda: np.copyto(dst, src), repeat)
-    t_sparse = median_time(lambda: skin(V, W, M), repeat)
+    floor, t_sparse = alternated_medians([lambda: np.copyto(dst, src), lambda: skin(V, W, M)],
+                                         3 * repeat)
     t_dense = median_time(lambda: skin(V, W.toarray(), M), repeat) if n <= 200_000 else np.nan
     product = median_time(lambda: W @ M[:, :3, :].reshape(J, 12), repeat)
     row(f"skinning {n // 1000}k vertices, 4 influences (sparse)", t_sparse, t_sparse / floor,
@@ -217,38 +234,35 @@ def bench_edit(quick: bool, repeat: int) -> float:
     def run():
         return edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0], sc.interests[1])
 
+    from mhvlib.editing.result import FACING, physical_params
+    from mhvlib.metrics import edit_report
+
+    # the physical edit (docs/method.md §5.5-5.6): the same edit with hands moved out of each
+    # other, as plans and `mhv edit` run it; then with the palms turned to face as well
+    def physical(params):
+        return lambda: edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0],
+                                 sc.interests[1], params=params)
+
     r = run()
-    t_edit = median_time(run, max(1, repeat // 2), warmup=0)
+    t_edit, t_clear, t_face = alternated_medians(
+        [run, physical(physical_params()), physical(physical_params(facing=FACING))],
+        max(1, repeat // 2))  # in turn: the ratios are of runs seconds apart
     stages = ", ".join(f"{k} {v:.2f}" for k, v in r.runtime_s.items() if k != "total")
     nv = int(np.mean(sc.a.vertex_counts()))
     row(f"edit_pair handshake, res {res:g} ({nv // 1000}k vertices)", t_edit, None, "<= 0.5 s",
         t_edit <= 0.5, f"stages (s): {stages}")
 
     # the report: surface gaps, penetration and contact areas of the edit and both baselines
-    from mhvlib.metrics import edit_report
-
     t_report = median_time(lambda: edit_report(r), 1, warmup=0)
     row("edit_report of that edit (the report's queries)", t_report, None, "", None,
         "surface gap, penetration, contact area; search trees kept per frame")
     per_frame = t_edit / len(r.a)
-
-    # the physical edit (docs/method.md §5.5-5.6): the same edit with hands moved out of each
-    # other, as plans and `mhv edit` run it; then with the palms turned to face as well
-    from mhvlib.editing.result import FACING, physical_params
-
-    def physical(params):
-        return lambda: edit_pair(sc.a, sc.b, sc.commands, sc.disc_counts, sc.interests[0],
-                                 sc.interests[1], params=params)
-
-    t_clear = median_time(physical(physical_params()), max(1, repeat // 2), warmup=0)
     row("edit_pair handshake with clearance", t_clear, t_clear / t_edit,
         "<= 1.3x without", t_clear / t_edit <= 1.3,
-        "ratio: time of the plans' and mhv edit's default / the paper's edit")
-    t_face = median_time(physical(physical_params(facing=FACING)), max(1, repeat // 2),
-                         warmup=0)
+        "ratio: time of the plans' and mhv edit's default / the paper's edit, run in turn")
     row("edit_pair handshake with clearance and facing", t_face, t_face / t_edit,
         "<= 1.3x without", t_face / t_edit <= 1.3,
-        "ratio: with facing contact asked for (--facing 10) / the paper's edit")
+        "ratio: with facing contact asked for (--facing 10) / the paper's edit, run in turn")
 
     # 5 interactive update: N_2 changes -> motion + surface of segment 2
     ed = Editor.from_videos(sc.videos, sc.interests)
