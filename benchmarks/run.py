@@ -364,21 +364,26 @@ def bench_group(quick: bool, repeat: int) -> None:
         f"pairwise edits {t_pairs:.2f} s; high five + hand on shoulder")
 
 
-def bench_reproduce() -> None:
-    """``mhv reproduce all`` from the command line, as a user runs it (figures, report)."""
+def bench_reproduce(runs: int = 3) -> None:
+    """``mhv reproduce all`` from the command line, as a user runs it (figures, report): the
+    median of ``runs`` runs (one run of 20 s on this shared machine was 0.8-1.2x the next)."""
     import os
     import subprocess
     import sys
     import tempfile
 
     env = {"VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow", "MPLBACKEND": "Agg", **os.environ}
-    with tempfile.TemporaryDirectory() as out:
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "mhvlib.cli", "reproduce", "all", "--out", out],
-                       check=True, capture_output=True, env=env)
-        t = time.perf_counter() - t0
+    times = []
+    for _ in range(runs):
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "mhvlib.cli", "reproduce", "all", "--out", out],
+                           check=True, capture_output=True, env=env)
+            times.append(time.perf_counter() - t0)
+    t = float(np.median(times))
     row("mhv reproduce all (wall time)", t, None, "<= 15 s", t <= 15,
-        "both paper experiments: capture, edit, report, figures, GIF, GLB, MP4")
+        f"both paper experiments: capture, edit, report, figures, GIF, GLB, MP4; median of "
+        f"{runs} runs ({', '.join(f'{x:.1f}' for x in times)} s)")
 
 
 def bench_browser() -> None:
