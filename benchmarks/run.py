@@ -92,8 +92,8 @@ def bench_skinning(n: int, repeat: int) -> None:
     nbytes = V.nbytes + W.data.nbytes + W.indices.nbytes
     src = np.ones(nbytes // 8)
     dst = np.empty_like(src)
-    floor, t_sparse = alternated_medians([lambda: np.copyto(dst, src), lambda: skin(V, W, M)],
-                                         3 * repeat)
+    floor = median_time(lambda: np.copyto(dst, src), repeat)  # warm: its bytes stay in cache
+    t_sparse = median_time(lambda: skin(V, W, M), repeat)
     t_dense = median_time(lambda: skin(V, W.toarray(), M), repeat) if n <= 200_000 else np.nan
     product = median_time(lambda: W @ M[:, :3, :].reshape(J, 12), repeat)
     row(f"skinning {n // 1000}k vertices, 4 influences (sparse)", t_sparse, t_sparse / floor,
