@@ -20,6 +20,7 @@ import numpy as np
 
 from data_synth._kernels import BOX, CAPSULE, ELLIPSOID, primitive_distance, vertex_weights
 from data_synth.anthropometry import ARM_ABDUCTION, WINTER, rest_joint_positions
+from mhvlib.errors import ParameterError
 from mhvlib.meshing import Grid, contour
 from mhvlib.skeleton import Pose, Skeleton
 
@@ -228,6 +229,8 @@ def skin_weights(body: Body, skeleton: Skeleton, pose: Pose, vertices: np.ndarra
     -------
     W : (n, J) float64, rows summing to 1
     """
+    if int(max_influences) < 1:
+        raise ParameterError(f"max_influences must be at least 1, got {max_influences!r}")
     kinds, A, B, radii, Rs, joints = _packed(body)
     return vertex_weights(kinds, A, B, radii, Rs, joints, skeleton.fk_pose(pose),
                           np.ascontiguousarray(vertices, dtype=np.float64), skeleton.n_joints,

@@ -68,3 +68,11 @@ def test_skin_weights_are_the_largest_four_of_the_exponential_falloff(posed):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-14)
         assert ((got > 0).sum(axis=1) <= m).all()  # no ties among real distances
         np.testing.assert_allclose(got.sum(axis=1), 1.0, rtol=0, atol=1e-12)
+
+
+def test_skin_weights_need_an_influence(posed):
+    from mhvlib.errors import ParameterError
+
+    perf, pose, points = posed
+    with pytest.raises(ParameterError, match="max_influences"):
+        skin_weights(perf.body, perf.skeleton, pose, points[:5], max_influences=0)
