@@ -18,7 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from data_synth._kernels import BOX, CAPSULE, ELLIPSOID, primitive_distance, vertex_weights
+from data_synth._kernels import (
+    BOX,
+    CAPSULE,
+    ELLIPSOID,
+    primitive_distance,
+    smooth_union_block,
+    vertex_weights,
+)
 from data_synth.anthropometry import ARM_ABDUCTION, WINTER, rest_joint_positions
 from mhvlib.errors import ParameterError
 from mhvlib.meshing import Grid, contour
@@ -167,11 +174,6 @@ def primitive_distances(
     return out
 
 
-def _smin(a: np.ndarray, b: np.ndarray, k: float) -> np.ndarray:
-    h = np.maximum(k - np.abs(a - b), 0.0) / k
-    return np.minimum(a, b) - h * h * k * 0.25
-
-
 def mesh_body(
     body: Body, skeleton: Skeleton, pose: Pose, spacing: float, offset: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -209,11 +211,10 @@ def mesh_body(
     far = 4.0 * margin
     grid = Grid(lo, hi, spacing, far, offset)
     kinds, A, B, radii, Rs, joints = _packed(body)
-    for k, (blo, bhi) in enumerate(boxes):
-        sl, pts = grid.block(blo - margin, bhi + margin)
-        d = primitive_distance(kinds[k], A[k], B[k], radii[k], Rs[k], T[joints[k]],
-                               np.ascontiguousarray(pts), far)
-        grid.combine(sl, d, lambda a, b: _smin(a, b, body.blend))
+    for k, (blo, bhi) in enumerate(boxes):  # each primitive smoothly united on its block
+        i0, i1 = grid.index_box(blo - margin, bhi + margin)
+        smooth_union_block(grid.S, i0, i1, grid.origin, grid.spacing, kinds[k], A[k], B[k],
+                           radii[k], Rs[k], T[joints[k]], far, float(body.blend))
     return contour(grid)
 
 

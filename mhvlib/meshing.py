@@ -30,9 +30,16 @@ class Grid:
 
     def block(self, lo: np.ndarray, hi: np.ndarray) -> tuple[tuple[slice, ...], np.ndarray]:
         """Slices of the grid points within ``[lo, hi]`` and their positions ``(k, 3)``."""
-        i0 = np.maximum(np.floor((lo - self.origin) / self.spacing).astype(int), 0)
-        i1 = np.minimum(np.ceil((hi - self.origin) / self.spacing).astype(int) + 1, self.shape)
+        i0, i1 = self.index_box(lo, hi)
         return tuple(slice(i0[d], i1[d]) for d in range(3)), self._points(i0, i1)
+
+    def index_box(self, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The grid indices ``i0 <= index < i1`` (``(3,) int64`` each) of :meth:`block`'s
+        points: point ``(i, j, k)`` is at ``origin + spacing * (i, j, k)``."""
+        i0 = np.maximum(np.floor((lo - self.origin) / self.spacing).astype(np.int64), 0)
+        i1 = np.minimum(np.ceil((hi - self.origin) / self.spacing).astype(np.int64) + 1,
+                        self.shape)
+        return i0, i1.astype(np.int64)
 
     def points(self) -> np.ndarray:
         """Every grid point's position, ``(prod(shape), 3)``, in ``S.ravel()``'s order (the

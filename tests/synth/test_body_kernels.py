@@ -76,3 +76,35 @@ def test_skin_weights_need_an_influence(posed):
     perf, pose, points = posed
     with pytest.raises(ParameterError, match="max_influences"):
         skin_weights(perf.body, perf.skeleton, pose, points[:5], max_influences=0)
+
+
+def test_smooth_union_blocks_are_numpys_to_the_bit(posed):
+    """Each primitive blended into the grid in place on its block equals the numpy
+    expression it replaced: the block's points, their distances, then the smooth minimum."""
+    from data_synth._kernels import primitive_distance, smooth_union_block
+    from data_synth.body import _packed
+    from mhvlib.meshing import Grid
+
+    perf, pose, _ = posed
+    T = perf.skeleton.fk_pose(pose)
+    kinds, A, B, radii, Rs, joints = _packed(perf.body)
+    blend, far = float(perf.body.blend), 0.1
+    lo, hi = np.array([-0.4, -0.4, 0.6]), np.array([0.4, 0.4, 1.6])
+    mine = Grid(lo, hi, 0.02, far, np.array([0.3, 0.6, 0.1]))
+    ref = Grid(lo, hi, 0.02, far, np.array([0.3, 0.6, 0.1]))
+    for k in range(len(kinds)):
+        blo = T[joints[k]][:3, 3] - 0.15
+        bhi = T[joints[k]][:3, 3] + 0.15
+        i0, i1 = mine.index_box(blo, bhi)
+        smooth_union_block(mine.S, i0, i1, mine.origin, mine.spacing, kinds[k], A[k], B[k],
+                           radii[k], Rs[k], T[joints[k]], far, blend)
+        sl, pts = ref.block(blo, bhi)
+        d = primitive_distance(kinds[k], A[k], B[k], radii[k], Rs[k], T[joints[k]], pts, far)
+
+        def smin(a, b):
+            h = np.maximum(blend - np.abs(a - b), 0.0) / blend
+            return np.minimum(a, b) - h * h * blend * 0.25
+
+        ref.combine(sl, d, smin)
+    assert (mine.S < far).sum() > 1000  # the blocks met the body
+    np.testing.assert_array_equal(mine.S, ref.S)
