@@ -21,10 +21,10 @@ import numba
 import numpy as np
 
 __all__ = ["ball_nearest", "box_mean", "bridge_mask", "cell_corners", "chain_point_jacobian",
-           "column_bins", "crossing_cells", "edge_lengths", "faces_meeting_box", "faces_near_point",
-           "faces_touching", "fk_one", "ik_dls", "in_box", "kept_faces", "longest_edge_squared",
-           "longest_sides", "min_segment_distance", "ray_winding", "rotvec_matrix", "row_argmax",
-           "signed_volume", "skin_csr", "skin_dense"]
+           "column_bins", "crossing_cells", "dense_order", "edge_lengths", "faces_meeting_box",
+           "faces_near_point", "faces_touching", "fk_one", "ik_dls", "in_box", "kept_faces",
+           "longest_edge_squared", "longest_sides", "min_segment_distance", "ray_winding",
+           "rotvec_matrix", "row_argmax", "signed_volume", "skin_csr", "skin_dense"]
 
 _jit = numba.njit(cache=True, nogil=True, fastmath=False)
 
@@ -829,4 +829,28 @@ def box_mean(image, f):  # pragma: no cover - compiled
                     for j in range(f):
                         total += np.int64(image[y * f + i, x * f + j, k])
                 out[y, x, k] = (total + n // 2) // n
+    return out
+
+
+@_jit
+def dense_order(mask, nx, ny):  # pragma: no cover - compiled
+    """The cells set in ``mask (cx, cy, cz) bool`` as indices ``x + nx (y + ny z)`` into a
+    grid of ``nx`` x ``ny`` x ... points, ``(k,) int64``, ascending: libigl's dense
+    marching-cubes order, x fastest (what ``np.nonzero`` and a sort gave, without the
+    sort)."""
+    cx, cy, cz = mask.shape
+    k = 0
+    for z in range(cz):
+        for y in range(cy):
+            for x in range(cx):
+                if mask[x, y, z]:
+                    k += 1
+    out = np.empty(k, dtype=np.int64)
+    k = 0
+    for z in range(cz):
+        for y in range(cy):
+            for x in range(cx):
+                if mask[x, y, z]:
+                    out[k] = x + nx * (y + ny * z)
+                    k += 1
     return out

@@ -79,14 +79,13 @@ def contour(grid: Grid, level: float = 0.0, orient: bool = True
     """
     import igl
 
-    from mhvlib._kernels import cell_corners, crossing_cells
+    from mhvlib._kernels import cell_corners, crossing_cells, dense_order
 
     S = np.ascontiguousarray(grid.S, dtype=np.float64)
     if S.ndim != 3 or min(S.shape) < 2:
         return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
     nx, ny = S.shape[:2]
-    x, y, z = np.nonzero(crossing_cells(S, float(level)))
-    base = np.sort(x + nx * (y + ny * z))  # libigl's dense order: x fastest
+    base = dense_order(crossing_cells(S, float(level)), nx, ny)  # libigl's order: x fastest
     if not len(base):
         return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
     values, GV, GI = cell_corners(base, S, float(level),

@@ -377,3 +377,12 @@ def test_ray_winding_counts_a_cube_through_its_own_vertices_and_edges():
     P = np.column_stack([xy, np.full(len(xy), 0.5)])
     up, down = K.ray_winding(V, open_box, start, faces, np.zeros(2), 0.5, 2, 2, P)
     assert (up[interior] == 0).all() and (down[interior] == 1).all()
+
+
+def test_dense_order_is_nonzero_sorted_in_the_x_fastest_order():
+    rng = np.random.default_rng(9)
+    mask = rng.random((7, 5, 6)) < 0.3
+    nx, ny = 8, 6  # the grid's points: one more than its cells each way
+    x, y, z = np.nonzero(mask)
+    np.testing.assert_array_equal(K.dense_order(mask, nx, ny), np.sort(x + nx * (y + ny * z)))
+    assert len(K.dense_order(np.zeros((2, 2, 2), bool), 3, 3)) == 0
