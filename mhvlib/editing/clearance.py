@@ -89,10 +89,12 @@ def points_inside(points: np.ndarray, frame: Frame, reach: float = 0.05
     return _points_inside(points, frame.vertices, frame.faces, reach)
 
 
-def _points_inside(points: np.ndarray, V: np.ndarray, F: np.ndarray, reach: float
+def _points_inside(points: np.ndarray, V: np.ndarray, F: np.ndarray, reach: float,
+                   rays: tuple[np.ndarray, np.ndarray] | None = None
                    ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`points_inside` on a mesh's ``vertices (n, 3)`` and ``faces (m, 3)`` (a lazy
-    frame's vertices read once)."""
+    frame's vertices read once); ``rays``: the points' :func:`ray_winding_numbers`, when
+    the caller has counted them."""
     import igl
     from scipy.spatial import cKDTree
 
@@ -128,7 +130,7 @@ def _points_inside(points: np.ndarray, V: np.ndarray, F: np.ndarray, reach: floa
     P = points[near]
     # the rays up and down count the whole mesh's winding number exactly when it is closed
     # (and agree); where they differ a ray passes a hole: the patch's winding number decides
-    up, down = ray_winding_numbers(V, F, P)
+    up, down = ray_winding_numbers(V, F, P) if rays is None else (rays[0][near], rays[1][near])
     w = up.astype(np.float64)
     holed = up != down
     if holed.any():
@@ -226,7 +228,10 @@ def pushes(frames: Sequence[Frame], movable: Sequence[np.ndarray],
         cand = np.flatnonzero(np.asarray(movable[k]) & in_box(P, lo, hi))
         if not len(cand):
             return None
-        inside, faces = _points_inside(P[cand], Q, q.faces, reach)
+        rays = ray_winding_numbers(Q, q.faces, P[cand])
+        if not (rays[0].any() or (rays[0] != rays[1]).any()):
+            return None  # wound around by nothing, no hole on the rays: none inside
+        inside, faces = _points_inside(P[cand], Q, q.faces, reach, rays)
         cand = cand[inside]
         if not len(cand):
             return None
