@@ -39,7 +39,7 @@ class Grid:
         i0 = np.maximum(np.floor((lo - self.origin) / self.spacing).astype(np.int64), 0)
         i1 = np.minimum(np.ceil((hi - self.origin) / self.spacing).astype(np.int64) + 1,
                         self.shape)
-        return i0, i1.astype(np.int64)
+        return i0, i1
 
     def points(self) -> np.ndarray:
         """Every grid point's position, ``(prod(shape), 3)``, in ``S.ravel()``'s order (the

@@ -226,10 +226,7 @@ class MeshQuery:
     def inside(self, points: np.ndarray) -> np.ndarray:
         """``(k,) bool``: the points the surface winds around (winding number above 1/2,
         :meth:`winding_numbers`)."""
-        P = np.ascontiguousarray(float_array(points, (None, 3), "points"))
-        if not len(P):
-            return np.zeros(0, dtype=bool)
-        return self.winding_numbers(P) * self.orientation > 0.5
+        return self.winding_numbers(points) * self.orientation > 0.5
 
     def vertices_inside(self, frame) -> np.ndarray:
         """``(n,) bool``: which of another frame's vertices are inside this mesh (kept).

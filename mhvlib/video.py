@@ -340,13 +340,14 @@ class _Rigid:
     T: np.ndarray
 
     def __call__(self) -> np.ndarray:
-        R, t = self.T[:3, :3], self.T[:3, 3]
-        return self.source.vertices @ R.T + t
+        return self._move(self.source.vertices)
 
     def rows(self, index: np.ndarray) -> np.ndarray:
         """The vertices ``index`` only."""
-        R, t = self.T[:3, :3], self.T[:3, 3]
-        return self.source.vertices_at(index) @ R.T + t
+        return self._move(self.source.vertices_at(index))
+
+    def _move(self, V: np.ndarray) -> np.ndarray:
+        return V @ self.T[:3, :3].T + self.T[:3, 3]
 
 
 def _rigid(T: np.ndarray) -> np.ndarray:

@@ -163,6 +163,12 @@ class FrameRenderer:
         self.size = (int(size[0]), int(size[1]))
         self.supersample = int(supersample)
         self._pl = None
+        self._forget()
+
+    def _forget(self) -> None:
+        """No window's actors kept: the bodies' (one a slot), the last picture's others, the
+        floor's with its box."""
+        self._bodies, self._extras, self._floor = [], [], (None, None)
 
     def _window_size(self) -> list[int]:
         return [self.size[0] * self.supersample, self.size[1] * self.supersample]
@@ -186,7 +192,7 @@ class FrameRenderer:
         if self._pl is not None:
             self._pl.close()
             self._pl = None
-            self._bodies, self._extras, self._floor = [], [], (None, None)
+            self._forget()
 
     def _show_body(self, k: int, V: np.ndarray, F: np.ndarray, rgb: np.ndarray,
                    opacity: float) -> None:
@@ -242,7 +248,6 @@ class FrameRenderer:
             self._pl = pv.Plotter(off_screen=True, window_size=self._window_size(), theme=theme)
             self._pl.set_background("white")
             self._rendered = False
-            self._bodies, self._extras, self._floor = [], [], (None, None)
         pl, s = self._pl, self.supersample
         for actor in self._extras:  # last picture's skeletons, marks and caption
             pl.remove_actor(actor, render=False)
